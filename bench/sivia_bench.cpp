@@ -178,7 +178,7 @@ BENCHMARK(BM_Shell)
     ->UseRealTime();
 
 // Connected components of about a million boxes. Args: which paving (0: the cosine-law system
-// at epsilon 5 mm, 4 blobs; 1: the shell at 15 mm, one shell), whether to copy the boxes.
+// at epsilon 5 mm, 4 blobs; 1: the shell at 15 mm, one shell), whether to list the members.
 void BM_Components(benchmark::State& state) {
   static const Paving<3> blobs = pave_cosine_law(kBisect, 0.005, 1);
   static const Paving<3> shell = [] {
@@ -192,7 +192,7 @@ void BM_Components(benchmark::State& state) {
   }();
   const Paving<3>& p = state.range(0) == 0 ? blobs : shell;
   ComponentOptions options;
-  options.keep_boxes = state.range(1) != 0;
+  options.keep_members = state.range(1) != 0;
   int count = 0;
   for (auto _ : state) {
     std::vector<Component<3>> comps;
@@ -203,7 +203,7 @@ void BM_Components(benchmark::State& state) {
   state.counters["components"] = count;
 }
 BENCHMARK(BM_Components)
-    ->ArgNames({"paving", "keep_boxes"})
+    ->ArgNames({"paving", "keep_members"})
     ->Args({0, 1})
     ->Args({0, 0})
     ->Args({1, 1})

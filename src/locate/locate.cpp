@@ -93,7 +93,8 @@ class Budget {
 };
 
 struct PavedSet {
-  std::vector<sivia::Component<3>> components;
+  sivia::Paving<3> paving;
+  std::vector<sivia::Component<3>> components;  // of paving
   bool incomplete = false;
   std::string why;
 };
@@ -135,13 +136,16 @@ PavedSet pave_association(const StopContext& ctx, const Association& m, const Bo
     out.why = std::string("the ") + sivia::to_string(paving.stats.termination) + " was reached";
   }
   sivia::connected_components(paving, &out.components);
+  out.paving = std::move(paving);
   return out;
 }
 
 RBox rbox(const Box3& b) { return {b[0], b[1], b[2]}; }
 
-bool holds_point(const sivia::Component<3>& c, const Eigen::Vector3d& r) {
-  for (const auto& pb : c.boxes) {
+bool holds_point(const sivia::Paving<3>& paving, const sivia::Component<3>& c,
+                 const Eigen::Vector3d& r) {
+  for (const std::uint32_t k : c.members) {
+    const auto& pb = paving.box(k);
     bool in = true;
     for (int k = 0; k < 3 && in; ++k) {
       // a floating-point root is within ~1e-9 relative of the exact one
@@ -153,8 +157,8 @@ bool holds_point(const sivia::Component<3>& c, const Eigen::Vector3d& r) {
   return false;
 }
 
-Candidate make_candidate(const StopContext& ctx, const Association& m, const sivia::Component<3>& comp,
-                         const std::vector<Eigen::Vector3d>& roots) {
+Candidate make_candidate(const StopContext& ctx, const Association& m, const sivia::Paving<3>& paving,
+                         const sivia::Component<3>& comp, const std::vector<Eigen::Vector3d>& roots) {
   Candidate c;
   c.association = m;
   c.r_hull = rbox(comp.hull);
@@ -162,7 +166,7 @@ Candidate make_candidate(const StopContext& ctx, const Association& m, const siv
   c.volume = comp.volume;
   const Eigen::Vector3d* seed_root = nullptr;
   for (const auto& root : roots) {
-    if (holds_point(comp, root)) {
+    if (holds_point(paving, comp, root)) {
       c.holds_root = true;
       seed_root = &root;
       break;
@@ -195,7 +199,7 @@ Candidate make_candidate(const StopContext& ctx, const Association& m, const siv
                         ctx.scene->sensor_in_vehicle, r, m);
   // Kept for the next stop's prediction; dropped at the end unless asked for.
   c.box_list.reserve(comp.count);
-  for (const auto& pb : comp.boxes) c.box_list.push_back(rbox(pb.box));
+  for (const std::uint32_t k : comp.members) c.box_list.push_back(rbox(paving.box(k).box));
   return c;
 }
 
@@ -329,7 +333,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
     }
     for (const auto& comp : set.components) {
       first.boxes += comp.count;
-      first.candidates.push_back(make_candidate(ctx, kAssociations[a], comp, roots[a]));
+      first.candidates.push_back(make_candidate(ctx, kAssociations[a], set.paving, comp, roots[a]));
     }
 
     // The cross-check of the guarantee: every exact root inside the range box is covered.
@@ -338,7 +342,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
       for (int k = 0; k < 3; ++k) in_range = in_range && range[k].interior_contains(root[k]);
       if (!in_range) continue;
       bool covered = false;
-      for (const auto& comp : set.components) covered = covered || holds_point(comp, root);
+      for (const auto& comp : set.components) covered = covered || holds_point(set.paving, comp, root);
       if (!covered && !set.incomplete) ++result.stats.uncovered_roots;
     }
   }
@@ -396,7 +400,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
         }
         for (const auto& comp : set.components) {
           next.boxes += comp.count;
-          Candidate nc = make_candidate(ctx, m, comp, stop_roots[association_index(m)]);
+          Candidate nc = make_candidate(ctx, m, set.paving, comp, stop_roots[association_index(m)]);
           nc.parent = static_cast<int>(ci);
           next.candidates.push_back(std::move(nc));
         }

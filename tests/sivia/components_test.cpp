@@ -150,18 +150,23 @@ TEST(Components, AreNumberedInCanonicalOrderWithTheirBoxesSorted) {
   ASSERT_GT(count, 3);
   std::size_t boxes = 0;
   for (int c = 0; c < count; ++c) {
-    const auto& bs = comps[c].boxes;
+    const auto bs = boxes_of(p, comps[c]);
     boxes += bs.size();
     for (std::size_t i = 1; i < bs.size(); ++i)
       EXPECT_LT(lat.key(bs[i - 1].cell), lat.key(bs[i].cell));
     if (c > 0) {
-      EXPECT_LT(lat.key(comps[c - 1].boxes[0].cell), lat.key(bs[0].cell));
+      EXPECT_LT(lat.key(p.box(comps[c - 1].members[0]).cell), lat.key(bs[0].cell));
     }
     Box<3> h = Box<3>::empty();
     for (const auto& b : bs) h = hull(h, b.box);
     EXPECT_EQ(h, comps[c].hull);
   }
   EXPECT_EQ(boxes, cells.size());
+  // The members name every box of the paving exactly once.
+  std::vector<int> seen(p.size(), 0);
+  for (const auto& c : comps)
+    for (std::uint32_t k : c.members) ++seen.at(k);
+  EXPECT_EQ(std::count(seen.begin(), seen.end(), 1), static_cast<long>(p.size()));
 }
 
 TEST(Components, CellsThatAreNotNodesOfTheLatticeAreRejected) {

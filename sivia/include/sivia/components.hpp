@@ -18,9 +18,11 @@
 
 namespace setloc::sivia {
 
+// A component names its boxes by index into the paving (Paving::box) rather than copying them:
+// a million 64-byte copies cost more than finding the components (docs/sivia.md).
 template <int N>
 struct Component {
-  std::vector<PavingBox<N>> boxes;  // in canonical order (ComponentOptions::keep_boxes)
+  std::vector<std::uint32_t> members;  // Paving::box indices, canonical order (keep_members)
   Box<N> hull = Box<N>::empty();
   double volume = 0.0;          // sum of the boxes' volumes (round to nearest)
   std::size_t count = 0;        // boxes in the component
@@ -207,8 +209,17 @@ int label_components(const Lattice<N>& lattice, const std::vector<Cell<N>>& cell
   return count;
 }
 
+// Copies of a component's boxes, in canonical order.
+template <int N>
+std::vector<PavingBox<N>> boxes_of(const Paving<N>& paving, const Component<N>& c) {
+  std::vector<PavingBox<N>> out;
+  out.reserve(c.members.size());
+  for (std::uint32_t k : c.members) out.push_back(paving.box(k));
+  return out;
+}
+
 struct ComponentOptions {
-  bool keep_boxes = true;  // copy each component's boxes (else only hull, volume and counts)
+  bool keep_members = true;  // list each component's boxes (else only hull, volume and counts)
 };
 
 // The connected components of inner ∪ boundary, in canonical order (by their first box). Clears
@@ -220,35 +231,37 @@ int connected_components(const Paving<N>& paving, std::vector<Component<N>>* out
   const Lattice<N>& lattice = paving.lattice;
   const std::size_t ni = paving.inner.size();
   const std::size_t nb = paving.boundary.size();
-  // Merge the two canonical lists.
+  if (ni + nb > std::size_t{0xffffffff})
+    throw InvalidInput("sivia::connected_components", "more than 2^32 - 1 boxes");
+  // Merge the two canonical lists: order[k] is the Paving::box index of the k-th cell.
   std::vector<Cell<N>> cells;
-  std::vector<bool> from_inner;
+  std::vector<std::uint32_t> order;
   cells.reserve(ni + nb);
-  from_inner.reserve(ni + nb);
+  order.reserve(ni + nb);
   for (std::size_t i = 0, j = 0; i < ni || j < nb;) {
     const bool take_inner =
         j >= nb || (i < ni && lattice.less(paving.inner[i].cell, paving.boundary[j].cell));
-    from_inner.push_back(take_inner);
+    order.push_back(static_cast<std::uint32_t>(take_inner ? i : ni + j));
     cells.push_back(take_inner ? paving.inner[i++].cell : paving.boundary[j++].cell);
   }
   std::vector<int> labels;
   const int count = label_components(lattice, cells, &labels);
   std::vector<Cell<N>>().swap(cells);
   out->resize(static_cast<std::size_t>(count));
-  if (options.keep_boxes) {
+  if (options.keep_members) {
     std::vector<std::size_t> sizes(static_cast<std::size_t>(count), 0);
     for (int l : labels) ++sizes[static_cast<std::size_t>(l)];
-    for (int c = 0; c < count; ++c) (*out)[c].boxes.reserve(sizes[c]);
+    for (int c = 0; c < count; ++c) (*out)[c].members.reserve(sizes[c]);
   }
-  for (std::size_t k = 0, i = 0, j = 0; k < labels.size(); ++k) {
+  for (std::size_t k = 0; k < labels.size(); ++k) {
     Component<N>& comp = (*out)[static_cast<std::size_t>(labels[k])];
-    const bool inner = from_inner[k];
-    const PavingBox<N>& b = inner ? paving.inner[i++] : paving.boundary[j++];
-    if (options.keep_boxes) comp.boxes.push_back(b);
+    const std::uint32_t index = order[k];
+    const PavingBox<N>& b = paving.box(index);
+    if (options.keep_members) comp.members.push_back(index);
     comp.hull = hull(comp.hull, b.box);
     comp.volume += b.box.volume();
     ++comp.count;
-    if (inner) ++comp.inner_count;
+    if (paving.is_inner(index)) ++comp.inner_count;
   }
   return count;
 }

@@ -69,6 +69,11 @@ struct Paving {
   bool complete() const { return !stats.incomplete(); }
   // Boxes of the outer approximation inner ∪ boundary.
   std::size_t size() const { return inner.size() + boundary.size(); }
+  // Box k of inner ∪ boundary, inner ones first (k < size()): how components name their boxes.
+  const PavingBox<N>& box(std::size_t k) const {
+    return k < inner.size() ? inner[k] : boundary[k - inner.size()];
+  }
+  bool is_inner(std::size_t k) const { return k < inner.size(); }
 };
 
 // Sum of the boxes' volumes (round to nearest: a report, not an enclosure).
