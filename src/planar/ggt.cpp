@@ -11,6 +11,7 @@
 
 namespace setloc::planar {
 
+SETLOC_PLANAR_CLONES
 Fix ggt(const Beacons& b, const Bearings& z, const FixOptions& options) {
   const double scale2 = detail::checked_scale_squared(b, z, options);
   if (scale2 == 0.0) return detail::no_fix(FixStatus::kInvalid);

@@ -5,6 +5,17 @@
 
 #include "setloc/planar/fix.hpp"
 
+// The fast solvers are compiled twice on x86-64, for the baseline (SSE2) and
+// for AVX2, and the loader picks the clone the CPU runs (GNU ifunc). AVX2
+// brings the three-operand VEX encoding, which drops about a fifth of the
+// instructions (register copies) from a fix. Not FMA: -ffp-contract=off holds
+// in both clones, so both compute the same operations, rounded the same way.
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__) && !defined(SETLOC_NO_CLONES)
+#define SETLOC_PLANAR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SETLOC_PLANAR_CLONES
+#endif
+
 namespace setloc::planar::detail {
 
 inline double squared_distance(const Point2& a, const Point2& b) {

@@ -19,6 +19,7 @@ double saturated_cot(const detail::SinCos& a) {
 
 }  // namespace
 
+SETLOC_PLANAR_CLONES
 Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
   const double scale2 = detail::checked_scale_squared(b, z, options);
   if (scale2 == 0.0) return detail::no_fix(FixStatus::kInvalid);
@@ -29,14 +30,16 @@ Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
   const double x3 = b[2].x - b[1].x;
   const double y3 = b[2].y - b[1].y;
 
-  // 2. The three cotangents; T31 from the other two (the bearing differences
-  // sum to a whole turn), infinite when the robot is on the line 3-1.
+  // 2. The three cotangents, each from the sines and cosines of the bearing
+  // differences, so that the three divisions run side by side: T31 is
+  // cot(lambda_1 - lambda_3) = -cot(a12 + a23) (the differences sum to a whole
+  // turn), (s12 s23 - c12 c23) / (s12 c23 + c12 s23), the paper's
+  // (1 - T12 T23) / (T12 + T23) with both sides multiplied by s12 s23.
   detail::SinCos a12, a23;
   detail::fast_sincos2(z[1] - z[0], z[2] - z[1], &a12, &a23);
   const double t12 = saturated_cot(a12);
   const double t23 = saturated_cot(a23);
-  const double t12_plus_t23 = t12 + t23;
-  const double t31 = t12_plus_t23 != 0.0 ? (1.0 - t12 * t23) / t12_plus_t23 : kCotMax;
+  const double t31 = saturated_cot({a12.s * a23.c + a12.c * a23.s, a12.s * a23.s - a12.c * a23.c});
 
   // 3. Modified circle centres.
   const double x12 = x1 + t12 * y1;
@@ -73,12 +76,19 @@ Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
   const double cosecants2 = (1.0 + t12 * t12) * (1.0 + t23 * t23) * (1.0 + t31 * t31);
   if (!(d * d > tol2 * tol2 * cosecants2)) return detail::no_fix(FixStatus::kSingular);
 
-  // 6. Robot position, then the heading from beacon 1.
+  // 6. Robot position R = B2 + (k31' / D) v, v = (y12' - y23', x23' - x12')
+  // (perpendicular to the line of centres c12' c23', the radical axis of
+  // circles 12 and 23, which passes through B2 and R). The heading comes from
+  // the direction of B2 - R = -(k31' / D) v, so atan2 needs only v and the
+  // sign of k31' / D and runs beside the division (the paper takes it from
+  // beacon 1 after the position; the same angle).
+  const double vx = y12 - y23;
+  const double vy = x23 - x12;
   const double inv_d = 1.0 / d;
-  const double k_over_d = k31 * inv_d;
-  const double x = b[1].x + k_over_d * (y12 - y23);
-  const double y = b[1].y + k_over_d * (x23 - x12);
-  const double theta = detail::fast_atan2(b[0].y - y, b[0].x - x) - z[0];
+  const double x = b[1].x + (k31 * vx) / d;
+  const double y = b[1].y + (k31 * vy) / d;
+  const double towards_b2 = std::signbit(k31) != std::signbit(d) ? 1.0 : -1.0;
+  const double theta = detail::fast_atan2(towards_b2 * vy, towards_b2 * vx) - z[1];
   return detail::finish(b, scale2, options, x, y, theta, std::fabs(inv_d));
 }
 

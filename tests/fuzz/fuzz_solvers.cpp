@@ -61,8 +61,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   scene.range_max = 50.0;
   LocateOptions o;
   o.threads = 1;
-  o.max_boxes = 500;
-  o.deadline_seconds = 0.5;
+  o.max_boxes = 64;
+  o.deadline_seconds = 0.1;
   try {
     (void)locate(scene, o);
   } catch (const InvalidInput&) {

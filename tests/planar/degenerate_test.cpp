@@ -185,6 +185,9 @@ TEST(WrapAngle, BringsAnglesIntoTheHalfOpenTurn) {
   EXPECT_EQ(wrap_angle(-kPi), kPi);
   EXPECT_EQ(wrap_angle(0.0), 0.0);
   EXPECT_EQ(wrap_angle(3.0 * kPi), kPi);
+  EXPECT_EQ(wrap_angle(-3.0 * kPi), kPi);
+  EXPECT_EQ(wrap_angle(std::nextafter(3.0 * kPi, 0.0)), std::nextafter(3.0 * kPi, 0.0) - 2.0 * kPi);
+  EXPECT_TRUE(std::isnan(wrap_angle(std::numeric_limits<double>::quiet_NaN())));
   EXPECT_NEAR(wrap_angle(-0.5 - 4.0 * kPi), -0.5, 1e-14);
   EXPECT_NEAR(wrap_angle(1e6), std::remainder(1e6, 2.0 * kPi), 1e-15);
   std::mt19937_64 rng(16);

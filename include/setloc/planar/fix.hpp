@@ -64,11 +64,11 @@ constexpr double rad_to_deg(double radians) { return radians / kRadPerDeg; }
 inline double wrap_angle(double a) {
   constexpr double kPi = std::numbers::pi;
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  if (a > kPi) {
-    a = a <= 3.0 * kPi ? a - kTwoPi : std::remainder(a, kTwoPi);
-  } else if (a <= -kPi) {
-    a = a > -3.0 * kPi ? a + kTwoPi : std::remainder(a, kTwoPi);
+  if (std::fabs(a) < 3.0 * kPi) {  // one turn at most: selects, not branches
+    a = a > kPi ? a - kTwoPi : a;
+    return a <= -kPi ? a + kTwoPi : a;
   }
+  a = std::remainder(a, kTwoPi);  // NaN stays NaN
   return a <= -kPi ? a + kTwoPi : a;
 }
 

@@ -4,7 +4,8 @@
 // is the power centre of the three bearing circles,
 // x = x2 + k31' (y12' - y23') / D, y = y2 + k31' (x23' - x12') / D; D = 0 on the
 // singular circle. An infinite cotangent (robot on a line through two beacons)
-// is replaced by +-kCotMax, the paper's remedy. Heading from beacon 1.
+// is replaced by +-kCotMax, the paper's remedy. Heading from the direction of
+// beacon 2 (docs/planar.md).
 #pragma once
 
 #include "setloc/planar/fix.hpp"
