@@ -130,6 +130,31 @@ TEST_F(CosineLaw, EveryModeCoversTheTruthAndSampledSolutions) {
   }
 }
 
+// Contracting only wide boxes (the default, 4 epsilons), every box, or none: the same guarantee
+// and the same components; contracting fewer boxes costs more evaluations, none costs bisect's.
+TEST_F(CosineLaw, EveryContractionThresholdCoversTheSolutionsWithTheSameComponents) {
+  std::mt19937_64 rng(testing::seed_from_test_name());
+  const Paving<3> bisect = pave(test, problem.initial, options(Mode::kBisect));
+  std::vector<Component<3>> reference;
+  const int count = connected_components(bisect, &reference);
+  std::vector<Box<3>> regions = {around(problem.truth, 0.5)};
+  for (const Component<3>& c : reference) regions.push_back(c.hull);
+  const auto pts = solutions(test, regions, rng, 300);
+  std::uint64_t previous = 0;
+  for (const double wider_than : {0.0, 1.0, 4.0, 16.0, 1e9}) {
+    PaverOptions o = options(Mode::kContract);
+    o.contract_wider_than = wider_than;
+    const Paving<3> p = pave(test, projection, problem.initial, o);
+    EXPECT_TRUE(p.complete()) << wider_than;
+    EXPECT_EQ(testing::uncovered(p, pts), 0) << wider_than;
+    std::vector<Component<3>> comps;
+    EXPECT_EQ(connected_components(p, &comps), count) << wider_than;
+    EXPECT_GE(p.stats.boxes_evaluated, previous) << wider_than;
+    previous = p.stats.boxes_evaluated;
+  }
+  EXPECT_EQ(previous, bisect.stats.boxes_evaluated);  // contracting nothing is bisecting
+}
+
 TEST_F(CosineLaw, ContractAndBisectModesGiveTheSameComponentCount) {
   const Paving<3> bisect = pave(test, problem.initial, options(Mode::kBisect));
   const Paving<3> contract = pave(test, projection, problem.initial, options(Mode::kContract));

@@ -310,6 +310,11 @@ TEST(Paver, BadOptionsAndInitialBoxesAreRejected) {
   o = PaverOptions();
   o.bisection_ratio = 1.5;
   EXPECT_THROW(pave(shell, kCube, o), InvalidInput);
+  o = PaverOptions();
+  o.contract_wider_than = -1.0;
+  EXPECT_THROW(pave(shell, kCube, o), InvalidInput);
+  o.contract_wider_than = NAN;
+  EXPECT_THROW(pave(shell, kCube, o), InvalidInput);
   EXPECT_THROW(pave(shell, Box<3>::empty(), PaverOptions()), InvalidInput);
   EXPECT_THROW(pave(shell, Box<3>::filled(Interval(0.0, INFINITY)), PaverOptions()), InvalidInput);
 }

@@ -1,8 +1,9 @@
 // SIVIA (Jaulin & Walter 1993; paper 001 §3.1, eq. 9) over the bisection tree of [x0]: a box proven
 // inside X is inner, one proven outside is dropped, any other is cut until its cell is at most
-// epsilon wide, then kept as boundary. kContract first contracts each box and tests the contracted
-// box. Either way inner ⊂ X ⊂ inner ∪ boundary, also when a limit stops the run. Work stealing over
-// the tree; the paving is the same for any number of threads.
+// epsilon wide, then kept as boundary. kContract first contracts each box (with
+// contract_wider_than > 0, each box that wide and each boundary box as it leaves) and tests the
+// contracted box. Either way inner ⊂ X ⊂ inner ∪ boundary, also when a limit stops the run.
+// Work stealing over the tree; the paving is the same for any number of threads.
 #pragma once
 
 #include <oneapi/tbb/concurrent_vector.h>
@@ -53,6 +54,10 @@ struct PaverOptions {
   // Also return the boxes proven outside X (bisect: whole boxes; contract: what contraction cut
   // off, as slabs). They count towards max_boxes.
   bool keep_outside = false;
+  // kContract contracts a box only if it is wider than this many epsilons in some dimension
+  // (0: every box); narrower ones are tested and bisected as in kBisect, and contracted once
+  // when they leave as boundary boxes. A trade of tightness for tests (docs/sivia.md).
+  double contract_wider_than = 0.0;
 
   // Empty when valid; else what is wrong ("epsilon: must be > 0").
   std::string invalid_reason() const {
@@ -62,6 +67,7 @@ struct PaverOptions {
     if (!(bisection_ratio > 0.0 && bisection_ratio < 1.0))
       return "bisection_ratio: must lie in (0, 1)";
     if (mode != Mode::kBisect && mode != Mode::kContract) return "mode: unknown";
+    if (!(contract_wider_than >= 0.0)) return "contract_wider_than: must be >= 0";
     return {};
   }
 };
@@ -308,23 +314,44 @@ class PaverRun {
     });
   }
 
+  bool wide_enough_to_contract(const Box<N>& x) const {
+    const double w = o_.contract_wider_than * o_.epsilon;
+    if (!(w > 0.0)) return true;
+    for (int k = 0; k < N; ++k)
+      if (x[k].hi() - x[k].lo() > w) return true;
+    return false;
+  }
+
+  // Contracts x in place; false (x dropped) if nothing of X is left in it.
+  bool contract_box(Worker& w, Box<N>& x, const Cell<N>& cell) {
+    const Box<N> before = x;
+    ctc_.contract(x);
+    if (!x.is_empty()) x = intersect(x, before);  // a contractor never enlarges a box
+    if (x.is_empty()) {
+      drop(w, before, cell);
+      return false;
+    }
+    if (o_.keep_outside && !(x == before)) {
+      std::array<Box<N>, 2 * N> slabs;
+      const int n = box_difference(before, x, slabs.data());
+      if (reserve_boxes(w, n))
+        for (int i = 0; i < n; ++i) push(w.outside, slabs[i], cell);
+    }
+    return true;
+  }
+
+  // A boundary box leaves contracted in contract mode: one that was too narrow to be contracted
+  // on the way down is contracted once here.
+  void emit_boundary(Worker& w, Box<N>& x, const Cell<N>& c, int level, bool contracted) {
+    if (o_.mode == Mode::kContract && !contracted && !contract_box(w, x, c)) return;
+    emit(w.boundary, w, x, c, level);
+  }
+
   void process(Worker& w, const PavingBox<N>& item) {
     ++w.evaluated;
     Box<N> x = item.box;
-    if (o_.mode == Mode::kContract) {
-      ctc_.contract(x);
-      if (!x.is_empty()) x = intersect(x, item.box);  // a contractor never enlarges a box
-      if (x.is_empty()) {
-        drop(w, item.box, item.cell);
-        return;
-      }
-      if (o_.keep_outside && !(x == item.box)) {
-        std::array<Box<N>, 2 * N> slabs;
-        const int n = box_difference(item.box, x, slabs.data());
-        if (reserve_boxes(w, n))
-          for (int i = 0; i < n; ++i) push(w.outside, slabs[i], item.cell);
-      }
-    }
+    const bool contracted = o_.mode == Mode::kContract && wide_enough_to_contract(x);
+    if (contracted && !contract_box(w, x, item.cell)) return;
     const Verdict v = test_.test(x);
     if (v == Verdict::kOutside) {
       drop(w, x, item.cell);
@@ -340,7 +367,7 @@ class PaverRun {
         bool small = true;
         for (int k = 0; k < N; ++k) small = small && cb[k].hi() - cb[k].lo() <= o_.epsilon;
         if (small) {
-          emit(w.boundary, w, x, c, level);
+          emit_boundary(w, x, c, level, contracted);
           return;
         }
       }
@@ -351,7 +378,7 @@ class PaverRun {
           emit(w.inner, w, x, c, level);
         } else {
           ++w.resolution_limited;
-          emit(w.boundary, w, x, c, level);
+          emit_boundary(w, x, c, level, contracted);
         }
         return;
       }
