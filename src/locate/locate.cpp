@@ -16,6 +16,16 @@ namespace setloc {
 
 using locate_detail::Box3;
 
+bool Candidate::contains(const Eigen::Vector3d& r) const {
+  const auto in = [&r](const RBox& b) {
+    return b[0].contains(r[0]) && b[1].contains(r[1]) && b[2].contains(r[2]);
+  };
+  if (box_list.empty()) return in(r_hull);
+  for (const RBox& b : box_list)
+    if (in(b)) return true;
+  return false;
+}
+
 const char* to_string(LocateStatus s) {
   switch (s) {
     case LocateStatus::kUnique:

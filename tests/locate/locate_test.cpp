@@ -20,7 +20,7 @@ using testing::scaled;
 // Index of a candidate of the true association holding the true r, or -1.
 int covering_candidate(const StopResult& stop, const Association& m, const Eigen::Vector3d& r) {
   for (std::size_t i = 0; i < stop.candidates.size(); ++i) {
-    if (stop.candidates[i].association == m && testing::holds(stop.candidates[i], r)) return static_cast<int>(i);
+    if (stop.candidates[i].association == m && stop.candidates[i].contains(r)) return static_cast<int>(i);
   }
   return -1;
 }
@@ -86,6 +86,38 @@ TEST(Locate, EverySignPatternOfErrorsAtTheBoundsIsCovered) {
     }
   }
   EXPECT_EQ(missed, 0) << "of " << runs;
+}
+
+// Candidate::contains reads the boxes when they were kept and the hull otherwise: the same
+// candidate holds the truth either way, and a point of the hull between boxes only by the hull.
+TEST(Locate, CandidateContainsUsesItsBoxesOrElseItsHull) {
+  std::mt19937_64 rng(20261213);
+  SimulationOptions o;
+  LocateOptions with_boxes, hull_only;
+  with_boxes.keep_boxes = true;
+  with_boxes.threads = hull_only.threads = 1;
+  int outside_boxes = 0;
+  for (int i = 0; i < scaled(50); ++i) {
+    const SimulatedScene sim = simulate_scene(o, &rng);
+    const LocateResult a = locate(sim.scene, with_boxes);
+    const LocateResult b = locate(sim.scene, hull_only);
+    ASSERT_EQ(a.stops[0].candidates.size(), b.stops[0].candidates.size());
+    const int ia = covering_candidate(a.stops[0], sim.association[0], sim.r[0]);
+    ASSERT_GE(ia, 0) << "scene " << i;
+    EXPECT_TRUE(b.stops[0].candidates[ia].box_list.empty());
+    EXPECT_TRUE(b.stops[0].candidates[ia].contains(sim.r[0])) << "scene " << i;
+    // Corners of the hull: inside the hull, often outside every box.
+    const Candidate& c = a.stops[0].candidates[ia];
+    const Candidate& h = b.stops[0].candidates[ia];
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d p(corner & 1 ? c.r_hull[0].hi() : c.r_hull[0].lo(),
+                              corner & 2 ? c.r_hull[1].hi() : c.r_hull[1].lo(),
+                              corner & 4 ? c.r_hull[2].hi() : c.r_hull[2].lo());
+      EXPECT_TRUE(h.contains(p));
+      if (!c.contains(p)) ++outside_boxes;
+    }
+  }
+  EXPECT_GT(outside_boxes, 0);  // the box test is not the hull test
 }
 
 TEST(Locate, PlainBisectionCoversTheTruthToo) {

@@ -15,17 +15,10 @@ inline int scaled(int n) {
   return std::max(1, static_cast<int>(n * (f > 0 ? f : 1.0)));
 }
 
-// Whether r lies in one of the candidate's (closed) boxes.
-inline bool holds(const Candidate& c, const Eigen::Vector3d& r) {
-  for (const RBox& b : c.box_list)
-    if (b[0].contains(r[0]) && b[1].contains(r[1]) && b[2].contains(r[2])) return true;
-  return false;
-}
-
 // Whether a candidate of association m holds r.
 inline bool covered(const StopResult& stop, const Association& m, const Eigen::Vector3d& r) {
   for (const Candidate& c : stop.candidates)
-    if (c.association == m && holds(c, r)) return true;
+    if (c.association == m && c.contains(r)) return true;
   return false;
 }
 

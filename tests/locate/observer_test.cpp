@@ -13,7 +13,6 @@ namespace setloc {
 namespace {
 
 using testing::covered;
-using testing::holds;
 using testing::scaled;
 
 struct Tally {
@@ -38,7 +37,7 @@ Tally run(std::uint64_t seed, int scenes, SimulationOptions o, LocateOptions lo)
       ++t.unique;
       const Candidate& c = r.stops.back().candidates.front();
       const int s = r.pose_stop;
-      if (c.association != sim.association[s] || !holds(c, sim.r[s])) ++t.wrong_unique;
+      if (c.association != sim.association[s] || !c.contains(sim.r[s])) ++t.wrong_unique;
     }
   }
   return t;

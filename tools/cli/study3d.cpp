@@ -34,12 +34,6 @@ struct SceneRow {
   const char* status = "";
 };
 
-bool holds(const Candidate& c, const Eigen::Vector3d& r) {
-  for (const RBox& b : c.box_list)
-    if (b[0].contains(r[0]) && b[1].contains(r[1]) && b[2].contains(r[2])) return true;
-  return false;
-}
-
 SceneRow run_scene(const Study3dOptions& o, int index) {
   std::mt19937_64 rng(o.seed * 1000003ULL + static_cast<std::uint64_t>(index));
   SimulationOptions so;
@@ -60,7 +54,7 @@ SceneRow run_scene(const Study3dOptions& o, int index) {
   row.stops_used = static_cast<int>(r.stops.size());
   for (std::size_t s = 0; s < r.stops.size(); ++s) {
     bool found = false;
-    for (const auto& c : r.stops[s].candidates) found = found || (c.association == sim.association[s] && holds(c, sim.r[s]));
+    for (const auto& c : r.stops[s].candidates) found = found || (c.association == sim.association[s] && c.contains(sim.r[s]));
     row.covered = row.covered && found;
   }
   if (r.status == LocateStatus::kUnique && r.pose) {

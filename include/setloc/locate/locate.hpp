@@ -62,6 +62,9 @@ struct Candidate {
   std::optional<Pose> pose;           // Newton-Raphson from inside the component
   bool newton_converged = false;      // false: pose is that of the hull's centre
   std::vector<RBox> box_list;         // only with LocateOptions::keep_boxes
+
+  // Whether the distances r lie in one of its (closed) boxes; without box_list, in its hull.
+  bool contains(const Eigen::Vector3d& r) const;
 };
 
 // The planar fast path (docs/locate.md): when every elevation is within its
