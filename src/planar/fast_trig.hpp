@@ -14,6 +14,21 @@
 #include <cmath>
 #include <cstdint>
 
+// The kernels are forced inline: they sit on the solvers' critical path, and a call would
+// pass their results through memory (GCC stops inlining fast_sincos2 once a caller grows).
+#if defined(__GNUC__)
+#define SETLOC_HOT_INLINE [[gnu::always_inline]] inline
+#else
+#define SETLOC_HOT_INLINE inline
+#endif
+
+// The kernels take 4-lane vectors where three angles go at once; inlined,
+// they never pass one through a call, so GCC's note that AVX vectors change
+// the calling convention does not apply.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wpsabi"
+#endif
+
 namespace setloc::planar::detail {
 
 struct SinCos {
@@ -29,8 +44,10 @@ struct SinCosOf {
   V c;
 };
 
+// a = k pi/2 + r, |r| <= pi/4 (Cody-Waite, pi/2 in three parts); *shifted
+// holds k in its low bits.
 template <class V>
-inline SinCosOf<V> reduced_sincos(V a, V* shifted) {
+SETLOC_HOT_INLINE V reduce_quarter_turns(V a, V* shifted) {
   constexpr double kTwoOverPi = 0.6366197723675814;
   constexpr double kP1 = 1.5707963267341256;
   constexpr double kP2 = 6.077100506303966e-11;
@@ -41,7 +58,12 @@ inline SinCosOf<V> reduced_sincos(V a, V* shifted) {
   constexpr double kShift = 6755399441055744.0;
   *shifted = a * kTwoOverPi + kShift;
   const V k = *shifted - kShift;
-  const V r = ((a - k * kP1) - k * kP2) - k * kP3;
+  return ((a - k * kP1) - k * kP2) - k * kP3;
+}
+
+template <class V>
+SETLOC_HOT_INLINE SinCosOf<V> reduced_sincos(V a, V* shifted) {
+  const V r = reduce_quarter_turns(a, shifted);
   const V z = r * r;
   const V z2 = z * z;
   const V z4 = z2 * z2;
@@ -60,7 +82,7 @@ inline SinCosOf<V> reduced_sincos(V a, V* shifted) {
 
 inline constexpr double kReduceLimit = 1e5;  // |k| < 2^17
 
-inline SinCos fast_sincos(double a) {
+SETLOC_HOT_INLINE SinCos fast_sincos(double a) {
   if (!(std::fabs(a) <= kReduceLimit)) return {std::sin(a), std::cos(a)};
   if (a == 0.0) return {a, 1.0};  // keeps the sign of -0
   double shifted;
@@ -79,7 +101,7 @@ inline SinCos fast_sincos(double a) {
 
 // sin and cos of two angles at once, bit for bit fast_sincos of each: the two
 // lanes of an SSE2 register (GCC/Clang vector extensions, plain code elsewhere).
-inline void fast_sincos2(double a0, double a1, SinCos* out0, SinCos* out1) {
+SETLOC_HOT_INLINE void fast_sincos2(double a0, double a1, SinCos* out0, SinCos* out1) {
 #if defined(__GNUC__)
   if (std::fabs(a0) <= kReduceLimit && std::fabs(a1) <= kReduceLimit) {
     using Double2 = double __attribute__((vector_size(16)));
@@ -110,7 +132,74 @@ inline void fast_sincos2(double a0, double a1, SinCos* out0, SinCos* out1) {
   *out1 = fast_sincos(a1);
 }
 
-inline double fast_atan2(double y, double x) {
+// tan r = r P(r^2) / Q(r^2) on |r| <= pi/4: the [4/4] Pade approximant of
+// tan r / r in r^2 (Lambert's continued fraction; truncation < 9e-19
+// relative, from mpmath at 200 bits; within 3 ulp in double, measured).
+template <class V>
+struct TanParts {
+  V rp;  // r P(r^2)
+  V q;   // Q(r^2)
+};
+
+template <class V>
+SETLOC_HOT_INLINE TanParts<V> reduced_tan(V r) {
+  const V z = r * r;
+  const V z2 = z * z;
+  const V p = (1.0 + -0.13725490196078433 * z) +
+              z2 * ((0.00392156862745098 + -2.8729440494146376e-05 * z) + z2 * 2.901963686277412e-08);
+  const V q = (1.0 + -0.47058823529411764 * z) +
+              z2 * ((0.027450980392156862 + -0.00040221216691804925 * z) +
+                    z2 * 1.3058836588248353e-06);
+  return {r * p, q};
+}
+
+// cot a, with the infinite values (a = 0: the robot on a line through two
+// beacons) replaced by +-limit; libm's cos / sin beyond kReduceLimit.
+SETLOC_HOT_INLINE double saturate_cot(double t, double limit) {
+  return std::fabs(t) > limit ? std::copysign(limit, t) : t;  // NaN stays NaN
+}
+
+SETLOC_HOT_INLINE double fast_cot(double a, double limit) {
+  if (!(std::fabs(a) <= kReduceLimit)) return saturate_cot(std::cos(a) / std::sin(a), limit);
+  double shifted;
+  const double r = reduce_quarter_turns(a, &shifted);
+  const TanParts<double> t = reduced_tan(r);
+  // cot(k pi/2 + r) = cot r for even k, -tan r for odd k.
+  const bool odd = (std::bit_cast<std::int64_t>(shifted) & 1) != 0;
+  return saturate_cot(odd ? -t.rp / t.q : t.q / t.rp, limit);
+}
+
+// cot of three angles at once, bit for bit fast_cot of each: lanes of one
+// vector (two SSE2 registers, one AVX register), one division for the three.
+SETLOC_HOT_INLINE void fast_cot3(double a0, double a1, double a2, double limit, double* t0,
+                                 double* t1, double* t2) {
+#if defined(__GNUC__)
+  if (std::fabs(a0) <= kReduceLimit && std::fabs(a1) <= kReduceLimit &&
+      std::fabs(a2) <= kReduceLimit) {
+    using Double4 = double __attribute__((vector_size(32)));
+    using Int4 = std::int64_t __attribute__((vector_size(32)));
+    const Double4 a = {a0, a1, a2, 0.0};
+    Double4 shifted;
+    const Double4 r = reduce_quarter_turns(a, &shifted);
+    const TanParts<Double4> t = reduced_tan(r);
+    const Int4 odd = -(std::bit_cast<Int4>(shifted) & 1);
+    const Int4 minus_rp = std::bit_cast<Int4>(-t.rp), q = std::bit_cast<Int4>(t.q),
+               rp = std::bit_cast<Int4>(t.rp);
+    const Double4 num = std::bit_cast<Double4>((minus_rp & odd) | (q & ~odd));
+    const Double4 den = std::bit_cast<Double4>((q & odd) | (rp & ~odd));
+    const Double4 cot = num / den;
+    *t0 = saturate_cot(cot[0], limit);
+    *t1 = saturate_cot(cot[1], limit);
+    *t2 = saturate_cot(cot[2], limit);
+    return;
+  }
+#endif
+  *t0 = fast_cot(a0, limit);
+  *t1 = fast_cot(a1, limit);
+  *t2 = fast_cot(a2, limit);
+}
+
+SETLOC_HOT_INLINE double fast_atan2(double y, double x) {
   const double ax = std::fabs(x);
   const double ay = std::fabs(y);
   // Both zero, an infinity or NaN (|x| + |y| is 0, infinite or NaN; also a
@@ -141,8 +230,14 @@ inline double fast_atan2(double y, double x) {
   // min, max (minsd/maxsd) and the octant by table, not by branches: which
   // octant a bearing falls in is as good as random.
   const double t = num / den;
-  const int i = static_cast<int>(t * 16.0 + 0.5);
-  const double c = i * 0.0625;
+  // i = 16 t rounded to nearest by the 1.5 * 2^52 shift (as in the sincos
+  // reduction): c stays in the FP registers, only the table index goes to an
+  // integer register, off the critical path. Ties may round either way: both
+  // neighbours leave |u| <= 1/32.
+  constexpr double kShift = 6755399441055744.0;
+  const double shifted = t * 16.0 + kShift;
+  const double c = (shifted - kShift) * 0.0625;
+  const int i = static_cast<int>(std::bit_cast<std::int64_t>(shifted) & 31);
   const double u = (t - c) / (1.0 + t * c);
   const double w = u * u;
   const double w2 = w * w;

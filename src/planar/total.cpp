@@ -8,16 +8,6 @@
 #include "scene.hpp"
 
 namespace setloc::planar {
-namespace {
-
-// cos / sin, with the infinite values (the robot on a line through two
-// beacons, bearing difference exactly 0) replaced by +-kCotMax.
-double saturated_cot(const detail::SinCos& a) {
-  const double t = a.c / a.s;
-  return std::fabs(t) <= kCotMax ? t : std::copysign(kCotMax, t);
-}
-
-}  // namespace
 
 SETLOC_PLANAR_CLONES
 Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
@@ -30,16 +20,12 @@ Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
   const double x3 = b[2].x - b[1].x;
   const double y3 = b[2].y - b[1].y;
 
-  // 2. The three cotangents, each from the sines and cosines of the bearing
-  // differences, so that the three divisions run side by side: T31 is
-  // cot(lambda_1 - lambda_3) = -cot(a12 + a23) (the differences sum to a whole
-  // turn), (s12 s23 - c12 c23) / (s12 c23 + c12 s23), the paper's
-  // (1 - T12 T23) / (T12 + T23) with both sides multiplied by s12 s23.
-  detail::SinCos a12, a23;
-  detail::fast_sincos2(z[1] - z[0], z[2] - z[1], &a12, &a23);
-  const double t12 = saturated_cot(a12);
-  const double t23 = saturated_cot(a23);
-  const double t31 = saturated_cot({a12.s * a23.c + a12.c * a23.s, a12.s * a23.s - a12.c * a23.c});
+  // 2. The three cotangents T12 = cot(l2 - l1), T23 = cot(l3 - l2),
+  // T31 = cot(l1 - l3), side by side (one vector division). The paper derives
+  // T31 = (1 - T12 T23) / (T12 + T23) from the other two, the same value
+  // since the three differences sum to a whole turn, but one division later.
+  double t12, t23, t31;
+  detail::fast_cot3(z[1] - z[0], z[2] - z[1], z[0] - z[2], kCotMax, &t12, &t23, &t31);
 
   // 3. Modified circle centres.
   const double x12 = x1 + t12 * y1;
