@@ -25,7 +25,7 @@
 // The kernels take 4-lane vectors where three angles go at once; inlined,
 // they never pass one through a call, so GCC's note that AVX vectors change
 // the calling convention does not apply.
-#if defined(__GNUC__) && !defined(__clang__)
+#if defined(__GNUC__)
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 
