@@ -153,12 +153,13 @@ SETLOC_HOT_INLINE TanParts<V> reduced_tan(V r) {
   return {r * p, q};
 }
 
-// cot a, with the infinite values (a = 0: the robot on a line through two
-// beacons) replaced by +-limit; libm's cos / sin beyond kReduceLimit.
+// t clamped to [-limit, limit]: the infinite cotangent (a = 0, the robot on a
+// line through two beacons) becomes +-limit.
 SETLOC_HOT_INLINE double saturate_cot(double t, double limit) {
   return std::fabs(t) > limit ? std::copysign(limit, t) : t;  // NaN stays NaN
 }
 
+// cot a, saturated at +-limit; libm's cos / sin beyond kReduceLimit.
 SETLOC_HOT_INLINE double fast_cot(double a, double limit) {
   if (!(std::fabs(a) <= kReduceLimit)) return saturate_cot(std::cos(a) / std::sin(a), limit);
   double shifted;

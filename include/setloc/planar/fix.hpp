@@ -64,7 +64,7 @@ constexpr double rad_to_deg(double radians) { return radians / kRadPerDeg; }
 inline double wrap_angle(double a) {
   constexpr double kPi = std::numbers::pi;
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  if (std::fabs(a) < 3.0 * kPi) {  // one turn at most: selects, not branches
+  if (std::fabs(a) < 3.0 * kPi) {  // one turn at most: two compare-and-adjust steps
     a = a > kPi ? a - kTwoPi : a;
     return a <= -kPi ? a + kTwoPi : a;
   }
