@@ -1,14 +1,18 @@
-// ns per fix of GGT (fast), GGT (reference) and ToTal over the same 10^6
-// random poses, with the fraction of fixes that match the ground truth beside
-// the speed. Beacons (0, 1), (-0.866, -0.5), (0.866, -0.5); robot uniform in
-// [-2, 2]^2, heading uniform; bearings precomputed outside the timed loop.
+// ns per fix of GGT (fast), GGT (reference) and ToTal, one call per fix and
+// in batches (ggt_batch, total_batch), over the same 10^6 random poses, with
+// the fraction of fixes that match the ground truth beside the speed.
+// Beacons (0, 1), (-0.866, -0.5), (0.866, -0.5); robot uniform in [-2, 2]^2,
+// heading uniform; bearings precomputed outside the timed loop.
 // One benchmark iteration solves all 10^6 bearings, so its time in ms is the
 // time per fix in ns; the counter time_per_fix says the same.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "setloc/planar/ggt.hpp"
@@ -85,13 +89,47 @@ void solve_all(benchmark::State& state, Solver solve) {
   state.counters["match_rate"] = match_rate(solve, d);  // outside the timed loop
 }
 
+using BatchSolver = void (*)(const Beacons&, std::span<const Bearings>, std::span<Fix>,
+                             const FixOptions&);
+
+// The batch entry points over the same bearings, 1024 at a time into a buffer
+// that stays in cache (as the CLI hands them a chunk of rows).
+void solve_all_batched(benchmark::State& state, BatchSolver solve, Solver single) {
+  constexpr std::size_t kChunk = 1024;
+  const Dataset& d = dataset();
+  const FixOptions options;
+  std::vector<Fix> fixes(kChunk);
+  const std::span<const Bearings> all(d.bearings);
+  for (auto _ : state) {
+    for (std::size_t n = 0; n < all.size(); n += kChunk) {
+      const std::span<const Bearings> chunk = all.subspan(n, std::min(kChunk, all.size() - n));
+      solve(d.beacons, chunk, std::span<Fix>(fixes).first(chunk.size()), options);
+      benchmark::DoNotOptimize(fixes.data());
+      benchmark::ClobberMemory();
+    }
+  }
+  state.counters["time_per_fix"] = benchmark::Counter(
+      static_cast<double>(kPoses),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["match_rate"] = match_rate(single, d);  // the same fixes, bit for bit (tested)
+}
+
 void BM_GgtFast(benchmark::State& state) { solve_all(state, &setloc::planar::ggt); }
 void BM_GgtReference(benchmark::State& state) { solve_all(state, &setloc::planar::ggt_reference); }
 void BM_Total(benchmark::State& state) { solve_all(state, &setloc::planar::total); }
 
+void BM_GgtBatch(benchmark::State& state) {
+  solve_all_batched(state, &setloc::planar::ggt_batch, &setloc::planar::ggt);
+}
+void BM_TotalBatch(benchmark::State& state) {
+  solve_all_batched(state, &setloc::planar::total_batch, &setloc::planar::total);
+}
+
 BENCHMARK(BM_GgtFast)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GgtReference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Total)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GgtBatch)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TotalBatch)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

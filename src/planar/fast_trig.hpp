@@ -99,32 +99,68 @@ SETLOC_HOT_INLINE SinCos fast_sincos(double a) {
   }
 }
 
+#if defined(__GNUC__)
+// Vectors of the GCC/Clang vector extensions: two lanes fill an SSE2
+// register, four an AVX register (two SSE2 registers in the baseline clone).
+using Double2 = double __attribute__((vector_size(16)));
+using Int2 = std::int64_t __attribute__((vector_size(16)));
+using Double4 = double __attribute__((vector_size(32)));
+using Int4 = std::int64_t __attribute__((vector_size(32)));
+
+// Lane-wise helpers by bit masks (a comparison of vectors gives 0 or -1 in
+// each lane), which GCC and Clang both compile without branches.
+template <class I>
+SETLOC_HOT_INLINE I sign_mask() {
+  return I{} + std::bit_cast<std::int64_t>(-0.0);
+}
+
+template <class D, class I>
+SETLOC_HOT_INLINE D select(I mask, D a, D b) {  // mask ? a : b, lane by lane
+  return std::bit_cast<D>((std::bit_cast<I>(a) & mask) | (std::bit_cast<I>(b) & ~mask));
+}
+
+template <class D, class I>
+SETLOC_HOT_INLINE D abs_lanes(D a) {
+  return std::bit_cast<D>(std::bit_cast<I>(a) & ~sign_mask<I>());
+}
+
+template <class D, class I>
+SETLOC_HOT_INLINE D copysign_lanes(D magnitude, D sign) {
+  const I s = sign_mask<I>();
+  return std::bit_cast<D>((std::bit_cast<I>(magnitude) & ~s) | (std::bit_cast<I>(sign) & s));
+}
+
+// sin and cos of angles a in lanes, bit for bit fast_sincos of each lane,
+// given |a| <= kReduceLimit in every lane. Quadrant q: swap sin and cos if q
+// is odd, negate sin if q & 2, cos if (q + 1) & 2; masks without 64-bit
+// compares (SSE4.1), zeros kept as is.
+template <class D, class I>
+SETLOC_HOT_INLINE SinCosOf<D> sincos_lanes(D a) {
+  D shifted;
+  const SinCosOf<D> p = reduced_sincos(a, &shifted);
+  const I q = std::bit_cast<I>(shifted);
+  const I swap = -(q & 1);
+  const I s_sign = (q & 2) << 62;
+  const I c_sign = ((q + 1) & 2) << 62;
+  const I si = std::bit_cast<I>(p.s);
+  const I ci = std::bit_cast<I>(p.c);
+  const I zero = a == 0.0;
+  const I ai = std::bit_cast<I>(a);
+  const I s = ((((ci & swap) | (si & ~swap)) ^ s_sign) & ~zero) | (ai & zero);
+  const I c = (((si & swap) | (ci & ~swap)) ^ c_sign) & ~zero;
+  const I one = std::bit_cast<I>(D{} + 1.0) & zero;
+  return {std::bit_cast<D>(s), std::bit_cast<D>(c | one)};
+}
+#endif
+
 // sin and cos of two angles at once, bit for bit fast_sincos of each: the two
-// lanes of an SSE2 register (GCC/Clang vector extensions, plain code elsewhere).
+// lanes of an SSE2 register (plain code without the vector extensions).
 SETLOC_HOT_INLINE void fast_sincos2(double a0, double a1, SinCos* out0, SinCos* out1) {
 #if defined(__GNUC__)
   if (std::fabs(a0) <= kReduceLimit && std::fabs(a1) <= kReduceLimit) {
-    using Double2 = double __attribute__((vector_size(16)));
-    using Int2 = std::int64_t __attribute__((vector_size(16)));
-    const Double2 a = {a0, a1};
-    Double2 shifted;
-    const SinCosOf<Double2> p = reduced_sincos(a, &shifted);
-    // Quadrant q: swap sin and cos if q is odd, negate sin if q & 2, cos if
-    // (q + 1) & 2; masks without 64-bit compares (SSE4.1), zeros kept as is.
-    const Int2 q = std::bit_cast<Int2>(shifted);
-    const Int2 swap = -(q & 1);
-    const Int2 s_sign = (q & 2) << 62;
-    const Int2 c_sign = ((q + 1) & 2) << 62;
-    const Int2 si = std::bit_cast<Int2>(p.s);
-    const Int2 ci = std::bit_cast<Int2>(p.c);
-    const Int2 zero = a == 0.0;
-    const Int2 ai = std::bit_cast<Int2>(a);
-    const Int2 s = ((((ci & swap) | (si & ~swap)) ^ s_sign) & ~zero) | (ai & zero);
-    const Int2 c = (((si & swap) | (ci & ~swap)) ^ c_sign) & ~zero;
-    const Int2 one = {std::bit_cast<std::int64_t>(1.0), std::bit_cast<std::int64_t>(1.0)};
-    const Int2 c_or_one = c | (one & zero);
-    *out0 = {std::bit_cast<double>(s[0]), std::bit_cast<double>(c_or_one[0])};
-    *out1 = {std::bit_cast<double>(s[1]), std::bit_cast<double>(c_or_one[1])};
+    const SinCosOf<Double2> p = sincos_lanes<Double2, Int2>(Double2{a0, a1});
+    *out0 = {p.s[0], p.c[0]};
+    *out1 = {p.s[1], p.c[1]};
     return;
   }
 #endif
@@ -145,11 +181,12 @@ template <class V>
 SETLOC_HOT_INLINE TanParts<V> reduced_tan(V r) {
   const V z = r * r;
   const V z2 = z * z;
-  const V p = (1.0 + -0.13725490196078433 * z) +
-              z2 * ((0.00392156862745098 + -2.8729440494146376e-05 * z) + z2 * 2.901963686277412e-08);
-  const V q = (1.0 + -0.47058823529411764 * z) +
-              z2 * ((0.027450980392156862 + -0.00040221216691804925 * z) +
-                    z2 * 1.3058836588248353e-06);
+  const V p =
+      (1.0 + -0.13725490196078433 * z) +
+      z2 * ((0.00392156862745098 + -2.8729440494146376e-05 * z) + z2 * 2.901963686277412e-08);
+  const V q =
+      (1.0 + -0.47058823529411764 * z) +
+      z2 * ((0.027450980392156862 + -0.00040221216691804925 * z) + z2 * 1.3058836588248353e-06);
   return {r * p, q};
 }
 
@@ -170,6 +207,31 @@ SETLOC_HOT_INLINE double fast_cot(double a, double limit) {
   return saturate_cot(odd ? -t.rp / t.q : t.q / t.rp, limit);
 }
 
+#if defined(__GNUC__)
+// saturate_cot in lanes: fabs(t) > limit is t > limit or t < -limit, and
+// copysign(limit, t) is then limit or -limit.
+template <class D, class I>
+SETLOC_HOT_INLINE D saturate_cot_lanes(D t, double limit) {
+  const I above = t > limit;
+  const I below = t < -limit;
+  return select(above, D{} + limit, select(below, D{} - limit, t));
+}
+
+// fast_cot in lanes, given |a| <= kReduceLimit in every lane: one division.
+template <class D, class I>
+SETLOC_HOT_INLINE D cot_lanes(D a, double limit) {
+  D shifted;
+  const D r = reduce_quarter_turns(a, &shifted);
+  const TanParts<D> t = reduced_tan(r);
+  const I odd = -(std::bit_cast<I>(shifted) & 1);
+  const I minus_rp = std::bit_cast<I>(-t.rp), q = std::bit_cast<I>(t.q),
+          rp = std::bit_cast<I>(t.rp);
+  const D num = std::bit_cast<D>((minus_rp & odd) | (q & ~odd));
+  const D den = std::bit_cast<D>((q & odd) | (rp & ~odd));
+  return saturate_cot_lanes<D, I>(num / den, limit);
+}
+#endif
+
 // cot of three angles at once, bit for bit fast_cot of each: lanes of one
 // vector (two SSE2 registers, one AVX register), one division for the three.
 SETLOC_HOT_INLINE void fast_cot3(double a0, double a1, double a2, double limit, double* t0,
@@ -177,27 +239,46 @@ SETLOC_HOT_INLINE void fast_cot3(double a0, double a1, double a2, double limit, 
 #if defined(__GNUC__)
   if (std::fabs(a0) <= kReduceLimit && std::fabs(a1) <= kReduceLimit &&
       std::fabs(a2) <= kReduceLimit) {
-    using Double4 = double __attribute__((vector_size(32)));
-    using Int4 = std::int64_t __attribute__((vector_size(32)));
-    const Double4 a = {a0, a1, a2, 0.0};
-    Double4 shifted;
-    const Double4 r = reduce_quarter_turns(a, &shifted);
-    const TanParts<Double4> t = reduced_tan(r);
-    const Int4 odd = -(std::bit_cast<Int4>(shifted) & 1);
-    const Int4 minus_rp = std::bit_cast<Int4>(-t.rp), q = std::bit_cast<Int4>(t.q),
-               rp = std::bit_cast<Int4>(t.rp);
-    const Double4 num = std::bit_cast<Double4>((minus_rp & odd) | (q & ~odd));
-    const Double4 den = std::bit_cast<Double4>((q & odd) | (rp & ~odd));
-    const Double4 cot = num / den;
-    *t0 = saturate_cot(cot[0], limit);
-    *t1 = saturate_cot(cot[1], limit);
-    *t2 = saturate_cot(cot[2], limit);
+    const Double4 cot = cot_lanes<Double4, Int4>(Double4{a0, a1, a2, 0.0}, limit);
+    *t0 = cot[0];
+    *t1 = cot[1];
+    *t2 = cot[2];
     return;
   }
 #endif
   *t0 = fast_cot(a0, limit);
   *t1 = fast_cot(a1, limit);
   *t2 = fast_cot(a2, limit);
+}
+
+// atan(i / 16), i = 0..16; padded to 32 entries so that an index taken from
+// the low 5 bits of any lane, even one that will be discarded, stays inside.
+inline constexpr double kAtanOfSixteenths[32] = {
+    0.0,
+    0.06241880999595735,
+    0.12435499454676144,
+    0.18534794999569476,
+    0.24497866312686414,
+    0.3028848683749714,
+    0.35877067027057225,
+    0.4124104415973873,
+    0.4636476090008061,
+    0.5123894603107377,
+    0.5585993153435624,
+    0.6022873461349642,
+    0.6435011087932844,
+    0.6823165548747481,
+    0.7188299996216245,
+    0.7531512809621944,
+    0.7853981633974483,
+};
+
+// The series of atan u - u, over u^3: u^2 (-1/3 + ...), |u| <= 1/32.
+template <class D>
+SETLOC_HOT_INLINE D atan_series(D w) {
+  const D w2 = w * w;
+  return (-0.3333333333333333 + 0.2 * w) +
+         w2 * ((-0.14285714285714285 + 0.1111111111111111 * w) + w2 * -0.09090909090909091);
 }
 
 SETLOC_HOT_INLINE double fast_atan2(double y, double x) {
@@ -209,25 +290,6 @@ SETLOC_HOT_INLINE double fast_atan2(double y, double x) {
   if (!(sum > 0.0 && sum <= 1.7976931348623157e308)) return std::atan2(y, x);
   const double num = ay < ax ? ay : ax;
   const double den = ax < ay ? ay : ax;
-  static constexpr double kAtanOfSixteenths[17] = {
-      0.0,
-      0.06241880999595735,
-      0.12435499454676144,
-      0.18534794999569476,
-      0.24497866312686414,
-      0.3028848683749714,
-      0.35877067027057225,
-      0.4124104415973873,
-      0.4636476090008061,
-      0.5123894603107377,
-      0.5585993153435624,
-      0.6022873461349642,
-      0.6435011087932844,
-      0.6823165548747481,
-      0.7188299996216245,
-      0.7531512809621944,
-      0.7853981633974483,
-  };
   // min, max (minsd/maxsd) and the octant by table, not by branches: which
   // octant a bearing falls in is as good as random.
   const double t = num / den;
@@ -241,11 +303,7 @@ SETLOC_HOT_INLINE double fast_atan2(double y, double x) {
   const int i = static_cast<int>(std::bit_cast<std::int64_t>(shifted) & 31);
   const double u = (t - c) / (1.0 + t * c);
   const double w = u * u;
-  const double w2 = w * w;
-  const double series =
-      (-0.3333333333333333 + 0.2 * w) +
-      w2 * ((-0.14285714285714285 + 0.1111111111111111 * w) + w2 * -0.09090909090909091);
-  const double r = kAtanOfSixteenths[i] + (u + u * w * series);
+  const double r = kAtanOfSixteenths[i] + (u + u * w * atan_series(w));
   // The octant: r, pi/2 - r (steep), pi - r (x < 0), pi/2 + r (both), each
   // as (base_hi +- r) + base_lo, rounded once.
   static constexpr double kBaseHi[4] = {0.0, 1.5707963267948966, 3.141592653589793,
@@ -257,5 +315,42 @@ SETLOC_HOT_INLINE double fast_atan2(double y, double x) {
   const double angle = (kBaseHi[octant] + kSign[octant] * r) + kBaseLo[octant];
   return std::copysign(angle, y);
 }
+
+#if defined(__GNUC__)
+// fast_atan2 in lanes, bit for bit in every lane where fast_atan2 would not
+// hand (y, x) to libm; those lanes are cleared in *ok (their result is junk).
+template <class D, class I>
+SETLOC_HOT_INLINE D atan2_lanes(D y, D x, I* ok) {
+  const D ax = abs_lanes<D, I>(x);
+  const D ay = abs_lanes<D, I>(y);
+  const D sum = ax + ay;
+  *ok &= (sum > 0.0) & (sum <= 1.7976931348623157e308);
+  const I steep = ay > ax;
+  const D num = select(steep, ax, ay);
+  const D den = select(steep, ay, ax);
+  const D t = num / den;
+  constexpr double kShift = 6755399441055744.0;
+  const D shifted = t * 16.0 + kShift;
+  const D c = (shifted - kShift) * 0.0625;
+  const I i = std::bit_cast<I>(shifted) & 31;
+  const D u = (t - c) / (1.0 + t * c);
+  const D w = u * u;
+  D base;
+  for (int k = 0; k < static_cast<int>(sizeof(D) / sizeof(double)); ++k) {
+    base[k] = kAtanOfSixteenths[i[k]];
+  }
+  const D r = base + (u + u * w * atan_series(w));
+  // The octants of fast_atan2's tables: base_hi 0, pi/2 (steep), pi (x < 0
+  // only); the sign of r flips for one of steep, x < 0; base_lo follows base_hi.
+  const I negative_x = std::bit_cast<I>(x) < 0;
+  const D zero{};
+  const D hi =
+      select(steep, zero + 1.5707963267948966, select(negative_x, zero + 3.141592653589793, zero));
+  const D lo = select(steep, zero + 6.123233995736766e-17,
+                      select(negative_x, zero + 1.2246467991473532e-16, zero));
+  const D sign = select(steep ^ negative_x, zero - 1.0, zero + 1.0);
+  return copysign_lanes<D, I>((hi + sign * r) + lo, y);
+}
+#endif
 
 }  // namespace setloc::planar::detail

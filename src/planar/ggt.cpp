@@ -95,4 +95,77 @@ Fix ggt(const Beacons& b, const Bearings& z, const FixOptions& options) {
   return detail::finish(b, scale2, options, x, y, theta, reliability);
 }
 
+namespace {
+
+#if defined(__GNUC__)
+using detail::Double4;
+using detail::Int4;
+
+// ggt() above in four lanes, operation for operation, so that every lane kept
+// (ok) holds the bits ggt() computes; the lanes where ggt() would leave its
+// fast path (an angle beyond fast_sincos's range, the singular test, the
+// step-14 branch sn = 0, libm's atan2) are cleared for the scalar solver.
+SETLOC_HOT_INLINE detail::FixLanes ggt_lanes(const Beacons& b, double scale2,
+                                             const FixOptions& options, Double4 z0, Double4 z1,
+                                             Double4 z2) {
+  using detail::abs_lanes;
+  using detail::select;
+  detail::FixLanes f;
+  const Double4 l12 = z1 - z0;
+  const Double4 l31 = z0 - z2;
+  f.ok = (abs_lanes<Double4, Int4>(l12) <= detail::kReduceLimit) &
+         (abs_lanes<Double4, Int4>(l31) <= detail::kReduceLimit);
+  const detail::SinCosOf<Double4> sc12 = detail::sincos_lanes<Double4, Int4>(l12);
+  const detail::SinCosOf<Double4> sc31 = detail::sincos_lanes<Double4, Int4>(l31);
+  const Double4 s12 = sc12.s, c12 = sc12.c;
+  const Double4 s31 = sc31.s, c31 = sc31.c;
+  const double ux = b[0].x - b[1].x;
+  const double uy = b[0].y - b[1].y;
+  const double wx = b[2].x - b[0].x;
+  const double wy = b[2].y - b[0].y;
+  const double l12sq = ux * ux + uy * uy;
+  const double m = ux * wx + uy * wy;
+  const double k = wx * uy - wy * ux;
+  const Double4 kk = l12sq * s31 - (k * c31 - m * s31);
+  const Double4 sn0 = s12 * kk;
+  const Double4 cn0 = s12 * (m * c31 + k * s31) - l12sq * c12 * s31;
+  const Double4 w2 = sn0 * sn0 + cn0 * cn0;
+  const double tol = options.singular_tolerance;
+  f.ok &= (w2 > tol * tol * scale2 * l12sq) & (sn0 != 0.0);
+  // cn, sn times copysign(1, kk): their signs flipped where kk is negative.
+  const Int4 flip = std::bit_cast<Int4>(kk) & detail::sign_mask<Int4>();
+  const Double4 cn = std::bit_cast<Double4>(std::bit_cast<Int4>(cn0) ^ flip);
+  const Double4 sn = std::bit_cast<Double4>(std::bit_cast<Int4>(sn0) ^ flip);
+  const Double4 gx = cn * ux - sn * uy;
+  const Double4 gy = cn * uy + sn * ux;
+  const Double4 r12x = c12 * gx - s12 * gy;
+  const Double4 r12y = s12 * gx + c12 * gy;
+  const Double4 r31x = c31 * gx + s31 * gy;
+  const Double4 r31y = c31 * gy - s31 * gx;
+  const Int4 step15 = abs_lanes<Double4, Int4>(s12) > abs_lanes<Double4, Int4>(s31);
+  const Double4 cross = select(step15, ux * r12y - uy * r12x, wx * r31y - wy * r31x);
+  const Double4 sine = select(step15, s12, s31);
+  const Double4 inv = 1.0 / (sine * l12sq * w2);
+  const Double4 scale = cross * inv;
+  f.x = b[0].x - scale * gx;
+  f.y = b[0].y - scale * gy;
+  f.theta = detail::atan2_lanes<Double4, Int4>(gy, gx, &f.ok) - z0;
+  const Double4 s23 = -(s12 * c31 + c12 * s31);
+  f.reliability = abs_lanes<Double4, Int4>(s12 * s23 * s31 * sine * inv) * (l12sq * l12sq);
+  return f;
+}
+#endif
+
+}  // namespace
+
+SETLOC_PLANAR_CLONES
+void ggt_batch(const Beacons& b, std::span<const Bearings> z, std::span<Fix> fixes,
+               const FixOptions& options) {
+#if defined(__GNUC__)
+  detail::solve_in_lanes(b, z, fixes, options, &ggt, &ggt_lanes);
+#else
+  detail::solve_in_lanes(b, z, fixes, options, &ggt, nullptr);
+#endif
+}
+
 }  // namespace setloc::planar

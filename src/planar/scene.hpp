@@ -2,7 +2,13 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <numbers>
+#include <span>
+#include <stdexcept>
+#include <string>
 
+#include "fast_trig.hpp"
 #include "setloc/planar/fix.hpp"
 
 // The fast solvers are compiled twice on x86-64, for the baseline (SSE2) and
@@ -77,6 +83,85 @@ inline Fix finish(const Beacons& b, double scale2, const FixOptions& options, do
   fix.theta = wrap_angle(theta);
   fix.reliability = reliability;
   return fix;
+}
+
+using Solver = Fix (*)(const Beacons&, const Bearings&, const FixOptions&);
+
+#if defined(__GNUC__)
+// Four fixes in the lanes of a vector, and the lanes (ok) that took the fast
+// path so far, whose values are bit for bit those of the scalar solver.
+struct FixLanes {
+  Double4 x, y, theta, reliability;
+  Int4 ok;
+};
+
+// finish() in lanes: a lane stays ok where finish() would return kOk by its
+// fast path (theta within 3 pi, wrapped by two compares), and gets the
+// wrapped theta; the lanes it clears go back to the scalar solver.
+SETLOC_HOT_INLINE void finish_lanes(const Beacons& b, double scale2, const FixOptions& options,
+                                    FixLanes* f) {
+  const Double4 nan_if_not_finite =
+      (f->x - f->x) + (f->y - f->y) + (f->theta - f->theta) + (f->reliability - f->reliability);
+  f->ok &= nan_if_not_finite == 0.0;
+  const double limit = options.beacon_tolerance * options.beacon_tolerance * scale2;
+  for (const Point2& beacon : b) {
+    const Double4 dx = f->x - beacon.x;
+    const Double4 dy = f->y - beacon.y;
+    f->ok &= dx * dx + dy * dy > limit;
+  }
+  constexpr double kPi = std::numbers::pi;
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  const Double4 a = f->theta;
+  f->ok &= abs_lanes<Double4, Int4>(a) < 3.0 * kPi;
+  const Double4 once = select(a > kPi, a - kTwoPi, a);
+  f->theta = select(once <= -kPi, once + kTwoPi, once);
+}
+#endif
+
+// fixes[n] = solve(b, z[n], options) for every n, four at a time by
+// lanes(b, scale2, options, z0, z1, z2) -> FixLanes where the vector
+// extensions exist; the lanes it does not keep, and the last z.size() % 4,
+// are solved by solve itself.
+template <class Lanes>
+SETLOC_HOT_INLINE void solve_in_lanes(const Beacons& b, std::span<const Bearings> z,
+                                      std::span<Fix> fixes, const FixOptions& options, Solver solve,
+                                      Lanes lanes) {
+  if (fixes.size() != z.size()) {
+    throw std::invalid_argument("planar batch: " + std::to_string(z.size()) +
+                                " bearing triples but room for " + std::to_string(fixes.size()) +
+                                " fixes");
+  }
+  std::size_t n = 0;
+#if defined(__GNUC__)
+  // The beacons' part of checked_scale_squared: with finite bearings (every
+  // lane kept has them), the same value.
+  const double scale2 = checked_scale_squared(b, Bearings{}, options);
+  if (scale2 != 0.0) {
+    for (; n + 4 <= z.size(); n += 4) {
+      const Bearings* zn = &z[n];
+      const Double4 z0 = {zn[0][0], zn[1][0], zn[2][0], zn[3][0]};
+      const Double4 z1 = {zn[0][1], zn[1][1], zn[2][1], zn[3][1]};
+      const Double4 z2 = {zn[0][2], zn[1][2], zn[2][2], zn[3][2]};
+      FixLanes f = lanes(b, scale2, options, z0, z1, z2);
+      finish_lanes(b, scale2, options, &f);
+      for (int k = 0; k < 4; ++k) {
+        Fix& out = fixes[n + k];
+        if (f.ok[k] != 0) {
+          out.status = FixStatus::kOk;
+          out.x = f.x[k];
+          out.y = f.y[k];
+          out.theta = f.theta[k];
+          out.reliability = f.reliability[k];
+        } else {
+          out = solve(b, zn[k], options);
+        }
+      }
+    }
+  }
+#else
+  (void)lanes;
+#endif
+  for (; n < z.size(); ++n) fixes[n] = solve(b, z[n], options);
 }
 
 }  // namespace setloc::planar::detail

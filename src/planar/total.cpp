@@ -78,4 +78,82 @@ Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
   return detail::finish(b, scale2, options, x, y, theta, std::fabs(inv_d));
 }
 
+namespace {
+
+#if defined(__GNUC__)
+using detail::Double4;
+using detail::Int4;
+
+// total() above in four lanes, operation for operation, so that every lane
+// kept (ok) holds the bits total() computes; the branches of total() become
+// lane masks, and the lanes where total() would leave its fast path (an
+// angle beyond fast_cot's range, the singular test, libm's atan2) are
+// cleared for the scalar solver.
+SETLOC_HOT_INLINE detail::FixLanes total_lanes(const Beacons& b, double scale2,
+                                               const FixOptions& options, Double4 z0, Double4 z1,
+                                               Double4 z2) {
+  using detail::abs_lanes;
+  using detail::select;
+  detail::FixLanes f;
+  const Double4 a12 = z1 - z0, a23 = z2 - z1, a31 = z0 - z2;
+  f.ok = (abs_lanes<Double4, Int4>(a12) <= detail::kReduceLimit) &
+         (abs_lanes<Double4, Int4>(a23) <= detail::kReduceLimit) &
+         (abs_lanes<Double4, Int4>(a31) <= detail::kReduceLimit);
+  const double x1 = b[0].x - b[1].x;
+  const double y1 = b[0].y - b[1].y;
+  const double x3 = b[2].x - b[1].x;
+  const double y3 = b[2].y - b[1].y;
+  const Double4 t12 = detail::cot_lanes<Double4, Int4>(a12, kCotMax);
+  const Double4 t23 = detail::cot_lanes<Double4, Int4>(a23, kCotMax);
+  const Double4 t31 = detail::cot_lanes<Double4, Int4>(a31, kCotMax);
+  const Double4 x12 = x1 + t12 * y1;
+  const Double4 y12 = y1 - t12 * x1;
+  const Double4 x23 = x3 - t23 * y3;
+  const Double4 y23 = y3 + t23 * x3;
+  const Double4 x31 = (x3 + x1) + t31 * (y3 - y1);
+  const Double4 y31 = (y3 + y1) - t31 * (x3 - x1);
+  const Double4 k31 = x1 * x3 + y1 * y3 + t31 * (x1 * y3 - x3 * y1);
+  // The pivot p by masks: the centres c[p], c[p+1], c[p+2] of total().
+  const Double4 m12 = abs_lanes<Double4, Int4>(t12), m23 = abs_lanes<Double4, Int4>(t23),
+                m31 = abs_lanes<Double4, Int4>(t31);
+  const Int4 p1 = (m23 <= m12) & (m23 <= m31);
+  const Int4 p2 = ~p1 & ~(m12 <= m31);
+  const Double4 ax = select(p1, x23, select(p2, x31, x12));
+  const Double4 ay = select(p1, y23, select(p2, y31, y12));
+  const Double4 bx = select(p1, x31, select(p2, x12, x23));
+  const Double4 by = select(p1, y31, select(p2, y12, y23));
+  const Double4 cx = select(p1, x12, select(p2, x23, x31));
+  const Double4 cy = select(p1, y12, select(p2, y23, y31));
+  const Double4 d = (cx - ax) * (ay - by) - (cy - ay) * (ax - bx);
+  const double tol2 = options.singular_tolerance * options.singular_tolerance * scale2;
+  const Double4 cosecants2 = (1.0 + t12 * t12) * (1.0 + t23 * t23) * (1.0 + t31 * t31);
+  f.ok &= d * d > tol2 * tol2 * cosecants2;
+  const Double4 vx = y12 - y23;
+  const Double4 vy = x23 - x12;
+  const Double4 inv_d = 1.0 / d;
+  f.x = b[1].x + (k31 * vx) / d;
+  f.y = b[1].y + (k31 * vy) / d;
+  // towards_b2 * v: v with its sign flipped where k31' and D agree in sign.
+  const Int4 flip =
+      ~(std::bit_cast<Int4>(k31) ^ std::bit_cast<Int4>(d)) & detail::sign_mask<Int4>();
+  const Double4 ux = std::bit_cast<Double4>(std::bit_cast<Int4>(vx) ^ flip);
+  const Double4 uy = std::bit_cast<Double4>(std::bit_cast<Int4>(vy) ^ flip);
+  f.theta = detail::atan2_lanes<Double4, Int4>(uy, ux, &f.ok) - z1;
+  f.reliability = abs_lanes<Double4, Int4>(inv_d);
+  return f;
+}
+#endif
+
+}  // namespace
+
+SETLOC_PLANAR_CLONES
+void total_batch(const Beacons& b, std::span<const Bearings> z, std::span<Fix> fixes,
+                 const FixOptions& options) {
+#if defined(__GNUC__)
+  detail::solve_in_lanes(b, z, fixes, options, &total, &total_lanes);
+#else
+  detail::solve_in_lanes(b, z, fixes, options, &total, nullptr);
+#endif
+}
+
 }  // namespace setloc::planar

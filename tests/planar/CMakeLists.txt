@@ -1,5 +1,6 @@
 setloc_add_test(test_planar
   SOURCES
+    batch_test.cpp
     configurations_test.cpp
     covariance_test.cpp
     degenerate_test.cpp

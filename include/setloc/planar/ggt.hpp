@@ -8,6 +8,8 @@
 // FixStatus::kSingular, never NaN.
 #pragma once
 
+#include <span>
+
 #include "setloc/planar/fix.hpp"
 
 namespace setloc::planar {
@@ -16,6 +18,12 @@ namespace setloc::planar {
 // of steps 11-14, sines of sums as products, no square root, one division;
 // sin/cos of lambda12 and lambda31 (together) and one atan2 for theta.
 Fix ggt(const Beacons& beacons, const Bearings& bearings, const FixOptions& options = {});
+
+// fixes[n] = ggt(beacons, bearings[n], options), bit for bit, for every n,
+// four fixes at a time in the lanes of a vector. Throws std::invalid_argument
+// unless fixes.size() == bearings.size().
+void ggt_batch(const Beacons& beacons, std::span<const Bearings> bearings, std::span<Fix> fixes,
+               const FixOptions& options = {});
 
 // The same algorithm step by step in degrees with the trigonometric functions
 // of Fig. 2, kept as the reference the fast ggt() is tested against.

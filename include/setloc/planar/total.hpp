@@ -8,6 +8,8 @@
 // beacon 2 (docs/planar.md).
 #pragma once
 
+#include <span>
+
 #include "setloc/planar/fix.hpp"
 
 namespace setloc::planar {
@@ -17,5 +19,11 @@ namespace setloc::planar {
 inline constexpr double kCotMax = 1e16;
 
 Fix total(const Beacons& beacons, const Bearings& bearings, const FixOptions& options = {});
+
+// fixes[n] = total(beacons, bearings[n], options), bit for bit, for every n,
+// four fixes at a time in the lanes of a vector. Throws std::invalid_argument
+// unless fixes.size() == bearings.size().
+void total_batch(const Beacons& beacons, std::span<const Bearings> bearings, std::span<Fix> fixes,
+                 const FixOptions& options = {});
 
 }  // namespace setloc::planar
