@@ -1,13 +1,16 @@
 #include "cli/triangulate.hpp"
 
-#include <CLI/CLI.hpp>
-#include <tbb/parallel_pipeline.h>
 #include <tbb/info.h>
+#include <tbb/parallel_pipeline.h>
 
+#include <CLI/CLI.hpp>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <numbers>
+#include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "cli/common.hpp"
@@ -23,9 +26,9 @@ namespace {
 constexpr std::array<const char*, 3> kBearingColumns = {"lambda1", "lambda2", "lambda3"};
 
 struct Layout {
-  std::size_t fields = 0;                 // columns in the header
-  std::array<std::size_t, 3> bearing{};   // column of lambda1..3
-  std::vector<std::size_t> passthrough;   // the other columns, in input order
+  std::size_t fields = 0;                // columns in the header
+  std::array<std::size_t, 3> bearing{};  // column of lambda1..3
+  std::vector<std::size_t> passthrough;  // the other columns, in input order
 };
 
 Layout parse_header(const std::string& header, const std::string& input_name, std::FILE* out) {
@@ -75,6 +78,27 @@ double wrap_degrees(double deg) {
   return deg;
 }
 
+// A chunk of rows in three passes: parse each row, staging its passthrough
+// columns; solve the rows that parsed in one batch (four fixes per vector);
+// then write every row, in order, with its fix or its reason.
+struct StagedRow {
+  std::size_t staged_end = 0;  // its passthrough columns end here in Scratch::staged
+  std::size_t line_no = 0;
+  std::size_t solved = kUnsolved;  // index into Scratch::bearings, or kUnsolved
+  std::size_t reason = 0;          // index into Scratch::reasons when unsolved
+  static constexpr std::size_t kUnsolved = static_cast<std::size_t>(-1);
+};
+
+// The three passes' scratch, one per thread and reused from chunk to chunk:
+// memory freshly mapped for every chunk costs more here than the fixes.
+struct Scratch {
+  std::string staged;
+  std::vector<StagedRow> rows;
+  std::vector<std::string> reasons;
+  std::vector<planar::Bearings> bearings;
+  std::vector<planar::Fix> fixes;
+};
+
 struct Work {
   LineChunk in;
   std::string out;
@@ -87,42 +111,55 @@ class RowSolver {
       : options_(options), layout_(layout) {}
 
   void solve_chunk(Work* w) const {
+    thread_local Scratch scratch;
+    Scratch* s = &scratch;
     w->out.clear();
     w->err.clear();
+    s->staged.clear();
+    s->rows.clear();
+    s->reasons.clear();
+    s->bearings.clear();
     if (w->in.overlong) {
-      row_without_fix(w, {}, w->in.first_line, "invalid",
-                      "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
-      return;
+      stage_unsolved(s, {}, w->in.first_line,
+                     "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+    } else {
+      std::vector<std::string_view> fields;
+      std::string error;
+      std::string_view text(w->in.text);
+      std::size_t line_no = w->in.first_line;
+      while (!text.empty()) {
+        const std::size_t nl = text.find('\n');
+        std::string_view line = text.substr(0, nl);
+        text.remove_prefix(nl + 1);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        stage_line(s, line, line_no, &fields, &error);
+        ++line_no;
+      }
     }
-    std::vector<std::string_view> fields;
-    std::string error;
-    std::string_view text(w->in.text);
-    std::size_t line_no = w->in.first_line;
-    while (!text.empty()) {
-      const std::size_t nl = text.find('\n');
-      std::string_view line = text.substr(0, nl);
-      text.remove_prefix(nl + 1);
-      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-      solve_line(w, line, line_no, &fields, &error);
-      ++line_no;
+    s->fixes.resize(s->bearings.size());
+    if (options_.method == PlanarMethod::kGgt) {
+      planar::ggt_batch(options_.beacons, s->bearings, s->fixes);
+    } else {
+      planar::total_batch(options_.beacons, s->bearings, s->fixes);
     }
+    write_rows(*s, w);
   }
 
  private:
-  void solve_line(Work* w, std::string_view line, std::size_t line_no,
+  void stage_line(Scratch* s, std::string_view line, std::size_t line_no,
                   std::vector<std::string_view>* fields, std::string* error) const {
     if (line.empty()) {
-      row_without_fix(w, {}, line_no, "invalid", "empty row");
+      stage_unsolved(s, {}, line_no, "empty row");
       return;
     }
     if (!split_csv_line(line, fields, error)) {
-      row_without_fix(w, *fields, line_no, "invalid", *error);
+      stage_unsolved(s, *fields, line_no, *error);
       return;
     }
     if (fields->size() != layout_.fields) {
-      row_without_fix(w, *fields, line_no, "invalid",
-                      "expected " + std::to_string(layout_.fields) + " fields, found " +
-                          std::to_string(fields->size()));
+      stage_unsolved(s, *fields, line_no,
+                     "expected " + std::to_string(layout_.fields) + " fields, found " +
+                         std::to_string(fields->size()));
       return;
     }
     planar::Bearings bearings{};
@@ -130,37 +167,59 @@ class RowSolver {
       const std::string_view field = (*fields)[layout_.bearing[k]];
       const auto v = parse_number(field);
       if (!v) {
-        row_without_fix(w, *fields, line_no, "invalid",
-                        std::string(kBearingColumns[k]) +
-                            (unquote(field).empty() ? " is empty"
-                                                    : " is not a number: '" + std::string(field) + "'"));
+        stage_unsolved(
+            s, *fields, line_no,
+            std::string(kBearingColumns[k]) +
+                (unquote(field).empty() ? " is empty"
+                                        : " is not a number: '" + std::string(field) + "'"));
         return;
       }
       if (!std::isfinite(*v)) {
-        row_without_fix(w, *fields, line_no, "invalid",
-                        std::string(kBearingColumns[k]) + " is not finite: '" + std::string(field) + "'");
+        stage_unsolved(
+            s, *fields, line_no,
+            std::string(kBearingColumns[k]) + " is not finite: '" + std::string(field) + "'");
         return;
       }
       bearings[k] = std::fmod(*v, 360.0) * (std::numbers::pi / 180.0);
     }
-    const planar::Fix fix = options_.method == PlanarMethod::kGgt
-                                ? planar::ggt(options_.beacons, bearings)
-                                : planar::total(options_.beacons, bearings);
-    if (fix.status != planar::FixStatus::kOk) {
-      row_without_fix(w, *fields, line_no, planar::to_string(fix.status),
-                      fix.status == planar::FixStatus::kSingular
-                          ? "singular: no unique fix (robot on the circle or line through the "
-                            "beacons, or on a beacon)"
-                          : "invalid: the solver rejected the bearings");
-      return;
+    append_passthrough(&s->staged, *fields);
+    s->rows.push_back({s->staged.size(), line_no, s->bearings.size(), 0});
+    s->bearings.push_back(bearings);
+  }
+
+  // A row that has no fix to compute: "invalid", with its reason.
+  void stage_unsolved(Scratch* s, const std::vector<std::string_view>& fields, std::size_t line_no,
+                      std::string reason) const {
+    append_passthrough(&s->staged, fields);
+    s->rows.push_back({s->staged.size(), line_no, StagedRow::kUnsolved, s->reasons.size()});
+    s->reasons.push_back(std::move(reason));
+  }
+
+  void write_rows(const Scratch& s, Work* w) const {
+    std::size_t staged_begin = 0;
+    for (const StagedRow& row : s.rows) {
+      w->out.append(s.staged, staged_begin, row.staged_end - staged_begin);
+      staged_begin = row.staged_end;
+      if (row.solved == StagedRow::kUnsolved) {
+        row_without_fix(w, row.line_no, "invalid", s.reasons[row.reason]);
+        continue;
+      }
+      const planar::Fix& fix = s.fixes[row.solved];
+      if (fix.status != planar::FixStatus::kOk) {
+        row_without_fix(w, row.line_no, planar::to_string(fix.status),
+                        fix.status == planar::FixStatus::kSingular
+                            ? "singular: no unique fix (robot on the circle or line through the "
+                              "beacons, or on a beacon)"
+                            : "invalid: the solver rejected the bearings");
+        continue;
+      }
+      append_number(&w->out, fix.x);
+      w->out.push_back(',');
+      append_number(&w->out, fix.y);
+      w->out.push_back(',');
+      append_number(&w->out, wrap_degrees(fix.theta * (180.0 / std::numbers::pi)));
+      w->out.append(",ok\n");
     }
-    append_passthrough(&w->out, *fields);
-    append_number(&w->out, fix.x);
-    w->out.push_back(',');
-    append_number(&w->out, fix.y);
-    w->out.push_back(',');
-    append_number(&w->out, wrap_degrees(fix.theta * (180.0 / std::numbers::pi)));
-    w->out.append(",ok\n");
   }
 
   void append_passthrough(std::string* out, const std::vector<std::string_view>& fields) const {
@@ -170,9 +229,9 @@ class RowSolver {
     }
   }
 
-  void row_without_fix(Work* w, const std::vector<std::string_view>& fields, std::size_t line_no,
-                       const char* status, const std::string& reason) const {
-    append_passthrough(&w->out, fields);
+  // The result columns of a row without a fix (after its passthrough columns), and its reason.
+  static void row_without_fix(Work* w, std::size_t line_no, const char* status,
+                              const std::string& reason) {
     w->out.append(",,,");
     w->out.append(status);
     w->out.push_back('\n');
@@ -218,7 +277,8 @@ CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options) {
   auto beacons_text = std::make_shared<std::string>();
   cmd->add_option("--beacons", *beacons_text, "Beacon positions X1,Y1,X2,Y2,X3,Y3 (metres)")
       ->required();
-  cmd->add_option("--method", options->method, "ggt: improved Generalized Geometric "
+  cmd->add_option("--method", options->method,
+                  "ggt: improved Generalized Geometric "
                   "Triangulation (default); total: ToTal (Pierlot & Van Droogenbroeck 2014)")
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, PlanarMethod>{{"ggt", PlanarMethod::kGgt},
@@ -238,7 +298,8 @@ int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
   LineReader reader(in);
   std::string header;
   if (!reader.read_header(&header)) {
-    throw InputError(input_name + ": empty input: expected a header row with lambda1,lambda2,lambda3");
+    throw InputError(input_name +
+                     ": empty input: expected a header row with lambda1,lambda2,lambda3");
   }
   const Layout layout = parse_header(header, input_name, out);
   const RowSolver solver(options, layout);
