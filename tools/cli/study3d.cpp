@@ -5,14 +5,18 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
@@ -150,7 +154,8 @@ CLI::App* add_study3d_command(CLI::App& app, Study3dOptions* o) {
       "high, one-metre moves), the containment rate of the truth (must be 100%), candidate\n"
       "counts at the first stop, stops needed to reach one, pose error against GDOP, timings.\n"
       "Writes DIR/scenes.csv, DIR/summary.csv, DIR/candidates.png, DIR/stops.png,\n"
-      "DIR/error_vs_gdop.png. Exit 1 if the truth was ever missed.");
+      "DIR/error_vs_gdop.png. Progress on standard error when it is a terminal.\n"
+      "Exit 1 if the truth was ever missed.");
   cmd->add_option("--out", o->out_dir, "Output directory (created)")->required();
   cmd->add_option("--scenes", o->scenes, "Number of scenes")->check(CLI::Range(1, 10000000));
   cmd->add_option("--stops", o->stops, "Stops per scene (one-metre moves between them)")->check(CLI::Range(1, 100));
@@ -169,7 +174,24 @@ int run_study3d(const Study3dOptions& o) {
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec) throw InputError("--out " + o.out_dir + ": cannot create: " + ec.message());
   std::vector<SceneRow> rows(static_cast<std::size_t>(o.scenes));
-  tbb::parallel_for(0, o.scenes, [&](int i) { rows[static_cast<std::size_t>(i)] = run_scene(o, i); });
+  // Progress on a terminal, at most once a second, by whichever worker finishes a scene.
+  const bool progress = isatty(fileno(stderr)) != 0;
+  const auto start = std::chrono::steady_clock::now();
+  std::atomic<int> done{0};
+  std::atomic<std::int64_t> last_print_ms{0};
+  tbb::parallel_for(0, o.scenes, [&](int i) {
+    rows[static_cast<std::size_t>(i)] = run_scene(o, i);
+    const int n = done.fetch_add(1, std::memory_order_relaxed) + 1;
+    if (!progress) return;
+    const std::int64_t now = std::chrono::duration_cast<std::chrono::milliseconds>(
+                                 std::chrono::steady_clock::now() - start)
+                                 .count();
+    std::int64_t last = last_print_ms.load(std::memory_order_relaxed);
+    if (now - last >= 1000 && last_print_ms.compare_exchange_strong(last, now)) {
+      std::fprintf(stderr, "\rsetloc study3d: %d / %d scenes, %.0f s", n, o.scenes, now / 1000.0);
+    }
+  });
+  if (progress) std::fprintf(stderr, "\rsetloc study3d: %d / %d scenes\n", o.scenes, o.scenes);
 
   const std::string scenes_path = o.out_dir + "/scenes.csv";
   std::ofstream csv(scenes_path);
