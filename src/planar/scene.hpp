@@ -5,10 +5,10 @@
 #include <cstddef>
 #include <numbers>
 #include <span>
-#include <stdexcept>
 #include <string>
 
 #include "fast_trig.hpp"
+#include "setloc/error.hpp"
 #include "setloc/planar/fix.hpp"
 
 // The fast solvers are compiled twice on x86-64, for the baseline (SSE2) and
@@ -127,9 +127,8 @@ SETLOC_HOT_INLINE void solve_in_lanes(const Beacons& b, std::span<const Bearings
                                       std::span<Fix> fixes, const FixOptions& options, Solver solve,
                                       Lanes lanes) {
   if (fixes.size() != z.size()) {
-    throw std::invalid_argument("planar batch: " + std::to_string(z.size()) +
-                                " bearing triples but room for " + std::to_string(fixes.size()) +
-                                " fixes");
+    throw InvalidInput("fixes", "room for " + std::to_string(fixes.size()) + " fixes, but " +
+                                    std::to_string(z.size()) + " bearing triples");
   }
   std::size_t n = 0;
 #if defined(__GNUC__)

@@ -10,11 +10,11 @@
 #include <ostream>
 #include <random>
 #include <span>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "planar_testing.hpp"
+#include "setloc/error.hpp"
 
 namespace setloc::planar::testing {
 namespace {
@@ -197,10 +197,16 @@ TEST_P(Batch, EveryLengthAroundTheVectorWidthIsSolved) {
 TEST_P(Batch, ARoomForTheFixesOfAnotherSizeIsRejected) {
   const Beacons b = kConfigurations[0].beacons;
   std::vector<Bearings> z(5, exact_bearings(b, {40.0, 45.0, 0.3}));
-  std::vector<Fix> fixes(4);
-  EXPECT_THROW(GetParam().batch(b, z, fixes, {}), std::invalid_argument);
-  fixes.resize(6);
-  EXPECT_THROW(GetParam().batch(b, z, fixes, {}), std::invalid_argument);
+  for (const std::size_t room : {0, 4, 6}) {
+    std::vector<Fix> fixes(room);
+    try {
+      GetParam().batch(b, z, fixes, {});
+      ADD_FAILURE() << "room for " << room << " fixes was accepted for 5 bearing triples";
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.where(), "fixes");
+      EXPECT_NE(std::string(e.what()).find("5 bearing triples"), std::string::npos) << e.what();
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSolvers, Batch, ::testing::ValuesIn(kBatches),

@@ -21,8 +21,8 @@ inline constexpr double kCotMax = 1e16;
 Fix total(const Beacons& beacons, const Bearings& bearings, const FixOptions& options = {});
 
 // fixes[n] = total(beacons, bearings[n], options), bit for bit, for every n,
-// four fixes at a time in the lanes of a vector. Throws std::invalid_argument
-// unless fixes.size() == bearings.size().
+// four fixes at a time in the lanes of a vector. Throws InvalidInput
+// (setloc/error.hpp) unless fixes.size() == bearings.size().
 void total_batch(const Beacons& beacons, std::span<const Bearings> bearings, std::span<Fix> fixes,
                  const FixOptions& options = {});
 
