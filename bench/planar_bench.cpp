@@ -63,15 +63,27 @@ const Dataset& dataset() {
 
 using Solver = Fix (*)(const Beacons&, const Bearings&, const FixOptions&);
 
-double match_rate(Solver solve, const Dataset& d) {
+using BatchSolver = void (*)(const Beacons&, std::span<const Bearings>, std::span<Fix>,
+                             const FixOptions&);
+
+// The fraction of fixes within kMatch of the truth (fixes[n] for pose n).
+double match_rate(const std::vector<Fix>& fixes, const Dataset& d) {
   int matched = 0;
   for (int n = 0; n < kPoses; ++n) {
-    const Fix f = solve(d.beacons, d.bearings[n], {});
-    const Pose& p = d.truth[n];
+    const Fix& f = fixes[static_cast<std::size_t>(n)];
+    const Pose& p = d.truth[static_cast<std::size_t>(n)];
     matched += f.status == FixStatus::kOk && std::hypot(f.x - p.x, f.y - p.y) <= kMatch &&
                std::fabs(setloc::planar::wrap_angle(f.theta - p.theta)) <= kMatch;
   }
   return static_cast<double>(matched) / kPoses;
+}
+
+// The counters of both kinds of run; the fixes are computed outside the timed loop.
+void report(benchmark::State& state, const std::vector<Fix>& fixes, const Dataset& d) {
+  state.counters["time_per_fix"] = benchmark::Counter(
+      static_cast<double>(kPoses),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["match_rate"] = match_rate(fixes, d);
 }
 
 void solve_all(benchmark::State& state, Solver solve) {
@@ -83,18 +95,15 @@ void solve_all(benchmark::State& state, Solver solve) {
       benchmark::DoNotOptimize(f);
     }
   }
-  state.counters["time_per_fix"] = benchmark::Counter(
-      static_cast<double>(kPoses),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["match_rate"] = match_rate(solve, d);  // outside the timed loop
+  std::vector<Fix> fixes;
+  fixes.reserve(d.bearings.size());
+  for (const Bearings& z : d.bearings) fixes.push_back(solve(d.beacons, z, options));
+  report(state, fixes, d);
 }
-
-using BatchSolver = void (*)(const Beacons&, std::span<const Bearings>, std::span<Fix>,
-                             const FixOptions&);
 
 // The batch entry points over the same bearings, 1024 at a time into a buffer
 // that stays in cache (as the CLI hands them a chunk of rows).
-void solve_all_batched(benchmark::State& state, BatchSolver solve, Solver single) {
+void solve_all_batched(benchmark::State& state, BatchSolver solve) {
   constexpr std::size_t kChunk = 1024;
   const Dataset& d = dataset();
   const FixOptions options;
@@ -108,21 +117,18 @@ void solve_all_batched(benchmark::State& state, BatchSolver solve, Solver single
       benchmark::ClobberMemory();
     }
   }
-  state.counters["time_per_fix"] = benchmark::Counter(
-      static_cast<double>(kPoses),
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.counters["match_rate"] = match_rate(single, d);  // the same fixes, bit for bit (tested)
+  std::vector<Fix> all_fixes(all.size());
+  solve(d.beacons, all, all_fixes, options);
+  report(state, all_fixes, d);
 }
 
 void BM_GgtFast(benchmark::State& state) { solve_all(state, &setloc::planar::ggt); }
 void BM_GgtReference(benchmark::State& state) { solve_all(state, &setloc::planar::ggt_reference); }
 void BM_Total(benchmark::State& state) { solve_all(state, &setloc::planar::total); }
 
-void BM_GgtBatch(benchmark::State& state) {
-  solve_all_batched(state, &setloc::planar::ggt_batch, &setloc::planar::ggt);
-}
+void BM_GgtBatch(benchmark::State& state) { solve_all_batched(state, &setloc::planar::ggt_batch); }
 void BM_TotalBatch(benchmark::State& state) {
-  solve_all_batched(state, &setloc::planar::total_batch, &setloc::planar::total);
+  solve_all_batched(state, &setloc::planar::total_batch);
 }
 
 BENCHMARK(BM_GgtFast)->Unit(benchmark::kMillisecond);

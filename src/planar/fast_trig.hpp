@@ -44,6 +44,12 @@ struct SinCosOf {
   V c;
 };
 
+// v + kRoundShift rounds v to the nearest integer in the low bits of the sum
+// (|v| < 2^51; round-to-nearest mode and no excess precision, both checked by
+// setloc/interval.hpp's build guards); subtracting it again gives the
+// integer as a double.
+inline constexpr double kRoundShift = 6755399441055744.0;  // 1.5 * 2^52
+
 // a = k pi/2 + r, |r| <= pi/4 (Cody-Waite, pi/2 in three parts); *shifted
 // holds k in its low bits.
 template <class V>
@@ -52,12 +58,9 @@ SETLOC_HOT_INLINE V reduce_quarter_turns(V a, V* shifted) {
   constexpr double kP1 = 1.5707963267341256;
   constexpr double kP2 = 6.077100506303966e-11;
   constexpr double kP3 = 2.0222662487959506e-21;
-  // Round to nearest integer by the 1.5 * 2^52 shift (round-to-nearest mode,
-  // no excess precision: both checked by setloc/interval.hpp's build guards);
-  // the low bits of the shifted value are k mod 4, the quadrant.
-  constexpr double kShift = 6755399441055744.0;
-  *shifted = a * kTwoOverPi + kShift;
-  const V k = *shifted - kShift;
+  // The low bits of the shifted value are k mod 4, the quadrant.
+  *shifted = a * kTwoOverPi + kRoundShift;
+  const V k = *shifted - kRoundShift;
   return ((a - k * kP1) - k * kP2) - k * kP3;
 }
 
@@ -223,12 +226,8 @@ SETLOC_HOT_INLINE D cot_lanes(D a, double limit) {
   D shifted;
   const D r = reduce_quarter_turns(a, &shifted);
   const TanParts<D> t = reduced_tan(r);
-  const I odd = -(std::bit_cast<I>(shifted) & 1);
-  const I minus_rp = std::bit_cast<I>(-t.rp), q = std::bit_cast<I>(t.q),
-          rp = std::bit_cast<I>(t.rp);
-  const D num = std::bit_cast<D>((minus_rp & odd) | (q & ~odd));
-  const D den = std::bit_cast<D>((q & odd) | (rp & ~odd));
-  return saturate_cot_lanes<D, I>(num / den, limit);
+  const I odd = -(std::bit_cast<I>(shifted) & 1);  // cot r for even k, -tan r for odd k
+  return saturate_cot_lanes<D, I>(select(odd, -t.rp, t.q) / select(odd, t.q, t.rp), limit);
 }
 #endif
 
@@ -281,6 +280,14 @@ SETLOC_HOT_INLINE D atan_series(D w) {
          w2 * ((-0.14285714285714285 + 0.1111111111111111 * w) + w2 * -0.09090909090909091);
 }
 
+// The octant of atan2 (bit 0: steep, |y| > |x|; bit 1: x < 0): the angle is
+// r, pi/2 - r, pi - r or pi/2 + r, each as (base_hi +- r) + base_lo, rounded once.
+inline constexpr double kOctantBaseHi[4] = {0.0, 1.5707963267948966, 3.141592653589793,
+                                            1.5707963267948966};
+inline constexpr double kOctantBaseLo[4] = {0.0, 6.123233995736766e-17, 1.2246467991473532e-16,
+                                            6.123233995736766e-17};
+inline constexpr double kOctantSign[4] = {1.0, -1.0, -1.0, 1.0};
+
 SETLOC_HOT_INLINE double fast_atan2(double y, double x) {
   const double ax = std::fabs(x);
   const double ay = std::fabs(y);
@@ -293,26 +300,18 @@ SETLOC_HOT_INLINE double fast_atan2(double y, double x) {
   // min, max (minsd/maxsd) and the octant by table, not by branches: which
   // octant a bearing falls in is as good as random.
   const double t = num / den;
-  // i = 16 t rounded to nearest by the 1.5 * 2^52 shift (as in the sincos
-  // reduction): c stays in the FP registers, only the table index goes to an
-  // integer register, off the critical path. Ties may round either way: both
+  // i = 16 t rounded to nearest by kRoundShift (as in the sincos reduction):
+  // c stays in the FP registers, only the table index goes to an integer
+  // register, off the critical path. Ties may round either way: both
   // neighbours leave |u| <= 1/32.
-  constexpr double kShift = 6755399441055744.0;
-  const double shifted = t * 16.0 + kShift;
-  const double c = (shifted - kShift) * 0.0625;
+  const double shifted = t * 16.0 + kRoundShift;
+  const double c = (shifted - kRoundShift) * 0.0625;
   const int i = static_cast<int>(std::bit_cast<std::int64_t>(shifted) & 31);
   const double u = (t - c) / (1.0 + t * c);
   const double w = u * u;
   const double r = kAtanOfSixteenths[i] + (u + u * w * atan_series(w));
-  // The octant: r, pi/2 - r (steep), pi - r (x < 0), pi/2 + r (both), each
-  // as (base_hi +- r) + base_lo, rounded once.
-  static constexpr double kBaseHi[4] = {0.0, 1.5707963267948966, 3.141592653589793,
-                                        1.5707963267948966};
-  static constexpr double kBaseLo[4] = {0.0, 6.123233995736766e-17, 1.2246467991473532e-16,
-                                        6.123233995736766e-17};
-  static constexpr double kSign[4] = {1.0, -1.0, -1.0, 1.0};
   const int octant = static_cast<int>(ay > ax) | (static_cast<int>(std::signbit(x)) << 1);
-  const double angle = (kBaseHi[octant] + kSign[octant] * r) + kBaseLo[octant];
+  const double angle = (kOctantBaseHi[octant] + kOctantSign[octant] * r) + kOctantBaseLo[octant];
   return std::copysign(angle, y);
 }
 
@@ -329,9 +328,8 @@ SETLOC_HOT_INLINE D atan2_lanes(D y, D x, I* ok) {
   const D num = select(steep, ax, ay);
   const D den = select(steep, ay, ax);
   const D t = num / den;
-  constexpr double kShift = 6755399441055744.0;
-  const D shifted = t * 16.0 + kShift;
-  const D c = (shifted - kShift) * 0.0625;
+  const D shifted = t * 16.0 + kRoundShift;
+  const D c = (shifted - kRoundShift) * 0.0625;
   const I i = std::bit_cast<I>(shifted) & 31;
   const D u = (t - c) / (1.0 + t * c);
   const D w = u * u;
@@ -340,15 +338,15 @@ SETLOC_HOT_INLINE D atan2_lanes(D y, D x, I* ok) {
     base[k] = kAtanOfSixteenths[i[k]];
   }
   const D r = base + (u + u * w * atan_series(w));
-  // The octants of fast_atan2's tables: base_hi 0, pi/2 (steep), pi (x < 0
-  // only); the sign of r flips for one of steep, x < 0; base_lo follows base_hi.
+  // The octant tables by masks: entries 1 and 3 (steep) share base_hi and
+  // base_lo, entry 2 is x < 0 alone; the sign of r flips for one of the two.
   const I negative_x = std::bit_cast<I>(x) < 0;
   const D zero{};
-  const D hi =
-      select(steep, zero + 1.5707963267948966, select(negative_x, zero + 3.141592653589793, zero));
-  const D lo = select(steep, zero + 6.123233995736766e-17,
-                      select(negative_x, zero + 1.2246467991473532e-16, zero));
-  const D sign = select(steep ^ negative_x, zero - 1.0, zero + 1.0);
+  const D hi = select(steep, zero + kOctantBaseHi[1],
+                      select(negative_x, zero + kOctantBaseHi[2], zero + kOctantBaseHi[0]));
+  const D lo = select(steep, zero + kOctantBaseLo[1],
+                      select(negative_x, zero + kOctantBaseLo[2], zero + kOctantBaseLo[0]));
+  const D sign = select(steep ^ negative_x, zero + kOctantSign[1], zero + kOctantSign[0]);
   return copysign_lanes<D, I>((hi + sign * r) + lo, y);
 }
 #endif

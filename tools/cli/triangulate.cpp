@@ -97,6 +97,14 @@ struct Scratch {
   std::vector<std::string> reasons;
   std::vector<planar::Bearings> bearings;
   std::vector<planar::Fix> fixes;
+
+  void clear() {  // keeps the capacity
+    staged.clear();
+    rows.clear();
+    reasons.clear();
+    bearings.clear();
+    fixes.clear();
+  }
 };
 
 struct Work {
@@ -113,12 +121,9 @@ class RowSolver {
   void solve_chunk(Work* w) const {
     thread_local Scratch scratch;
     Scratch* s = &scratch;
+    s->clear();
     w->out.clear();
     w->err.clear();
-    s->staged.clear();
-    s->rows.clear();
-    s->reasons.clear();
-    s->bearings.clear();
     if (w->in.overlong) {
       stage_unsolved(s, {}, w->in.first_line,
                      "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
