@@ -14,6 +14,7 @@
 #include "sivia/box.hpp"
 #include "sivia/cell.hpp"
 #include "sivia/lattice.hpp"
+#include "sivia/memory.hpp"
 #include "sivia/paving.hpp"
 
 namespace setloc::sivia {
@@ -33,7 +34,9 @@ namespace detail {
 
 class UnionFind {
  public:
-  explicit UnionFind(std::size_t n) : parent_(n) {
+  explicit UnionFind(std::size_t n) {
+    reserve_on_huge_pages(&parent_, n);
+    parent_.resize(n);
     std::iota(parent_.begin(), parent_.end(), std::uint32_t{0});
   }
   std::uint32_t find(std::uint32_t x) {
@@ -72,6 +75,7 @@ class CellLabeller {
     // Union-find keeps the smallest index as the root, so a component's root is its first
     // cell: labelled before any other cell of it.
     const std::size_t n = cells_.size();
+    reserve_on_huge_pages(labels, n);
     labels->assign(n, -1);
     int count = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -95,8 +99,8 @@ class CellLabeller {
   // at the level where their paths part (a Cartesian tree of those levels). A cell inside the
   // previous kept one (a duplicate, or overlaid pavings) joins it instead.
   bool build() {
-    leaves_.reserve(cells_.size());
-    nodes_.reserve(cells_.size());
+    reserve_on_huge_pages(&leaves_, cells_.size());
+    reserve_on_huge_pages(&nodes_, cells_.size());
     std::vector<Ref> spine;  // the right spine, levels increasing upwards
     for (std::size_t i = 0; i < cells_.size(); ++i) {
       const auto ci = static_cast<std::uint32_t>(i);
@@ -236,8 +240,8 @@ int connected_components(const Paving<N>& paving, std::vector<Component<N>>* out
   // Merge the two canonical lists: order[k] is the Paving::box index of the k-th cell.
   std::vector<Cell<N>> cells;
   std::vector<std::uint32_t> order;
-  cells.reserve(ni + nb);
-  order.reserve(ni + nb);
+  reserve_on_huge_pages(&cells, ni + nb);
+  reserve_on_huge_pages(&order, ni + nb);
   for (std::size_t i = 0, j = 0; i < ni || j < nb;) {
     const bool take_inner =
         j >= nb || (i < ni && lattice.less(paving.inner[i].cell, paving.boundary[j].cell));
@@ -251,7 +255,7 @@ int connected_components(const Paving<N>& paving, std::vector<Component<N>>* out
   if (options.keep_members) {
     std::vector<std::size_t> sizes(static_cast<std::size_t>(count), 0);
     for (int l : labels) ++sizes[static_cast<std::size_t>(l)];
-    for (int c = 0; c < count; ++c) (*out)[c].members.reserve(sizes[c]);
+    for (int c = 0; c < count; ++c) reserve_on_huge_pages(&(*out)[c].members, sizes[c]);
   }
   for (std::size_t k = 0; k < labels.size(); ++k) {
     Component<N>& comp = (*out)[static_cast<std::size_t>(labels[k])];

@@ -26,6 +26,7 @@
 #include "sivia/contractor.hpp"
 #include "sivia/inclusion_test.hpp"
 #include "sivia/lattice.hpp"
+#include "sivia/memory.hpp"
 #include "sivia/paving.hpp"
 
 namespace setloc::sivia {
@@ -188,7 +189,7 @@ class PaverRun {
       for (int kind = 0; kind < 3; ++kind) {
         std::size_t total = 0;
         for (const TaskRecord& r : tasks_) total += r.end[kind] - r.begin[kind];
-        out[kind]->reserve(total);
+        reserve_on_huge_pages(out[kind], total);
         for (std::uint32_t t : order) {
           const TaskRecord& r = tasks_[t];
           const auto& from = *lists(*r.worker)[kind];
@@ -235,13 +236,14 @@ class PaverRun {
     return false;
   }
 
-  // Appends, growing eightfold (within max_boxes) rather than twofold: capacity not yet written
-  // costs no memory, while every reallocation writes fresh pages, which some virtual machines
-  // make dearer than the paving itself.
+  // Appends, growing eightfold (within max_boxes) rather than twofold, on huge pages
+  // (memory.hpp): capacity not yet written costs no memory, while every reallocation writes
+  // fresh pages, which some virtual machines make dearer than the paving itself.
   void push(std::vector<PavingBox<N>>& out, const Box<N>& x, const Cell<N>& c) {
     if (out.size() == out.capacity())
-      out.reserve(std::max<std::size_t>(
-          out.size() + 1, std::min<std::size_t>(8 * out.capacity() + 256, o_.max_boxes)));
+      reserve_on_huge_pages(
+          &out, std::max<std::size_t>(
+                    out.size() + 1, std::min<std::size_t>(8 * out.capacity() + 256, o_.max_boxes)));
     out.push_back({x, c});
   }
 
