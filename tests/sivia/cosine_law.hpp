@@ -140,21 +140,21 @@ inline bool fast_box(const Box<3>& r) {
 struct Squares {
   double ul, uh, vl, vh, u2l, u2h, v2l, v2h;
   Squares(const Interval& x, const Interval& y) {
-    ul = down(x.lo() + y.lo());
-    uh = up(x.hi() + y.hi());
+    ul = down_nonneg(x.lo() + y.lo());
+    uh = up_nonneg(x.hi() + y.hi());
     vl = down(x.lo() - y.hi());
     vh = up(x.hi() - y.lo());
-    u2l = down(ul * ul);
-    u2h = up(uh * uh);
+    u2l = down_nonneg(ul * ul);
+    u2h = up_nonneg(uh * uh);
     if (vl >= 0.0) {
-      v2l = down(vl * vl);
-      v2h = up(vh * vh);
+      v2l = down_nonneg(vl * vl);
+      v2h = up_nonneg(vh * vh);
     } else if (vh <= 0.0) {
-      v2l = down(vh * vh);
-      v2h = up(vl * vl);
+      v2l = down_nonneg(vh * vh);
+      v2h = up_nonneg(vl * vl);
     } else {
       v2l = 0.0;
-      v2h = up(vl * vl > vh * vh ? vl * vl : vh * vh);
+      v2h = up_nonneg(vl * vl > vh * vh ? vl * vl : vh * vh);
     }
   }
 };
@@ -171,12 +171,12 @@ class CosineLawTest {
     for (const detail::RingPair& q : pairs_) {
       const detail::Squares s(r[q.i], r[q.j]);
       // Q(a_hi) <= Q(a_lo): the ring is Q(a_hi) <= d²_hi and Q(a_lo) >= d²_lo.
-      const double qh_lo = down(down(q.c1h_lo * s.u2l) + down(q.c2h_lo * s.v2l));
-      const double ql_hi = up(up(q.c1l_hi * s.u2h) + up(q.c2l_hi * s.v2h));
+      const double qh_lo = down(down_nonneg(q.c1h_lo * s.u2l) + down_nonneg(q.c2h_lo * s.v2l));
+      const double ql_hi = up_nonneg(up_nonneg(q.c1l_hi * s.u2h) + up_nonneg(q.c2l_hi * s.v2h));
       if (qh_lo > q.d2_hi || ql_hi < q.d2_lo) return Verdict::kOutside;
       if (!inside) continue;
-      const double qh_hi = up(up(q.c1h_hi * s.u2h) + up(q.c2h_hi * s.v2h));
-      const double ql_lo = down(down(q.c1l_lo * s.u2l) + down(q.c2l_lo * s.v2l));
+      const double qh_hi = up_nonneg(up_nonneg(q.c1h_hi * s.u2h) + up_nonneg(q.c2h_hi * s.v2h));
+      const double ql_lo = down(down_nonneg(q.c1l_lo * s.u2l) + down_nonneg(q.c2l_lo * s.v2l));
       inside = qh_hi <= q.d2_hi && ql_lo >= q.d2_lo;
     }
     return inside ? Verdict::kInside : Verdict::kUnknown;
@@ -225,12 +225,12 @@ class CosineLawContractor {
   static bool ring(double* lo, double* hi, double w2_lo, double w2_hi, double min2, double max2) {
     if (max2 < 0.0) return false;
     if (w2_hi > max2) {
-      const double s = up(std::sqrt(max2));
+      const double s = up_nonneg(std::sqrt(max2));
       *lo = *lo > -s ? *lo : -s;
       *hi = *hi < s ? *hi : s;
     }
     if (min2 > 0.0 && w2_lo < min2) {
-      const double t = down(std::sqrt(min2));
+      const double t = down_nonneg(std::sqrt(min2));
       if (*lo > -t) *lo = *lo > t ? *lo : t;   // the negative half-line is gone
       if (*hi < t) *hi = *hi < -t ? *hi : -t;  // the positive half-line is gone
     }
@@ -241,17 +241,17 @@ class CosineLawContractor {
     const detail::Squares s(*x, *y);
     double ul = s.ul, uh = s.uh, vl = s.vl, vh = s.vh;
     // c1 u² <= d²_hi - c2_hi v² and c1 u² >= d²_lo - c2_lo v², and the same with u, v swapped.
-    const double nu_max = up(q.d2_hi - down(q.c2h_lo * s.v2l));
-    const double nu_min = down(q.d2_lo - up(q.c2l_hi * s.v2h));
-    const double u_max2 = nu_max < 0.0 ? -1.0 : up(nu_max * q.inv_c1h);
-    const double u_min2 = nu_min > 0.0 ? down(nu_min * q.inv_c1l) : 0.0;
+    const double nu_max = up(q.d2_hi - down_nonneg(q.c2h_lo * s.v2l));
+    const double nu_min = down(q.d2_lo - up_nonneg(q.c2l_hi * s.v2h));
+    const double u_max2 = nu_max < 0.0 ? -1.0 : up_nonneg(nu_max * q.inv_c1h);
+    const double u_min2 = nu_min > 0.0 ? down_nonneg(nu_min * q.inv_c1l) : 0.0;
     if (!ring(&ul, &uh, s.u2l, s.u2h, u_min2, u_max2)) return false;
-    const double u2l = ul >= 0.0 ? down(ul * ul) : 0.0;
-    const double u2h = up(uh * uh > ul * ul ? uh * uh : ul * ul);
-    const double nv_max = up(q.d2_hi - down(q.c1h_lo * u2l));
-    const double nv_min = down(q.d2_lo - up(q.c1l_hi * u2h));
-    const double v_max2 = nv_max < 0.0 ? -1.0 : up(nv_max * q.inv_c2h);
-    const double v_min2 = nv_min > 0.0 ? down(nv_min * q.inv_c2l) : 0.0;
+    const double u2l = ul >= 0.0 ? down_nonneg(ul * ul) : 0.0;
+    const double u2h = up_nonneg(uh * uh > ul * ul ? uh * uh : ul * ul);
+    const double nv_max = up(q.d2_hi - down_nonneg(q.c1h_lo * u2l));
+    const double nv_min = down(q.d2_lo - up_nonneg(q.c1l_hi * u2h));
+    const double v_max2 = nv_max < 0.0 ? -1.0 : up_nonneg(nv_max * q.inv_c2h);
+    const double v_min2 = nv_min > 0.0 ? down_nonneg(nv_min * q.inv_c2l) : 0.0;
     if (!ring(&vl, &vh, s.v2l, s.v2h, v_min2, v_max2)) return false;
     const double xl = down(down(ul + vl) * 0.5), xh = up(up(uh + vh) * 0.5);
     const double yl = down(down(ul - vh) * 0.5), yh = up(up(uh - vl) * 0.5);

@@ -5,6 +5,7 @@
 
 #include <cfenv>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <random>
 
@@ -43,29 +44,51 @@ double random_double(std::mt19937_64& rng) {
   }
 }
 
-TEST(FastInterval, UpAndDownStepPastTheNeighboursInEveryRoundingMode) {
+using Step = double (*)(double);
+
+// up(x) >= succ(x) and down(x) <= pred(x), at most three steps out, for every x drawn (and the
+// edge cases first), in every rounding mode.
+void expect_steps_pass_neighbours(Step up_step, Step down_step, bool nonneg) {
   std::mt19937_64 rng(testing::seed_from_test_name());
+  const double edges[] = {0.0,
+                          -0.0,
+                          std::numeric_limits<double>::denorm_min(),
+                          0x1p-1022,
+                          0x1p-1022 - 0x1p-1074,
+                          0x1p-1022 + 0x1p-1074,
+                          1.0,
+                          std::nextafter(1.0, 2.0),
+                          std::nextafter(1.0, 0.0),
+                          kFastBound,
+                          std::nextafter(kFastBound, 0.0)};
+  const int n_edges = static_cast<int>(std::size(edges));
   for (int mode : kModes) {
     const RoundingMode rm(mode);
     volatile double one = 1.0, tiny = 0x1p-60;
     ASSERT_EQ(one + tiny > 1.0, mode == FE_UPWARD) << "the rounding mode is not in effect";
-    for (int i = 0; i < 200000; ++i) {
-      volatile double x = random_double(rng);
-      const double u = up(x);
-      const double d = down(x);
+    for (int i = 0; i < 200000 + 2 * n_edges; ++i) {
+      double x =
+          i < 2 * n_edges ? (i % 2 == 0 || nonneg ? 1.0 : -1.0) * edges[i / 2] : random_double(rng);
+      if (nonneg) x = std::fabs(x);
+      volatile double vx = x;
+      const double u = up_step(vx);
+      const double d = down_step(vx);
       ASSERT_GE(u, std::nextafter(x, INFINITY)) << x << " mode " << mode;
       ASSERT_LE(d, std::nextafter(x, -INFINITY)) << x << " mode " << mode;
-      // And at most three steps out: the bounds stay tight.
-      ASSERT_LE(u, std::nextafter(std::nextafter(std::nextafter(x, INFINITY), INFINITY), INFINITY));
+      ASSERT_LE(u, std::nextafter(std::nextafter(std::nextafter(x, INFINITY), INFINITY), INFINITY))
+          << x << " mode " << mode;
       ASSERT_GE(d,
-                std::nextafter(std::nextafter(std::nextafter(x, -INFINITY), -INFINITY), -INFINITY));
+                std::nextafter(std::nextafter(std::nextafter(x, -INFINITY), -INFINITY), -INFINITY))
+          << x << " mode " << mode;
     }
   }
 }
 
-TEST(FastInterval, WidenedResultsEncloseExactSumsAndProductsInEveryRoundingMode) {
+// The steps applied to a computed sum, product and square root enclose the exact result, which
+// __float128 holds exactly (sums and products of these doubles) or checks by squaring (roots).
+void expect_steps_enclose_exact_results(Step up_step, Step down_step, bool nonneg) {
   std::mt19937_64 rng(testing::seed_from_test_name());
-  std::uniform_real_distribution<double> mantissa(-2.0, 2.0);
+  std::uniform_real_distribution<double> mantissa(nonneg ? 0.0 : -2.0, 2.0);
   std::uniform_int_distribution<int> exponent(-40, 40);
   for (int mode : kModes) {
     const RoundingMode rm(mode);
@@ -76,20 +99,35 @@ TEST(FastInterval, WidenedResultsEncloseExactSumsAndProductsInEveryRoundingMode)
       const double sum = va + vb;
       const double product = va * vb;
       const double root = std::sqrt(std::fabs(va));
-      // __float128 holds these sums and products exactly.
       const __float128 exact_sum = static_cast<__float128>(a) + static_cast<__float128>(b);
       const __float128 exact_product = static_cast<__float128>(a) * static_cast<__float128>(b);
-      ASSERT_LE(static_cast<__float128>(down(sum)), exact_sum);
-      ASSERT_GE(static_cast<__float128>(up(sum)), exact_sum);
-      ASSERT_LE(static_cast<__float128>(down(product)), exact_product);
-      ASSERT_GE(static_cast<__float128>(up(product)), exact_product);
-      const __float128 lo = static_cast<__float128>(down(root));
-      const __float128 hi = static_cast<__float128>(up(root));
+      ASSERT_LE(static_cast<__float128>(down_step(sum)), exact_sum);
+      ASSERT_GE(static_cast<__float128>(up_step(sum)), exact_sum);
+      ASSERT_LE(static_cast<__float128>(down_step(product)), exact_product);
+      ASSERT_GE(static_cast<__float128>(up_step(product)), exact_product);
+      const __float128 lo = static_cast<__float128>(down_step(root));
+      const __float128 hi = static_cast<__float128>(up_step(root));
       const __float128 fa = static_cast<__float128>(std::fabs(a));
       ASSERT_LE(lo * lo, fa);
       ASSERT_GE(hi * hi, fa);
     }
   }
+}
+
+TEST(FastInterval, UpAndDownStepPastTheNeighboursInEveryRoundingMode) {
+  expect_steps_pass_neighbours(up, down, false);
+}
+
+TEST(FastInterval, NonNegativeStepsPassTheNeighboursInEveryRoundingMode) {
+  expect_steps_pass_neighbours(up_nonneg, down_nonneg, true);
+}
+
+TEST(FastInterval, WidenedResultsEncloseExactSumsAndProductsInEveryRoundingMode) {
+  expect_steps_enclose_exact_results(up, down, false);
+}
+
+TEST(FastInterval, NonNegativeStepsEncloseExactSumsProductsAndRootsInEveryRoundingMode) {
+  expect_steps_enclose_exact_results(up_nonneg, down_nonneg, true);
 }
 
 TEST(FastInterval, NonNegativeProductsMatchTheCoreAndFallBackOtherwise) {

@@ -17,6 +17,15 @@ inline constexpr double kFastBound = 0x1p1000;
 inline double up(double x) { return x + (std::fabs(x) * 0x1p-52 + 0x1p-1074); }
 inline double down(double x) { return x - (std::fabs(x) * 0x1p-52 + 0x1p-1074); }
 
+// The same steps for x >= 0 (-0 included), in two dependent operations instead of four: for normal
+// x in [2^e, 2^(e+1)) the exact x (1 ± 2^-52) is x ± x 2^-52, at least one gap (2^(e-52), or
+// 2^(e-53) below a power of two) beyond x, and no mode rounds past the neighbour it passed; for
+// zero and subnormals the 2^-1074 is the step. The caller must know the sign: a sum, product,
+// square or square root of non-negative doubles is non-negative in every mode (the exact result
+// is, and rounding is monotonic with 0 representable). Same range as up()/down().
+inline double up_nonneg(double x) { return x * (1.0 + 0x1p-52) + 0x1p-1074; }
+inline double down_nonneg(double x) { return x * (1.0 - 0x1p-52) - 0x1p-1074; }
+
 // Whether every bound of the intervals lies in [-limit, limit] (false for empty intervals).
 inline bool within(double limit, const Interval& a) { return a.lo() >= -limit && a.hi() <= limit; }
 
