@@ -159,6 +159,14 @@ struct Squares {
   }
 };
 
+// Whether every point of the box (through its squares) satisfies the pair: inside the outer
+// ellipse at its widest (coefficients at their upper bounds) and outside the inner one.
+inline bool pair_inside(const RingPair& q, const Squares& s) {
+  const double qh_hi = up_nonneg(up_nonneg(q.c1h_hi * s.u2h) + up_nonneg(q.c2h_hi * s.v2h));
+  const double ql_lo = down(down_nonneg(q.c1l_lo * s.u2l) + down_nonneg(q.c2l_lo * s.v2l));
+  return qh_hi <= q.d2_hi && ql_lo >= q.d2_lo;
+}
+
 }  // namespace detail
 
 class CosineLawTest {
@@ -174,10 +182,7 @@ class CosineLawTest {
       const double qh_lo = down(down_nonneg(q.c1h_lo * s.u2l) + down_nonneg(q.c2h_lo * s.v2l));
       const double ql_hi = up_nonneg(up_nonneg(q.c1l_hi * s.u2h) + up_nonneg(q.c2l_hi * s.v2h));
       if (qh_lo > q.d2_hi || ql_hi < q.d2_lo) return Verdict::kOutside;
-      if (!inside) continue;
-      const double qh_hi = up_nonneg(up_nonneg(q.c1h_hi * s.u2h) + up_nonneg(q.c2h_hi * s.v2h));
-      const double ql_lo = down(down_nonneg(q.c1l_lo * s.u2l) + down_nonneg(q.c2l_lo * s.v2l));
-      inside = qh_hi <= q.d2_hi && ql_lo >= q.d2_lo;
+      if (inside) inside = detail::pair_inside(q, s);
     }
     return inside ? Verdict::kInside : Verdict::kUnknown;
   }
@@ -239,6 +244,8 @@ class CosineLawContractor {
 
   static bool project(const detail::RingPair& q, Interval* x, Interval* y) {
     const detail::Squares s(*x, *y);
+    // A box whose every point satisfies the pair has nothing to cut (at fine epsilon most do).
+    if (detail::pair_inside(q, s)) return true;
     double ul = s.ul, uh = s.uh, vl = s.vl, vh = s.vh;
     // c1 u² <= d²_hi - c2_hi v² and c1 u² >= d²_lo - c2_lo v², and the same with u, v swapped.
     const double nu_max = up(q.d2_hi - down_nonneg(q.c2h_lo * s.v2l));
