@@ -21,7 +21,7 @@ using testing::CosineLawContractor;
 using testing::CosineLawProblem;
 using testing::CosineLawTest;
 
-enum Variant { kBisect = 0, kContractProjection = 1, kContractHc4 = 2 };
+enum Variant { kBisect = 0, kContractProjection = 1, kContractHc4 = 2, kSeparator = 3 };
 
 const CosineLawProblem& problem() {
   static const CosineLawProblem p = testing::make_cosine_law_problem(20240601);
@@ -38,6 +38,7 @@ Paving<3> pave_cosine_law(int variant, double epsilon, int threads) {
   o.threads = threads;
   o.mode = variant == kBisect ? Mode::kBisect : Mode::kContract;
   if (variant == kContractHc4) return pave(test, hc4, p.initial, o);
+  if (variant == kSeparator) return pave_separated(projection, p.initial, o);
   return pave(test, projection, p.initial, o);
 }
 
@@ -83,6 +84,13 @@ BENCHMARK(BM_CosineLaw)
     ->Args({kContractHc4, 10, 2})
     ->Args({kBisect, 5, 1})
     ->Args({kBisect, 5, 2})
+    ->Args({kSeparator, 100, 1})
+    ->Args({kSeparator, 100, 2})
+    ->Args({kSeparator, 10, 1})
+    ->Args({kSeparator, 10, 2})
+    ->Args({kContractProjection, 5, 1})
+    ->Args({kSeparator, 5, 1})
+    ->Args({kSeparator, 5, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

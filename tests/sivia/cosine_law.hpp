@@ -167,6 +167,28 @@ inline bool pair_inside(const RingPair& q, const Squares& s) {
   return qh_hi <= q.d2_hi && ql_lo >= q.d2_lo;
 }
 
+// Whether no point of the box satisfies the pair. Q(a_hi) <= Q(a_lo): the ring is
+// Q(a_hi) <= d²_hi and Q(a_lo) >= d²_lo.
+inline bool pair_outside(const RingPair& q, const Squares& s) {
+  const double qh_lo = down(down_nonneg(q.c1h_lo * s.u2l) + down_nonneg(q.c2h_lo * s.v2l));
+  const double ql_hi = up_nonneg(up_nonneg(q.c1l_hi * s.u2h) + up_nonneg(q.c2l_hi * s.v2h));
+  return qh_lo > q.d2_hi || ql_hi < q.d2_lo;
+}
+
+// The test with the core's operators, for any box.
+inline Verdict slow_verdict(const std::array<RingPair, 3>& pairs, const Box<3>& r) {
+  bool inside = true;
+  for (const RingPair& q : pairs) {
+    const Interval u2 = sqr(r[q.i] + r[q.j]);
+    const Interval v2 = sqr(r[q.i] - r[q.j]);
+    const Interval q_hi = Interval(q.c1h_lo, q.c1h_hi) * u2 + Interval(q.c2h_lo, q.c2h_hi) * v2;
+    const Interval q_lo = Interval(q.c1l_lo, q.c1l_hi) * u2 + Interval(q.c2l_lo, q.c2l_hi) * v2;
+    if (q_hi.lo() > q.d2_hi || q_lo.hi() < q.d2_lo) return Verdict::kOutside;
+    if (!(q_hi.hi() <= q.d2_hi && q_lo.lo() >= q.d2_lo)) inside = false;
+  }
+  return inside ? Verdict::kInside : Verdict::kUnknown;
+}
+
 }  // namespace detail
 
 class CosineLawTest {
@@ -178,35 +200,24 @@ class CosineLawTest {
     bool inside = true;
     for (const detail::RingPair& q : pairs_) {
       const detail::Squares s(r[q.i], r[q.j]);
-      // Q(a_hi) <= Q(a_lo): the ring is Q(a_hi) <= d²_hi and Q(a_lo) >= d²_lo.
-      const double qh_lo = down(down_nonneg(q.c1h_lo * s.u2l) + down_nonneg(q.c2h_lo * s.v2l));
-      const double ql_hi = up_nonneg(up_nonneg(q.c1l_hi * s.u2h) + up_nonneg(q.c2l_hi * s.v2h));
-      if (qh_lo > q.d2_hi || ql_hi < q.d2_lo) return Verdict::kOutside;
+      if (detail::pair_outside(q, s)) return Verdict::kOutside;
       if (inside) inside = detail::pair_inside(q, s);
     }
     return inside ? Verdict::kInside : Verdict::kUnknown;
   }
 
   // The same test with the core's operators, for any box.
-  Verdict slow_test(const Box<3>& r) const {
-    bool inside = true;
-    for (const detail::RingPair& q : pairs_) {
-      const Interval u2 = sqr(r[q.i] + r[q.j]);
-      const Interval v2 = sqr(r[q.i] - r[q.j]);
-      const Interval q_hi = Interval(q.c1h_lo, q.c1h_hi) * u2 + Interval(q.c2h_lo, q.c2h_hi) * v2;
-      const Interval q_lo = Interval(q.c1l_lo, q.c1l_hi) * u2 + Interval(q.c2l_lo, q.c2l_hi) * v2;
-      if (q_hi.lo() > q.d2_hi || q_lo.hi() < q.d2_lo) return Verdict::kOutside;
-      if (!(q_hi.hi() <= q.d2_hi && q_lo.lo() >= q.d2_lo)) inside = false;
-    }
-    return inside ? Verdict::kInside : Verdict::kUnknown;
-  }
+  Verdict slow_test(const Box<3>& r) const { return detail::slow_verdict(pairs_, r); }
 
  private:
   std::array<detail::RingPair, 3> pairs_;
 };
 
 // Projections of the three rings in (u, v), where they are axis-aligned, then back onto
-// (r_i, r_j) through r_i = (u + v) / 2, r_j = (u - v) / 2; `rounds` passes over the pairs.
+// (r_i, r_j) through r_i = (u + v) / 2, r_j = (u - v) / 2; `rounds` passes over the pairs. A pair
+// whose ring holds the whole box has nothing to cut and is skipped (at fine epsilon most are).
+// Also a separator (separator.hpp) of the set CosineLawTest decides: one pass, the inside checks
+// it makes to skip pairs give the verdict, and no test is run after it.
 class CosineLawContractor {
  public:
   explicit CosineLawContractor(const CosineLawProblem& p, int rounds = 1)
@@ -217,12 +228,39 @@ class CosineLawContractor {
     for (int round = 0; round < rounds_; ++round) {
       for (const detail::RingPair& q : pairs_) {
         if (!q.ellipses) continue;
-        if (!project(q, &r[q.i], &r[q.j])) {
+        const detail::Squares s(r[q.i], r[q.j]);
+        if (detail::pair_inside(q, s)) continue;
+        if (!project(q, s, &r[q.i], &r[q.j])) {
           r = Box<3>::empty();
           return;
         }
       }
     }
+  }
+
+  // contract(), then CosineLawTest's verdict on the contracted box, without testing again the
+  // pairs that held the whole box before their projection (they hold the smaller box too: every
+  // bound in the check is monotonic in the box). Same verdicts, hence the same paving, as
+  // contract() followed by the test.
+  Verdict separate(Box<3>& r) const {
+    if (!detail::fast_box(r)) return detail::slow_verdict(pairs_, r);
+    std::array<bool, 3> held{};
+    for (int n = 0; n < 3; ++n) {
+      const detail::RingPair& q = pairs_[n];
+      const detail::Squares s(r[q.i], r[q.j]);
+      held[n] = detail::pair_inside(q, s);
+      if (held[n] || !q.ellipses) continue;
+      if (!project(q, s, &r[q.i], &r[q.j])) return Verdict::kOutside;
+    }
+    bool inside = true;
+    for (int n = 0; n < 3; ++n) {
+      if (held[n]) continue;
+      const detail::RingPair& q = pairs_[n];
+      const detail::Squares s(r[q.i], r[q.j]);
+      if (detail::pair_outside(q, s)) return Verdict::kOutside;
+      if (inside) inside = detail::pair_inside(q, s);
+    }
+    return inside ? Verdict::kInside : Verdict::kUnknown;
   }
 
  private:
@@ -242,10 +280,9 @@ class CosineLawContractor {
     return *lo <= *hi;
   }
 
-  static bool project(const detail::RingPair& q, Interval* x, Interval* y) {
-    const detail::Squares s(*x, *y);
-    // A box whose every point satisfies the pair has nothing to cut (at fine epsilon most do).
-    if (detail::pair_inside(q, s)) return true;
+  // s: the squares of (x, y).
+  static bool project(const detail::RingPair& q, const detail::Squares& s, Interval* x,
+                      Interval* y) {
     double ul = s.ul, uh = s.uh, vl = s.vl, vh = s.vh;
     // c1 u² <= d²_hi - c2_hi v² and c1 u² >= d²_lo - c2_lo v², and the same with u, v swapped.
     const double nu_max = up(q.d2_hi - down_nonneg(q.c2h_lo * s.v2l));

@@ -191,5 +191,72 @@ TEST_F(CosineLaw, PavingIsTheSameForOneTwoAndFourThreads) {
   }
 }
 
+// separate() is contract() then the test, box by box: the same contracted box and verdict, on
+// boxes of every size around the solutions (where pairs hold the whole box, or are cut) and
+// anywhere in the initial box, for the true association and a wrong one.
+TEST_F(CosineLaw, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
+  std::mt19937_64 rng(testing::seed_from_test_name());
+  std::array<int, 3> verdicts{};  // by Verdict
+  for (const std::array<int, 3> association : {std::array{0, 1, 2}, std::array{1, 0, 2}}) {
+    const CosineLawProblem p = testing::make_cosine_law_problem(7, 100.0, association);
+    const CosineLawTest t(p);
+    const CosineLawContractor c(p);
+    // Centres near the solution set: the boxes of a coarse paving of it.
+    const Paving<3> near = pave(t, c, p.initial, options(Mode::kContract));
+    ASSERT_GT(near.size(), 10u);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int n = 0; n < 20000; ++n) {
+      Point<3> centre;
+      if (n % 4 == 0) {
+        for (int k = 0; k < 3; ++k) centre[k] = 1.0 + 199.0 * unit(rng);
+      } else {
+        const Box<3>& b = near.box(static_cast<std::uint32_t>(rng() % near.size())).box;
+        centre = testing::uniform_point(b, rng);
+      }
+      const double half = std::pow(10.0, -3.0 + 4.0 * unit(rng));  // 1 mm to 10 m
+      Box<3> b;
+      for (int k = 0; k < 3; ++k) {
+        b[k] = intersect(Interval(centre[k] - half * unit(rng), centre[k] + half * unit(rng)),
+                         p.initial[k]);
+      }
+      Box<3> separated = b, contracted = b;
+      const Verdict v = c.separate(separated);
+      c.contract(contracted);
+      const Verdict w = contracted.is_empty() ? Verdict::kOutside : t.test(contracted);
+      ASSERT_EQ(v, w) << n;
+      if (v != Verdict::kOutside) {
+        ASSERT_EQ(separated, contracted) << n;
+      }
+      ++verdicts[static_cast<int>(v)];
+    }
+  }
+  // Not vacuous: every verdict occurs.
+  EXPECT_GT(verdicts[static_cast<int>(Verdict::kInside)], 500);
+  EXPECT_GT(verdicts[static_cast<int>(Verdict::kOutside)], 500);
+  EXPECT_GT(verdicts[static_cast<int>(Verdict::kUnknown)], 500);
+}
+
+TEST_F(CosineLaw, SeparatedPavingIsTheContractModesOnAnyThreadCount) {
+  for (std::uint64_t seed : {20240601u, 11u, 12u}) {
+    const CosineLawProblem p = testing::make_cosine_law_problem(seed);
+    const CosineLawTest t(p);
+    const CosineLawContractor c(p);
+    const Paving<3> contract = pave(t, c, p.initial, options(Mode::kContract, 1));
+    for (int threads : {1, 2}) {
+      const Paving<3> separated = pave_separated(c, p.initial, options(Mode::kBisect, threads));
+      ASSERT_EQ(separated.inner.size(), contract.inner.size()) << seed;
+      ASSERT_EQ(separated.boundary.size(), contract.boundary.size()) << seed;
+      for (std::size_t i = 0; i < contract.boundary.size(); ++i) {
+        EXPECT_EQ(separated.boundary[i].cell, contract.boundary[i].cell);
+        EXPECT_EQ(separated.boundary[i].box, contract.boundary[i].box);
+      }
+      for (std::size_t i = 0; i < contract.inner.size(); ++i)
+        EXPECT_EQ(separated.inner[i].box, contract.inner[i].box);
+      EXPECT_EQ(separated.stats.boxes_evaluated, contract.stats.boxes_evaluated);
+      EXPECT_TRUE(contains(separated.boundary, p.truth) || contains(separated.inner, p.truth));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace setloc::sivia

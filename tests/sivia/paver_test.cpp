@@ -299,6 +299,41 @@ TEST(Paver, UnevenBisectionRatioStillCoversTheSet) {
   EXPECT_EQ(connected_components(p, &comps), 1);
 }
 
+// A separator made of a test and a contractor paves exactly as the contract mode does with them,
+// also keeping outside boxes, with uneven cuts and on several threads.
+TEST(Paver, SeparatorOfATestAndAContractorPavesAsTheContractMode) {
+  const Hc4<3> shell = testing::shell(1.0, 2.0);
+  const Paving<3> contract = pave(shell, shell, kCube, options(Mode::kContract, 0.1));
+  const Paving<3> separated =
+      pave_separated(separator<3>(shell, shell), kCube, options(Mode::kBisect, 0.1));
+  ASSERT_GT(separated.inner.size(), 100u);
+  expect_same_paving(contract, separated);
+  const Hc4<2> rings = testing::crossing_rings();
+  const Box<2> x0 = Box<2>::filled(Interval(-4.0, 4.0));
+  PaverOptions o = options(Mode::kContract, 0.01, 1);
+  o.keep_outside = true;
+  o.bisection_ratio = 0.45;
+  const Paving<2> a = pave(rings, rings, x0, o);
+  o.threads = 2;
+  const Paving<2> b = pave_separated(separator<2>(rings, rings), x0, o);
+  ASSERT_GT(b.outside.size(), 200u);
+  expect_same_paving(a, b);
+}
+
+TEST(Paver, SeparatorLimitsGiveIncompletePavingsThatStillCoverTheSet) {
+  std::mt19937_64 rng(testing::seed_from_test_name());
+  const Hc4<3> shell = testing::shell(1.0, 2.0);
+  const auto sep = separator<3>(shell, shell);
+  PaverOptions o = options(Mode::kContract, 0.02, 2);
+  o.max_boxes = 3000;
+  const Paving<3> p = pave_separated(sep, kCube, o);
+  EXPECT_EQ(p.stats.termination, Termination::kBoxLimit);
+  EXPECT_LE(p.size(), 3000u);
+  EXPECT_EQ(uncovered(p, sample_inside(shell, kCube, 3000, rng)), 0);
+  o = options(Mode::kContract, 0.0);
+  EXPECT_THROW(pave_separated(sep, kCube, o), InvalidInput);
+}
+
 TEST(Paver, BadOptionsAndInitialBoxesAreRejected) {
   const Hc4<3> shell = testing::shell(1.0, 2.0);
   PaverOptions o;

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "setloc/error.hpp"
@@ -28,6 +29,7 @@
 #include "sivia/lattice.hpp"
 #include "sivia/memory.hpp"
 #include "sivia/paving.hpp"
+#include "sivia/separator.hpp"
 
 namespace setloc::sivia {
 
@@ -94,6 +96,13 @@ void sort_boxes(const Lattice<N>& lattice, std::vector<PavingBox<N>>* boxes) {
 }
 
 namespace detail {
+
+// The Ctc of a run whose Test is a Separator: process() calls separate() instead of contract()
+// and test().
+struct Separated {
+  template <int N>
+  void contract(Box<N>&) const {}
+};
 
 template <int N, class Test, class Ctc>
 class PaverRun {
@@ -328,8 +337,15 @@ class PaverRun {
   bool contract_box(Worker& w, Box<N>& x, const Cell<N>& cell) {
     const Box<N> before = x;
     ctc_.contract(x);
-    if (!x.is_empty()) x = intersect(x, before);  // a contractor never enlarges a box
-    if (x.is_empty()) {
+    return settle_contraction(w, before, x, cell, false);
+  }
+
+  // What a contraction of `before` into x leaves: false (dropped) if nothing; else x within
+  // `before`, and (keep_outside) the slabs it cut off.
+  bool settle_contraction(Worker& w, const Box<N>& before, Box<N>& x, const Cell<N>& cell,
+                          bool proven_outside) {
+    if (!proven_outside && !x.is_empty()) x = intersect(x, before);  // never enlarge a box
+    if (proven_outside || x.is_empty()) {
       drop(w, before, cell);
       return false;
     }
@@ -352,12 +368,20 @@ class PaverRun {
   void process(Worker& w, const PavingBox<N>& item) {
     ++w.evaluated;
     Box<N> x = item.box;
-    const bool contracted = o_.mode == Mode::kContract && wide_enough_to_contract(x);
-    if (contracted && !contract_box(w, x, item.cell)) return;
-    const Verdict v = test_.test(x);
-    if (v == Verdict::kOutside) {
-      drop(w, x, item.cell);
-      return;
+    constexpr bool kSeparated = std::is_same_v<Ctc, Separated>;
+    bool contracted = kSeparated;
+    Verdict v;
+    if constexpr (kSeparated) {
+      v = test_.separate(x);
+      if (!settle_contraction(w, item.box, x, item.cell, v == Verdict::kOutside)) return;
+    } else {
+      contracted = o_.mode == Mode::kContract && wide_enough_to_contract(x);
+      if (contracted && !contract_box(w, x, item.cell)) return;
+      v = test_.test(x);
+      if (v == Verdict::kOutside) {
+        drop(w, x, item.cell);
+        return;
+      }
     }
     // Walk down the tree while x lies in one half of its cell; cut x where it straddles a cut.
     Cell<N> c = item.cell;
@@ -425,22 +449,36 @@ class PaverRun {
   tbb::concurrent_vector<TaskRecord> tasks_;
 };
 
+template <int N, class Test, class Ctc>
+Paving<N> run_paver(const Test& test, const Ctc& ctc, const Box<N>& x0,
+                    const PaverOptions& options) {
+  if (const std::string why = options.invalid_reason(); !why.empty())
+    throw InvalidInput("sivia::PaverOptions", why);
+  const Lattice<N> lattice(x0, options.bisection_ratio);
+  return PaverRun<N, Test, Ctc>(test, ctc, lattice, options).run();
+}
+
 }  // namespace detail
 
 // Pave [x0] for the set X that `test` decides, contracting with `ctc` in Mode::kContract. Throws
 // InvalidInput for bad options or an empty or unbounded [x0].
 template <int N, InclusionTest<N> Test, Contractor<N> Ctc>
 Paving<N> pave(const Test& test, const Ctc& ctc, const Box<N>& x0, const PaverOptions& options) {
-  if (const std::string why = options.invalid_reason(); !why.empty())
-    throw InvalidInput("sivia::PaverOptions", why);
-  const Lattice<N> lattice(x0, options.bisection_ratio);
-  return detail::PaverRun<N, Test, Ctc>(test, ctc, lattice, options).run();
+  return detail::run_paver<N>(test, ctc, x0, options);
 }
 
 // Pave with bisection only (Mode is then irrelevant).
 template <int N, InclusionTest<N> Test>
 Paving<N> pave(const Test& test, const Box<N>& x0, const PaverOptions& options) {
   return pave(test, NoContraction{}, x0, options);
+}
+
+// Pave the X of a separator (separator.hpp): every box is separated, i.e. contracted and
+// classified in one call, then handled as in the contract mode (options.mode and
+// contract_wider_than do not apply).
+template <int N, Separator<N> Sep>
+Paving<N> pave_separated(const Sep& separator, const Box<N>& x0, const PaverOptions& options) {
+  return detail::run_paver<N>(separator, detail::Separated{}, x0, options);
 }
 
 }  // namespace setloc::sivia
