@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "sivia/components.hpp"
@@ -332,6 +333,23 @@ TEST(Paver, SeparatorLimitsGiveIncompletePavingsThatStillCoverTheSet) {
   EXPECT_EQ(uncovered(p, sample_inside(shell, kCube, 3000, rng)), 0);
   o = options(Mode::kContract, 0.0);
   EXPECT_THROW(pave_separated(sep, kCube, o), InvalidInput);
+}
+
+// Pavings run at once from several threads share the arena of their thread count: each is still
+// the paving one thread makes.
+TEST(Paver, ConcurrentPavingsFromSeveralThreadsAreEachTheSingleThreadedOne) {
+  const Hc4<3> shell = testing::shell(1.0, 2.0);
+  const Paving<3> reference = pave(shell, shell, kCube, options(Mode::kContract, 0.1, 1));
+  std::vector<Paving<3>> results(8);
+  std::vector<std::thread> callers;
+  for (int t = 0; t < 4; ++t) {
+    callers.emplace_back([&, t] {
+      for (int r = 0; r < 2; ++r)
+        results[2 * t + r] = pave(shell, shell, kCube, options(Mode::kContract, 0.1, 2 + r));
+    });
+  }
+  for (std::thread& c : callers) c.join();
+  for (const Paving<3>& p : results) expect_same_paving(reference, p);
 }
 
 TEST(Paver, BadOptionsAndInitialBoxesAreRejected) {

@@ -18,6 +18,9 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -97,6 +100,19 @@ void sort_boxes(const Lattice<N>& lattice, std::vector<PavingBox<N>>* boxes) {
 
 namespace detail {
 
+// The arena for a given thread count, made on first use and kept for the process (never
+// destroyed, so that no arena outlives TBB at exit): making an arena per call and waking its
+// workers cost about 0.1 ms, a quarter of a small paving. Concurrent pavings with the same thread
+// count share it, and with it the cap on their threads.
+inline tbb::task_arena& shared_arena(int threads) {
+  static auto* mutex = new std::mutex();
+  static auto* arenas = new std::map<int, std::unique_ptr<tbb::task_arena>>();
+  const std::lock_guard<std::mutex> lock(*mutex);
+  std::unique_ptr<tbb::task_arena>& arena = (*arenas)[threads];
+  if (!arena) arena = std::make_unique<tbb::task_arena>(threads);
+  return *arena;
+}
+
 // The Ctc of a run whose Test is a Separator: process() calls separate() instead of contract()
 // and test().
 struct Separated {
@@ -128,8 +144,7 @@ class PaverRun {
     if (threads_ == 1) {
       run_subtree(workers_.local(), root, nullptr, 0);
     } else {
-      tbb::task_arena arena(threads_);
-      arena.execute([&] {
+      shared_arena(threads_).execute([&] {
         tbb::task_group group;
         group.run([&, root] { run_subtree(workers_.local(), root, &group, 0); });
         group.wait();
