@@ -10,7 +10,10 @@ function(setloc_target_defaults target)
   endif()
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 reports -Wrestrict on std::string concatenation at -O3 (GCC bug 105329).
-    target_compile_options(${target} PRIVATE -Wno-restrict)
+    # -Wno-psabi: GCC notes that passing 32-byte vectors by value changed ABI in GCC 4.6; the
+    # planar lane kernels that do so are inline or file-local, so no such call crosses a
+    # library boundary.
+    target_compile_options(${target} PRIVATE -Wno-restrict -Wno-psabi)
   endif()
   if(SETLOC_SANITIZE)
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined
