@@ -189,6 +189,21 @@ inline Verdict slow_verdict(const std::array<RingPair, 3>& pairs, const Box<3>& 
   return inside ? Verdict::kInside : Verdict::kUnknown;
 }
 
+// The test with the fast steps (fast_box(r) holds), on the pairs not already known to hold the
+// whole box (`held`).
+inline Verdict fast_verdict(const std::array<RingPair, 3>& pairs, const Box<3>& r,
+                            const std::array<bool, 3>& held = {}) {
+  bool inside = true;
+  for (int n = 0; n < 3; ++n) {
+    if (held[n]) continue;
+    const RingPair& q = pairs[n];
+    const Squares s(r[q.i], r[q.j]);
+    if (pair_outside(q, s)) return Verdict::kOutside;
+    if (inside) inside = pair_inside(q, s);
+  }
+  return inside ? Verdict::kInside : Verdict::kUnknown;
+}
+
 }  // namespace detail
 
 class CosineLawTest {
@@ -196,14 +211,7 @@ class CosineLawTest {
   explicit CosineLawTest(const CosineLawProblem& p) : pairs_(detail::ring_pairs(p)) {}
 
   Verdict test(const Box<3>& r) const {
-    if (!detail::fast_box(r)) return slow_test(r);
-    bool inside = true;
-    for (const detail::RingPair& q : pairs_) {
-      const detail::Squares s(r[q.i], r[q.j]);
-      if (detail::pair_outside(q, s)) return Verdict::kOutside;
-      if (inside) inside = detail::pair_inside(q, s);
-    }
-    return inside ? Verdict::kInside : Verdict::kUnknown;
+    return detail::fast_box(r) ? detail::fast_verdict(pairs_, r) : slow_test(r);
   }
 
   // The same test with the core's operators, for any box.
@@ -216,8 +224,8 @@ class CosineLawTest {
 // Projections of the three rings in (u, v), where they are axis-aligned, then back onto
 // (r_i, r_j) through r_i = (u + v) / 2, r_j = (u - v) / 2; `rounds` passes over the pairs. A pair
 // whose ring holds the whole box has nothing to cut and is skipped (at fine epsilon most are).
-// Also a separator (separator.hpp) of the set CosineLawTest decides: one pass, the inside checks
-// it makes to skip pairs give the verdict, and no test is run after it.
+// Also a separator (separator.hpp) of the set CosineLawTest decides: the projection, then the
+// test on the pairs whose ring did not already hold the whole box.
 class CosineLawContractor {
  public:
   explicit CosineLawContractor(const CosineLawProblem& p, int rounds = 1)
@@ -252,15 +260,7 @@ class CosineLawContractor {
       if (held[n] || !q.ellipses) continue;
       if (!project(q, s, &r[q.i], &r[q.j])) return Verdict::kOutside;
     }
-    bool inside = true;
-    for (int n = 0; n < 3; ++n) {
-      if (held[n]) continue;
-      const detail::RingPair& q = pairs_[n];
-      const detail::Squares s(r[q.i], r[q.j]);
-      if (detail::pair_outside(q, s)) return Verdict::kOutside;
-      if (inside) inside = detail::pair_inside(q, s);
-    }
-    return inside ? Verdict::kInside : Verdict::kUnknown;
+    return detail::fast_verdict(pairs_, r, held);
   }
 
  private:

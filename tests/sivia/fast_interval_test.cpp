@@ -67,9 +67,10 @@ void expect_steps_pass_neighbours(Step up_step, Step down_step, bool nonneg) {
     volatile double one = 1.0, tiny = 0x1p-60;
     ASSERT_EQ(one + tiny > 1.0, mode == FE_UPWARD) << "the rounding mode is not in effect";
     for (int i = 0; i < 200000 + 2 * n_edges; ++i) {
+      // The edge cases with both signs (for the non-negative steps as listed, -0 included).
       double x =
           i < 2 * n_edges ? (i % 2 == 0 || nonneg ? 1.0 : -1.0) * edges[i / 2] : random_double(rng);
-      if (nonneg) x = std::fabs(x);
+      if (nonneg && i >= 2 * n_edges) x = std::fabs(x);
       volatile double vx = x;
       const double u = up_step(vx);
       const double d = down_step(vx);

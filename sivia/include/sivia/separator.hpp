@@ -2,11 +2,10 @@
 // point of X (like a contractor) and classifies what is left (like an inclusion test): kOutside
 // when nothing of X is left (x may then be anything, empty included), kInside when every point of
 // the contracted x lies in X, kUnknown otherwise (always correct). One object that does both can
-// share the work: a problem-specific projection that already knows which constraints hold on the
-// whole box skips those, and the separate test that would recompute the same bounds (the
-// cosine-law separator in tests/sivia/cosine_law.hpp). The name follows Jaulin and Desrochers'
-// separators (2014), of which this is the outer half with the verdict. Separators run in several
-// threads at once and must not keep mutable state.
+// share the work: a projection that has found which constraints hold on the whole box need not
+// test those again (the cosine-law separator in tests/sivia/cosine_law.hpp). The name follows
+// Jaulin and Desrochers' separators (2014), of which this is the outer half with the verdict.
+// Separators run in several threads at once and must not keep mutable state.
 #pragma once
 
 #include <concepts>
