@@ -109,6 +109,14 @@ Interval arcsec_to_rad(const Interval& arcseconds) {
   return arcseconds * (pi() / Interval(648000.0));
 }
 
+Interval decimal_mod(double v, double period) {
+  if (!std::isfinite(v)) return Interval::entire();
+  const double r = std::fmod(v, period);
+  const double a = std::fabs(v);
+  const double ulp = next_up(a) - a;  // exact: neighbours differ by a power of two
+  return Interval(r) + Interval(-ulp, ulp);
+}
+
 Interval sin(const Interval& x) {
   return periodic(x, [](double v) { return std::sin(v); }, 1);
 }

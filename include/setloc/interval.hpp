@@ -130,7 +130,13 @@ class Interval {
   friend Interval operator+(const Interval& a, const Interval& b) { return Interval(a.v_ + b.v_); }
   friend Interval operator-(const Interval& a, const Interval& b) { return Interval(a.v_ - b.v_); }
   friend Interval operator*(const Interval& a, const Interval& b) { return Interval(a.v_ * b.v_); }
-  friend Interval operator/(const Interval& a, const Interval& b) { return Interval(a.v_ / b.v_); }
+  // x / [0, 0] is the whole line, not empty: as the limit of x / y for y -> 0
+  // it may be anything, and an empty result from non-empty operands would
+  // read as "no solution" (Boost returns empty there).
+  friend Interval operator/(const Interval& a, const Interval& b) {
+    if (b.lo() == 0.0 && b.hi() == 0.0 && !a.is_empty()) return entire();
+    return Interval(a.v_ / b.v_);
+  }
   Interval& operator+=(const Interval& o) { return *this = *this + o; }
   Interval& operator-=(const Interval& o) { return *this = *this - o; }
   Interval& operator*=(const Interval& o) { return *this = *this * o; }
@@ -161,6 +167,22 @@ class Interval {
   }
   detail::BoostInterval v_;
 };
+
+// Numbers read from text (a scene's JSON, a CSV row): the parser gives the
+// double nearest the decimal (0.3 becomes 0.299999999999999988898), within
+// half an ulp of it (assumption A5 in docs/guarantee.md); these enclose the
+// decimal itself, one ulp either side.
+// decimal(v): the decimal whose nearest double is v.
+inline Interval decimal(double v) { return Interval::around(v); }
+// decimal_bound(b): [-b, b] for a bound b >= 0 given as a decimal.
+inline Interval decimal_bound(double b) {
+  const double u = detail::next_up(b);
+  return {-u, u};
+}
+// decimal_mod(v, period): the decimal nearest v reduced modulo period (an
+// angle in degrees, say). fmod is exact, but the decimal may differ from v
+// by half an ulp of v, which for a large v is more than an ulp of the result.
+Interval decimal_mod(double v, double period);
 
 // Namespace-scope declarations of the friends above, so that qualified calls
 // (setloc::hull) find them too.

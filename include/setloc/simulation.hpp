@@ -42,6 +42,11 @@ struct SimulationOptions {
   // model noise alpha of eq. 14: it changes every r_k by at most as much).
   double model_noise = 0.0;
   bool tracked = true;
+  // A near pass when > 0: the sensor starts on a level plane at the height of
+  // a random beacon, on a straight line (before drift) that passes this close
+  // to the beacon halfway along the stops; the initial range must then hold
+  // only the first stop's distances, and later ones may fall below it.
+  double pass_distance = 0.0;
   double range_min = 1.0;
   double range_max = 200.0;
   Mounting sensor_in_vehicle;

@@ -6,26 +6,54 @@
 namespace setloc {
 namespace {
 
-// The range of h(r) = g(c, r) = r / c + (c^2 - D) / (c r) over r in [r], for
-// the point c and D in [D]: increasing when c^2 <= D, else convex with its
-// minimum 2 sqrt(c^2 - D) / c at r = sqrt(c^2 - D). The maximum of either
-// shape is at an end point.
-Interval edge_range(const Interval& c, const Interval& r, const Interval& D) {
-  // At a point r: (r^2 + c^2 - D) / (c r), one division (r is a point, so no
-  // dependency is lost by the rewriting).
-  const Interval c2 = sqr(c);
-  auto h = [&](const Interval& rr, const Interval& dd) { return (sqr(rr) + c2 - dd) / (c * rr); };
-  const Interval rlo(r.lo()), rhi(r.hi());
-  // g decreases in D: the minimum takes D's upper end, the maximum its lower end.
-  const Interval dmin(D.hi()), dmax(D.lo());
-  double lo = std::fmin(h(rlo, dmin).lo(), h(rhi, dmin).lo());
-  const Interval k = c2 - dmin;
-  if (k.hi() > 0.0) {
-    const Interval root = sqrt(k);
-    if (root.intersects(r)) lo = std::fmin(lo, (Interval(2.0) * root / c).lo());
+constexpr double kMax = std::numeric_limits<double>::max();
+
+// The range of h(t) = g(c, t) = t / c + (c^2 - D) / (c t) over t in [r], for the
+// point c >= 0 and D in [D] (D > 0), on the closure of the domain t, c > 0:
+// - c > 0: h is increasing when c^2 <= D, else convex with its minimum
+//   2 sqrt(c^2 - D) / c at t = sqrt(c^2 - D); its maximum is at an end point.
+//   As t -> 0, h -> +inf when c^2 > D, -inf when c^2 < D, and 0 when c^2 = D
+//   (then h = t / c).
+// - c = 0 (the sensor at beacon i): g is unbounded next to the edge. As c -> 0,
+//   h -> +inf where t^2 > D and -inf where t^2 < D, and near t^2 = D every
+//   value is reached: the range is the whole line when some t in [r] has t^2
+//   in [D].
+// A limit +inf (-inf) is returned as [max double, +inf] ([-inf, -max double]),
+// so that the result is never empty and hulls keep it.
+Interval edge_range(double c, const Interval& r, const Interval& D) {
+  if (r.is_empty() || D.is_empty()) return Interval::empty();
+  if (!std::isfinite(c) || !r.is_bounded()) return Interval::entire();
+  if (c == 0.0) {
+    const Interval t2 = sqr(r);
+    if (t2.intersects(D)) return Interval::entire();
+    return t2.lo() > D.hi() ? Interval(kMax, detail::kInf) : Interval(-detail::kInf, -kMax);
   }
-  const double hi = std::fmax(h(rlo, dmax).hi(), h(rhi, dmax).hi());
-  return {lo, hi};
+  const Interval ci(c);
+  const Interval c2 = sqr(ci);
+  // At a point t > 0: (t^2 + c^2 - D) / (c t), one division (t is a point, so
+  // no dependency is lost by the rewriting).
+  auto h = [&](double t, double dd) { return (sqr(Interval(t)) + c2 - Interval(dd)) / (ci * Interval(t)); };
+  // g decreases in D: the minimum takes D's upper end, the maximum its lower end.
+  const Interval kmin = c2 - Interval(D.hi()), kmax = c2 - Interval(D.lo());
+  double lo = detail::kInf, hi = -detail::kInf;
+  for (const double t : {r.lo(), r.hi()}) {
+    if (t > 0.0) {
+      lo = std::fmin(lo, h(t, D.hi()).lo());
+      hi = std::fmax(hi, h(t, D.lo()).hi());
+      continue;
+    }
+    // The limit t -> 0: +inf, -inf or 0 by the sign of c^2 - D. Where the
+    // sign is not settled, the bound takes the safe side.
+    if (kmin.lo() < 0.0) lo = -detail::kInf;
+    else if (!(kmin.lo() > 0.0)) lo = std::fmin(lo, 0.0);
+    if (kmax.hi() > 0.0) hi = detail::kInf;
+    else if (!(kmax.hi() < 0.0)) hi = std::fmax(hi, 0.0);
+  }
+  if (kmin.hi() > 0.0) {
+    const Interval root = sqrt(kmin);
+    if (root.intersects(r)) lo = std::fmin(lo, (Interval(2.0) * root / ci).lo());
+  }
+  return {lo == detail::kInf ? kMax : lo, hi == -detail::kInf ? -kMax : hi};
 }
 
 // Whether the edge r_i = c, r_j in [rj] may meet the feasible region. "Yes"
@@ -38,7 +66,7 @@ bool edge_feasible(double c, const Interval& rj, const DistanceConstraint& k) {
     const double g = (r * r + c * c - d2) / (c * r);
     if (k.a.lo() <= g && g <= k.a.hi()) return true;
   }
-  return edge_range(Interval(c), rj, k.d2).intersects(k.a);
+  return edge_range(c, rj, k.d2).intersects(k.a);
 }
 
 // Adds to *hull the roots x in [x] of x^2 - A y x + y^2 - D = 0 (the curve
@@ -72,10 +100,12 @@ void add_tangent(double A, const Interval& D, const Interval& x, const Interval&
 }  // namespace
 
 Interval g_range(const Interval& ri, const Interval& rj, const Interval& d2) {
-  // No interior critical point (d > 0): extrema lie on the four edges.
-  Interval r = hull(edge_range(Interval(ri.lo()), rj, d2), edge_range(Interval(ri.hi()), rj, d2));
-  r = hull(r, edge_range(Interval(rj.lo()), ri, d2));
-  return hull(r, edge_range(Interval(rj.hi()), ri, d2));
+  if (ri.is_empty() || rj.is_empty()) return Interval::empty();
+  // No interior critical point (d > 0): extrema lie on the four edges (or are
+  // the limits there, where an edge is r = 0).
+  Interval r = hull(edge_range(ri.lo(), rj, d2), edge_range(ri.hi(), rj, d2));
+  r = hull(r, edge_range(rj.lo(), ri, d2));
+  return hull(r, edge_range(rj.hi(), ri, d2));
 }
 
 Interval project_distance(const Interval& ri, const Interval& rj, const DistanceConstraint& c) {

@@ -10,6 +10,29 @@ DistanceSystem distance_system(const std::array<Interval, 3>& a, const std::arra
   return s;
 }
 
+Box3 range_box(const Scene& scene) {
+  return Box3::filled(hull(decimal(scene.range_min), decimal(scene.range_max)));
+}
+
+Interval odometry_interval(double odometry, double odometry_error) {
+  return decimal(odometry) + decimal_bound(odometry_error);
+}
+
+Box3 predict(const Box3& r, const std::array<Interval, 3>& c, const Interval& delta,
+             const Interval& alpha) {
+  const Interval non_negative(0.0, detail::kInf);
+  Box3 out;
+  for (int k = 0; k < 3; ++k) {
+    // 1 - c^2 >= 0 in exact arithmetic; rounding may leave a negative lower
+    // bound, which is dropped. A negative delta (the odometry's bound reaching
+    // below 0) is a move backwards, for which the formula holds as well.
+    const Interval rr = sqrt(sqr(r[k] - delta * c[k]) +
+                             sqr(delta) * intersect(Interval(1.0) - sqr(c[k]), non_negative));
+    out[k] = intersect(rr + alpha, non_negative);
+  }
+  return out;
+}
+
 void DistanceContractor::contract(Box3& x) const {
   for (int round = 0; round < 4; ++round) {
     bool shrunk = false;

@@ -9,6 +9,7 @@
 
 #include "setloc/locate/distance_constraint.hpp"
 #include "setloc/measurement.hpp"
+#include "setloc/scene.hpp"
 #include "sivia/box.hpp"
 #include "sivia/inclusion_test.hpp"
 
@@ -75,5 +76,22 @@ class UnionOfBoxesTest {
  private:
   const std::vector<Box3>* boxes_;
 };
+
+// The search box of stop 0, [range_min, range_max]^3 as decimals (outward).
+Box3 range_box(const Scene& scene);
+
+// The travelled distance within its bound, both read as decimals (outward).
+Interval odometry_interval(double odometry, double odometry_error);
+
+// Prediction (eq. 13): every r' = |B_k - C'| for a sensor C' reached from a
+// sensor C with distances r in [r] by a straight move delta in [delta] along
+// its xS axis plus a drift of length <= alpha.hi: with c_k = cos(l) cos(s) of
+// beacon k's direction at C, r' = sqrt(r^2 + delta^2 - 2 c_k delta r) + alpha,
+// written as sqrt((r - delta c_k)^2 + delta^2 (1 - c_k^2)) so that r appears
+// once, and kept in [0, +inf): a distance may reach 0 (the sensor next to a
+// beacon). Domain: [r] in [0, +inf], [c] in [-1, 1], any [delta] (a negative
+// delta is a move backwards).
+Box3 predict(const Box3& r, const std::array<Interval, 3>& c, const Interval& delta,
+             const Interval& alpha);
 
 }  // namespace setloc::locate_detail

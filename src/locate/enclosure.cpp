@@ -15,7 +15,8 @@ IVec3 normalized(const IVec3& v) {
   const Interval unit(-1.0, 1.0);
   return {intersect(v[0] / n, unit), intersect(v[1] / n, unit), intersect(v[2] / n, unit)};
 }
-IVec3 point(const Eigen::Vector3d& p) { return {Interval(p[0]), Interval(p[1]), Interval(p[2])}; }
+// A point read from the scene: each coordinate the decimal it was written as.
+IVec3 point(const Eigen::Vector3d& p) { return {decimal(p[0]), decimal(p[1]), decimal(p[2])}; }
 
 // Columns x, y, z of the triangle frame (see pose.hpp), as a matrix row by row.
 IMat3 frame(const IVec3& p0, const IVec3& p1, const IVec3& p2) {
@@ -45,8 +46,8 @@ IVec3 times(const IMat3& a, const IVec3& v) {
 
 // Rz(yaw) Ry(pitch) Rx(roll), rigorous.
 IMat3 rotation_rpy(const Eigen::Vector3d& rpy_deg) {
-  const Interval r = deg_to_rad(Interval(rpy_deg[0])), p = deg_to_rad(Interval(rpy_deg[1])),
-                 y = deg_to_rad(Interval(rpy_deg[2]));
+  const Interval r = deg_to_rad(decimal(rpy_deg[0])), p = deg_to_rad(decimal(rpy_deg[1])),
+                 y = deg_to_rad(decimal(rpy_deg[2]));
   const Interval cr = cos(r), sr = sin(r), cp = cos(p), sp = sin(p), cy = cos(y), sy = sin(y);
   IMat3 R;
   R[0] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr};

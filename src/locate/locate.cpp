@@ -59,6 +59,7 @@ double ms_since(Clock::time_point t0) {
 // Everything one stop's candidates are built from.
 struct StopContext {
   const Scene* scene;
+  int stop = 0;
   StopIntervals intervals;
   std::array<Eigen::Vector3d, 3> directions;  // measured unit vectors
   std::array<Interval, 3> d2;
@@ -68,6 +69,7 @@ struct StopContext {
 StopContext stop_context(const Scene& scene, int stop) {
   StopContext c;
   c.scene = &scene;
+  c.stop = stop;
   c.intervals = stop_intervals(scene.stops[stop], scene);
   for (int m = 0; m < 3; ++m) c.directions[m] = unit_vector(scene.stops[stop].measurements[m]);
   c.d2 = squared_beacon_distances(scene);
@@ -257,18 +259,6 @@ int association_index(const Association& m) {
   return 0;
 }
 
-// Prediction (eq. 13): r_k' = sqrt(r_k^2 + delta^2 - 2 c_k delta r_k) + alpha with
-// c_k = cos(l) cos(s) of beacon k's direction at the previous stop, written as
-// sqrt((r_k - delta c_k)^2 + delta^2 (1 - c_k^2)) so that r_k appears once.
-Box3 predict(const Box3& r, const std::array<Interval, 3>& c, const Interval& delta, const Interval& alpha) {
-  Box3 out;
-  for (int k = 0; k < 3; ++k) {
-    const Interval rr = sqrt(sqr(r[k] - delta * c[k]) + sqr(delta) * (Interval(1.0) - sqr(c[k])));
-    out[k] = intersect(rr + alpha, Interval(0.0, detail::kInf));
-  }
-  return out;
-}
-
 // Every elevation interval holds 0: the planar case.
 bool level_with_beacons(const StopContext& ctx) {
   for (const DirectionBox& d : ctx.intervals.directions) {
@@ -314,71 +304,62 @@ std::vector<PlanarFix> planar_fixes(const StopContext& ctx) {
   return out;
 }
 
-}  // namespace
-
-LocateResult locate(const Scene& scene, const LocateOptions& options) {
-  const auto start = Clock::now();
-  validate(scene);
-  if (const std::string why = options.invalid_reason(); !why.empty()) {
-    throw InvalidInput("options", why);
-  }
-  LocateResult result;
-  Budget budget(options, start);
-  double paving_ms = 0.0;
-  const Box3 range = Box3::filled(Interval(scene.range_min, scene.range_max));
-
-  // Stop 0: the six associations over the range box.
-  StopContext ctx = stop_context(scene, 0);
-  StopResult first;
+// One stop's candidates and whether a limit cut the stop short.
+struct StopUpdate {
+  StopResult stop;
   bool incomplete = false;
   std::string why;
+};
+
+// The update of one stop with the given method: at stop 0 (prev == nullptr)
+// the six associations over the range box; later, every candidate of prev
+// predicted through the odometry (eq. 13) and paved again, with the
+// associations it may have at this stop, inside its predicted boxes.
+StopUpdate update_stop(const StopContext& ctx, const StopContext* prev_ctx, const StopResult* prev,
+                       const Box3& range, const LocateOptions& options, PavingMethod method,
+                       Budget* budget, LocateStats* stats, double* paving_ms) {
+  LocateOptions o = options;
+  o.method = method;
+  StopUpdate u;
   const auto roots = p3p_roots(ctx);
-  for (int a = 0; a < 6; ++a) {
-    const auto t = Clock::now();
-    PavedSet set = pave_association(ctx, kAssociations[a], range, nullptr, options, &budget, &result.stats);
-    paving_ms += ms_since(t);
+  auto add = [&](const Association& m, const PavedSet& set, int parent) {
     if (set.incomplete) {
-      incomplete = true;
-      why = set.why;
+      u.incomplete = true;
+      u.why = set.why;
     }
     for (const auto& comp : set.components) {
-      first.boxes += comp.count;
-      first.candidates.push_back(make_candidate(ctx, kAssociations[a], set.paving, comp, roots[a]));
+      u.stop.boxes += comp.count;
+      Candidate c = make_candidate(ctx, m, set.paving, comp, roots[association_index(m)]);
+      c.parent = parent;
+      u.stop.candidates.push_back(std::move(c));
     }
-
-    // The cross-check of the guarantee: every exact root inside the range box is covered.
-    for (const auto& root : roots[a]) {
-      bool in_range = true;
-      for (int k = 0; k < 3; ++k) in_range = in_range && range[k].interior_contains(root[k]);
-      if (!in_range) continue;
-      bool covered = false;
-      for (const auto& comp : set.components) covered = covered || holds_point(set.paving, comp, root);
-      if (!covered && !set.incomplete) ++result.stats.uncovered_roots;
+  };
+  if (prev == nullptr) {
+    for (int a = 0; a < 6; ++a) {
+      const auto t = Clock::now();
+      PavedSet set = pave_association(ctx, kAssociations[a], range, nullptr, o, budget, stats);
+      *paving_ms += ms_since(t);
+      add(kAssociations[a], set, -1);
+      // The cross-check of the guarantee: every exact root inside the range box is covered.
+      for (const auto& root : roots[a]) {
+        bool in_range = true;
+        for (int k = 0; k < 3; ++k) in_range = in_range && range[k].interior_contains(root[k]);
+        if (!in_range) continue;
+        bool covered = false;
+        for (const auto& comp : set.components) covered = covered || holds_point(set.paving, comp, root);
+        if (!covered && !set.incomplete) ++stats->uncovered_roots;
+      }
     }
-  }
-  first.planar = level_with_beacons(ctx);
-  if (first.planar) first.planar_fixes = planar_fixes(ctx);
-  result.stops.push_back(std::move(first));
-
-  // Later stops: predict each candidate, update with the new measurements.
-  int stop = 1;
-  for (; !incomplete && stop < static_cast<int>(scene.stops.size()); ++stop) {
-    const StopResult& prev = result.stops.back();
-    if (prev.candidates.empty()) break;
-    if (prev.candidates.size() == 1 && !options.all_stops) break;
-    const StopContext prev_ctx = ctx;
-    ctx = stop_context(scene, stop);
-    const auto stop_roots = p3p_roots(ctx);
-    const double odo = *scene.stops[stop].odometry;
-    const Interval delta(odo - scene.odometry_error, odo + scene.odometry_error);
-    const Interval alpha(-scene.model_noise, scene.model_noise);
-    StopResult next;
-    for (std::size_t ci = 0; ci < prev.candidates.size() && !incomplete; ++ci) {
-      const Candidate& cand = prev.candidates[ci];
+  } else {
+    const Scene& scene = *ctx.scene;
+    const Interval delta = locate_detail::odometry_interval(*scene.stops[ctx.stop].odometry, scene.odometry_error);
+    const Interval alpha = decimal_bound(scene.model_noise);
+    for (std::size_t ci = 0; ci < prev->candidates.size() && !u.incomplete; ++ci) {
+      const Candidate& cand = prev->candidates[ci];
       // x-components of beacon k's direction at the previous stop.
       std::array<Interval, 3> c;
       for (int k = 0; k < 3; ++k) {
-        const DirectionBox& d = prev_ctx.intervals.directions[cand.association[k]];
+        const DirectionBox& d = prev_ctx->intervals.directions[cand.association[k]];
         c[k] = cos(d.elevation) * cos(d.azimuth);
       }
       // The previous candidate's boxes (kept internally even without keep_boxes).
@@ -386,7 +367,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
       predicted.reserve(cand.box_list.size());
       Box3 h = Box3::empty();
       for (const RBox& b : cand.box_list) {
-        const Box3 p = predict(Box3(b), c, delta, alpha);
+        const Box3 p = locate_detail::predict(Box3(b), c, delta, alpha);
         predicted.push_back(p);
         h = hull(h, p);
       }
@@ -402,30 +383,80 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
       }
       for (const Association& m : next_assocs) {
         const auto t = Clock::now();
-        PavedSet set = pave_association(ctx, m, h, &predicted, options, &budget, &result.stats);
-        paving_ms += ms_since(t);
-        if (set.incomplete) {
-          incomplete = true;
-          why = set.why;
-        }
-        for (const auto& comp : set.components) {
-          next.boxes += comp.count;
-          Candidate nc = make_candidate(ctx, m, set.paving, comp, stop_roots[association_index(m)]);
-          nc.parent = static_cast<int>(ci);
-          next.candidates.push_back(std::move(nc));
-        }
-
+        PavedSet set = pave_association(ctx, m, h, &predicted, o, budget, stats);
+        *paving_ms += ms_since(t);
+        add(m, set, static_cast<int>(ci));
+        if (u.incomplete) break;
       }
     }
-    next.planar = level_with_beacons(ctx);
-    if (next.planar) next.planar_fixes = planar_fixes(ctx);
-    if (incomplete) {
+  }
+  u.stop.planar = level_with_beacons(ctx);
+  if (u.stop.planar) u.stop.planar_fixes = planar_fixes(ctx);
+  return u;
+}
+
+// "empty" is a statement the user acts on: before it is reported, the stop is
+// paved again with the natural inclusion function (bisect), which shares no
+// code with the contractor beyond the interval core. Boxes it finds replace
+// the empty result and are counted in stats.empty_overturned (a disagreement:
+// always 0 unless the fast method lost a solution).
+void recheck_if_empty(const StopContext& ctx, const StopContext* prev_ctx, const StopResult* prev,
+                      const Box3& range, const LocateOptions& options, Budget* budget,
+                      LocateStats* stats, double* paving_ms, StopUpdate* update) {
+  if (update->incomplete || !update->stop.candidates.empty()) return;
+  if (options.method == PavingMethod::kBisect) return;
+  ++stats->empty_rechecked;
+  StopUpdate again = update_stop(ctx, prev_ctx, prev, range, options, PavingMethod::kBisect, budget,
+                                 stats, paving_ms);
+  if (again.incomplete) {
+    again.why += " while checking with bisect that the stop has no solution";
+  } else if (!again.stop.candidates.empty()) {
+    ++stats->empty_overturned;
+  }
+  *update = std::move(again);
+}
+
+}  // namespace
+
+LocateResult locate(const Scene& scene, const LocateOptions& options) {
+  const auto start = Clock::now();
+  validate(scene);
+  if (const std::string why = options.invalid_reason(); !why.empty()) {
+    throw InvalidInput("options", why);
+  }
+  LocateResult result;
+  Budget budget(options, start);
+  double paving_ms = 0.0;
+  const Box3 range = locate_detail::range_box(scene);
+
+  // Stop 0: the six associations over the range box; later stops: each
+  // candidate predicted through the odometry, updated with the new
+  // measurements, until one candidate remains.
+  StopContext ctx = stop_context(scene, 0);
+  StopUpdate update = update_stop(ctx, nullptr, nullptr, range, options, options.method, &budget,
+                                  &result.stats, &paving_ms);
+  recheck_if_empty(ctx, nullptr, nullptr, range, options, &budget, &result.stats, &paving_ms, &update);
+  bool incomplete = update.incomplete;
+  std::string why = update.why;
+  result.stops.push_back(std::move(update.stop));
+  int stop = 1;
+  for (; !incomplete && stop < static_cast<int>(scene.stops.size()); ++stop) {
+    const StopResult& prev = result.stops.back();
+    if (prev.candidates.empty()) break;
+    if (prev.candidates.size() == 1 && !options.all_stops) break;
+    const StopContext prev_ctx = ctx;
+    ctx = stop_context(scene, stop);
+    update = update_stop(ctx, &prev_ctx, &prev, range, options, options.method, &budget, &result.stats,
+                         &paving_ms);
+    recheck_if_empty(ctx, &prev_ctx, &prev, range, options, &budget, &result.stats, &paving_ms, &update);
+    if (update.incomplete) {
       // A limit cut this stop short: its candidates would not be a superset.
       // Report the stops before it, which are complete.
-      why += " during stop " + std::to_string(stop) + " (not reported)";
+      incomplete = true;
+      why = update.why + " during stop " + std::to_string(stop) + " (not reported)";
       break;
     }
-    result.stops.push_back(std::move(next));
+    result.stops.push_back(std::move(update.stop));
   }
 
   // Certificates for the first and the last reported stop (the ones a user

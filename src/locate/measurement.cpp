@@ -6,12 +6,13 @@ namespace setloc {
 
 DirectionBox direction_box(const Direction& d, double azimuth_error_arcsec,
                            double elevation_error_arcsec) {
-  const Interval az_err = arcsec_to_rad(Interval(-azimuth_error_arcsec, azimuth_error_arcsec));
-  const Interval el_err = arcsec_to_rad(Interval(-elevation_error_arcsec, elevation_error_arcsec));
-  const Interval elevation =
-      intersect(deg_to_rad(Interval(d.elevation_deg)) + el_err, Interval(-half_pi().hi(), half_pi().hi()));
-  // fmod is exact: reducing the degrees first keeps huge azimuths meaningful.
-  return {deg_to_rad(Interval(std::fmod(d.azimuth_deg, 360.0))) + az_err, elevation};
+  // Every number is the decimal it was written as (interval.hpp, decimal).
+  const Interval az_err = arcsec_to_rad(decimal_bound(azimuth_error_arcsec));
+  const Interval el_err = arcsec_to_rad(decimal_bound(elevation_error_arcsec));
+  const Interval elevation = intersect(deg_to_rad(decimal(d.elevation_deg)) + el_err,
+                                       Interval(-half_pi().hi(), half_pi().hi()));
+  // Reducing the degrees first keeps huge azimuths meaningful.
+  return {deg_to_rad(decimal_mod(d.azimuth_deg, 360.0)) + az_err, elevation};
 }
 
 std::array<Interval, 3> unit_vector(const DirectionBox& d) {
@@ -49,7 +50,7 @@ std::array<Interval, 3> squared_beacon_distances(const Scene& scene) {
     const auto& bi = scene.beacons[kBeaconPairs[p][0]];
     const auto& bj = scene.beacons[kBeaconPairs[p][1]];
     Interval s(0.0);
-    for (int c = 0; c < 3; ++c) s += sqr(Interval(bi[c]) - Interval(bj[c]));
+    for (int c = 0; c < 3; ++c) s += sqr(decimal(bi[c]) - decimal(bj[c]));
     d2[p] = s;
   }
   return d2;

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "setloc/error.hpp"
+#include "setloc/interval.hpp"
 
 namespace setloc {
 namespace {
@@ -45,6 +46,18 @@ void validate(const Scene& scene) {
       if ((scene.beacons[i] - scene.beacons[j]).norm() <= 1e-9 * scale || scale == 0.0) {
         throw InvalidInput("beacons", "beacons " + std::to_string(i) + " and " + std::to_string(j) +
                                           " coincide");
+      }
+    }
+  }
+  // The distance equations need d^2 > 0 in interval arithmetic (no interior
+  // critical point of g), with each coordinate the decimal it was written as.
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i + 1; j < 3; ++j) {
+      Interval d2(0.0);
+      for (int c = 0; c < 3; ++c) d2 += sqr(decimal(scene.beacons[i][c]) - decimal(scene.beacons[j][c]));
+      if (!(d2.lo() > 0.0)) {
+        throw InvalidInput("beacons", "beacons " + std::to_string(i) + " and " + std::to_string(j) +
+                                          " are closer than double precision resolves");
       }
     }
   }

@@ -70,7 +70,25 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
   // Initial sensor pose: on a tilted rolling plane, zS normal to it.
   const Eigen::Vector3d centroid = (s.beacons[0] + s.beacons[1] + s.beacons[2]) / 3.0;
   Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
-  for (;;) {
+  for (; o.pass_distance > 0.0;) {
+    const Eigen::Vector3d& near = s.beacons[(*rng)() % 3];
+    const double heading = 2 * std::numbers::pi * u(*rng);
+    const Eigen::Vector3d along(std::cos(heading), std::sin(heading), 0.0), side(-along.y(), along.x(), 0.0);
+    // closest approach between the middle stops, on either side of the beacon
+    const double before = o.step * (0.5 * (o.stops - 1) + (u(*rng) - 0.5));
+    const double offset = ((*rng)() & 1 ? 1.0 : -1.0) * o.pass_distance;
+    const Eigen::Vector3d pos = near - before * along + offset * side;
+    bool ok = true;
+    for (const auto& b : s.beacons) {
+      const double d = (b - pos).norm();
+      ok = ok && d > o.range_min && d < o.range_max;
+    }
+    if (!ok) continue;
+    world_T_sensor.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    world_T_sensor.translation() = pos;
+    break;
+  }
+  for (; o.pass_distance <= 0.0;) {
     const double ang = 2 * std::numbers::pi * u(*rng), rad = o.sensor_max_distance * std::sqrt(u(*rng));
     const double h = o.sensor_min_height + (o.sensor_max_height - o.sensor_min_height) * u(*rng);
     const Eigen::Vector3d pos(centroid.x() + rad * std::cos(ang), centroid.y() + rad * std::sin(ang), h);

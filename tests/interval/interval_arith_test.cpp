@@ -85,8 +85,9 @@ TEST(IntervalArithmetic, SignedZerosBehaveAsZero) {
   EXPECT_TRUE((Interval(-0.0, 0.0) * Interval(1e308)).contains(0.0));
   EXPECT_TRUE(sqrt(Interval(-0.0, 4.0)).contains(0.0));
   EXPECT_TRUE(sqrt(Interval(-0.0, 4.0)).contains(2.0));
-  // No real x satisfies x * 0 = 1.
-  EXPECT_TRUE((Interval(1.0) / Interval(-0.0, 0.0)).is_empty());
+  // No real x satisfies x * 0 = 1, but as the limit of 1 / y for y -> 0 the
+  // quotient may be anything: the whole line, never an empty "no solution".
+  EXPECT_EQ(Interval(1.0) / Interval(-0.0, 0.0), Interval::entire());
 }
 
 TEST(IntervalArithmetic, HugeMagnitudesOverflowToInfiniteBoundsNotToEmpty) {

@@ -233,6 +233,9 @@ json result_to_json(const LocateResult& r) {
             {"stats",
              {{"boxes_evaluated", r.stats.boxes_evaluated},
               {"bisections", r.stats.bisections},
+              {"uncovered_roots", r.stats.uncovered_roots},
+              {"empty_rechecked", r.stats.empty_rechecked},
+              {"empty_overturned", r.stats.empty_overturned},
               {"paving_ms", r.stats.paving_ms},
               {"total_ms", r.stats.total_ms}}}};
   if (r.pose) {

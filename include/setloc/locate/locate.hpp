@@ -93,6 +93,12 @@ struct LocateStats {
   // P3P roots of the measured angles inside the range box at stop 0 that no
   // candidate of their association holds: always 0 unless the guarantee broke.
   std::size_t uncovered_roots = 0;
+  // Stops whose paving came out empty and were paved again with the natural
+  // inclusion function (bisect) before "empty" was reported, and of those the
+  // ones where bisect found boxes (they are reported instead): always 0
+  // unless the fast method lost a solution.
+  std::size_t empty_rechecked = 0;
+  std::size_t empty_overturned = 0;
   double paving_ms = 0.0;
   double total_ms = 0.0;
 };
