@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds setloc (Release), and runs the main job on
 # the bundled example: the guaranteed 3-D initial pose of a vehicle from three
-# indistinguishable beacons over one-metre moves (paper 001, §3.2 and §4.3).
+# indistinguishable beacons over one-metre moves (Bouvet & Garcia 2001, §3.2 and §4.3).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/bootstrap.sh

@@ -1,4 +1,4 @@
-// Geometric dilution of precision (Kelly, paper 002): for z = h(x) with a square
+// Geometric dilution of precision (Kelly 2004): for z = h(x) with a square
 // Jacobian H = dh/dx, GDOP = |det H^-1| (eq. 12) and, for C_z = sigma^2 I,
 // C_x = sigma^2 H^-1 H^-T (eq. 10). Closed forms, theta the angle between the
 // lines of sight and r_i the ranges: two ranges 1 / |sin theta| (Fig. 4); two

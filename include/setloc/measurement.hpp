@@ -1,4 +1,4 @@
-// From measured directions with error bounds to the intervals of paper 001:
+// From measured directions with error bounds to the intervals of Bouvet & Garcia 2001:
 // a_ij = 2 cos(angle between directions i and j) (eq. 5), enclosed as
 // 2 [cos(s_i - s_j) - 2 cos s_i cos s_j sin^2((l_i - l_j) / 2)], which is
 // eq. 5 rearranged so that each azimuth difference appears once.
@@ -26,7 +26,7 @@ std::array<Interval, 3> unit_vector(const DirectionBox& d);
 // Enclosure of 2 cos(angle between the two directions), within [-2, 2].
 Interval two_cos_between(const DirectionBox& a, const DirectionBox& b);
 
-// Beacon k is seen as measurement m[k] (paper 001, eq. 11: abc, acb, ...).
+// Beacon k is seen as measurement m[k] (Bouvet & Garcia 2001, eq. 11: abc, acb, ...).
 using Association = std::array<int, 3>;
 inline constexpr std::array<Association, 6> kAssociations = {
     {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}}};

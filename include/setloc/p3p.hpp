@@ -1,7 +1,7 @@
 // Closed-form P3P, Lambda Twist (Persson & Nordberg, ECCV 2018): all λ > 0 with
-// λ_i f_i = R X_i + t, from λ_i² + λ_j² − 2 λ_i λ_j cos θ_ij = d_ij² (paper 001, eq. 4): a
-// degenerate member of the pencil of two homogeneous conics (one real root of a cubic) splits into
-// two planes, each holding at most two solution rays. Bearings f_i may point anywhere on the
+// λ_i f_i = R X_i + t, from λ_i² + λ_j² − 2 λ_i λ_j cos θ_ij = d_ij² (Bouvet & Garcia 2001, eq. 4):
+// a degenerate member of the pencil of two homogeneous conics (one real root of a cubic) splits
+// into two planes, each holding at most two solution rays. Bearings f_i may point anywhere on the
 // sphere. Preconditions: non-collinear world points, distinct bearings; otherwise no solution.
 #pragma once
 
@@ -26,7 +26,7 @@ int p3p_distances(const std::array<Eigen::Vector3d, 3>& bearings,
 int p3p(const std::array<Eigen::Vector3d, 3>& bearings,
         const std::array<Eigen::Vector3d, 3>& world_points, std::vector<P3PPose>* out);
 
-// Indistinguishable beacons (paper 001, eq. 11): world point k seen along
+// Indistinguishable beacons (Bouvet & Garcia 2001, eq. 11): world point k seen along
 // bearings[association[k]]; pose.lambda[k] belongs to world point k.
 struct P3PAssociatedPose {
   std::array<int, 3> association;

@@ -1,7 +1,7 @@
 // A recorded localization problem: three beacons in the world frame F0, the
 // theodolite's bounded errors, and a sequence of stops, each with the three
 // (unlabelled) beacon directions measured in the sensor frame FS:
-// azimuth = atan2(yS, xS), elevation = atan(zS / hypot(xS, yS)) (paper 001, eq. 1).
+// azimuth = atan2(yS, xS), elevation = atan(zS / hypot(xS, yS)) (Bouvet & Garcia 2001, eq. 1).
 // Angles are kept in the units they were recorded in (degrees, arc seconds)
 // so that the conversion to radians is done once, with outward rounding.
 #pragma once

@@ -1,6 +1,6 @@
 // Seeded synthetic scenes with known truth, for tests, benchmarks and the
 // Monte Carlo study: three beacons, a sensor moved in straight steps along its
-// own xS axis on a plane normal to zS (the motion model of paper 001, §4.1),
+// own xS axis on a plane normal to zS (the motion model of Bouvet & Garcia 2001, §4.1),
 // measurements with errors drawn within (or exactly at) the stated bounds.
 #pragma once
 

@@ -43,7 +43,7 @@ class DistanceTest {
   DistanceSystem s_;
 };
 
-// Paper 001 eq. 4 with every operator replaced by its interval extension:
+// Bouvet & Garcia 2001, eq. 4 with every operator replaced by its interval extension:
 // [g] = [ri]/[rj] + [rj]/[ri] - [d2]/([ri][rj]).
 class NaturalDistanceTest {
  public:

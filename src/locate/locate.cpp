@@ -390,7 +390,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
         predicted.push_back(p);
         h = hull(h, p);
       }
-      // The range bounds the initial box only (paper 001, eq. 12): later
+      // The range bounds the initial box only (Bouvet & Garcia 2001, eq. 12): later
       // stops keep every predicted distance, however near a beacon.
       if (h.is_empty()) continue;
       if (options.prediction == Prediction::kHull) predicted.assign(1, h);

@@ -1,7 +1,7 @@
-// Fast improved GGT: paper 000, Fig. 2, with every angle but the inputs kept as
-// a (cos, sin) pair. u = b1 - b2 is the ray of step 8 (angle phi, length L12),
-// w = b3 - b1; then L12 L31 (cos sigma, sin sigma) = (u.w, w x u) and the sines
-// and cosines of gamma = sigma - lambda31 follow by the difference formulas.
+// Fast improved GGT: Esteves, Carvalho & Couto 2006, Fig. 2, with every angle but the inputs kept
+// as a (cos, sin) pair. u = b1 - b2 is the ray of step 8 (angle phi, length L12), w = b3 - b1; then
+// L12 L31 (cos sigma, sin sigma) = (u.w, w x u) and the sines and cosines of gamma = sigma -
+// lambda31 follow by the difference formulas.
 #include "setloc/planar/ggt.hpp"
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Improved GGT, paper 000 Fig. 2 line by line in degrees, with the operators
+// Improved GGT, Esteves, Carvalho & Couto 2006, Fig. 2 line by line in degrees, with the operators
 // restored by papers/README.md. The only additions are the input checks, the
 // singular test on step 11 (num = den = 0 is the circle) and a loop in steps
 // 20-21: phi + tau - lambda1 reaches (-720, 360], one correction is not enough.

@@ -96,8 +96,8 @@ TEST(Simulate2dCli, TheDefaultStepCoversTheSquareWith1002001PointsAndSmallErrors
   expect_outputs(dir, 1001, r);
   const Summary s = read_summary(read_file(dir + "/summary.csv"));
   for (const char* c : {"noncollinear-ccw", "noncollinear-cw"}) {
-    // Paper 000, Sec. IV: with a 1 degree goniometer the errors are small except
-    // near the circle through the beacons.
+    // Esteves, Carvalho & Couto 2006, Sec. IV: with a 1 degree goniometer the errors are small
+    // except near the circle through the beacons.
     EXPECT_LT(std::stod(s.at(c).at("median_position_error")), 1.0) << c;
     EXPECT_LT(std::stod(s.at(c).at("median_orientation_error_deg")), 1.0) << c;
     EXPECT_EQ(s.at(c).at("singular"), "0") << c;

@@ -1,4 +1,4 @@
-// The set observer over stops (paper 001 §4): prediction through the odometry,
+// The set observer over stops (Bouvet & Garcia 2001, §4): prediction through the odometry,
 // update with the new measurements, in tracked and untracked modes.
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-// The five beacon configurations of paper 000, Section IV, with exact bearings:
-// every solver recovers the pose to 1e-9 of the scene scale (heading to 1e-9
-// rad) away from the singular set, over seeded random poses, over the paper's
-// grid of the 100 x 100 square, in every beacon order.
+// The five beacon configurations of Esteves, Carvalho & Couto 2006, Section IV, with exact
+// bearings: every solver recovers the pose to 1e-9 of the scene scale (heading to 1e-9 rad) away
+// from the singular set, over seeded random poses, over the paper's grid of the 100 x 100 square,
+// in every beacon order.
 #include <gtest/gtest.h>
 
 #include <algorithm>

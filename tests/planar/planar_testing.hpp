@@ -36,7 +36,7 @@ struct NamedSolver {
 inline const std::array<NamedSolver, 3> kSolvers = {
     {{"Ggt", &ggt}, {"GgtReference", &ggt_reference}, {"Total", &total}}};
 
-// The five beacon configurations of paper 000, Section IV, in a 100 x 100
+// The five beacon configurations of Esteves, Carvalho & Couto 2006, Section IV, in a 100 x 100
 // square (its positions are not in the text). The collinear ones lie on the
 // line y = 20 + 0.75 (x - 10), exactly representable.
 struct Configuration {

@@ -1,7 +1,7 @@
-// Paper 000, Section IV, step II: bearings rounded to whole degrees (a 1 degree
-// goniometer, errors within +-0.5 degree). GGT and ToTal solve the same three
-// equations, so they must return the same fix up to rounding times the gain of
-// the covariance; and both stay within the first-order error bound.
+// Esteves, Carvalho & Couto 2006, Section IV, step II: bearings rounded to whole degrees (a 1
+// degree goniometer, errors within +-0.5 degree). GGT and ToTal solve the same three equations, so
+// they must return the same fix up to rounding times the gain of the covariance; and both stay
+// within the first-order error bound.
 #include <gtest/gtest.h>
 
 #include <random>

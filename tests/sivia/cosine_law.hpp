@@ -1,6 +1,6 @@
 // Test and benchmark problem, the real workload of the 3-D localisation: the distances
 // r = (r1, r2, r3) from a sensor to three beacons given [a_ij], twice the cosines of the angles
-// between the measured directions (paper 001 eqs. 4, 5, 9):
+// between the measured directions (Bouvet & Garcia 2001, eqs. 4, 5, 9):
 //   r_i² + r_j² - a r_i r_j = d_ij² for some a ∈ [a_ij], d² ∈ [d_ij²], pairs (1,2), (2,3), (3,1).
 // With r > 0 the term is decreasing in a, so the constraint is the ring between two ellipses,
 // Q(a_hi) <= d²_hi and Q(a_lo) >= d²_lo; in u = r_i + r_j, v = r_i - r_j the ellipses are
@@ -39,7 +39,8 @@ struct CosineLawProblem {
 // Three beacons about 30 m apart seen from about 50 m by a theodolite at the origin; the measured
 // azimuths and elevations are the true ones plus a seeded uniform error within ±noise_arcsec, and
 // the intervals are the measurements ± noise_arcsec (so they hold the truth). `association` gives
-// the measurement taken for each beacon (paper 001 eq. 11); only the identity holds the truth.
+// the measurement taken for each beacon (Bouvet & Garcia 2001, eq. 11); only the identity holds the
+// truth.
 inline CosineLawProblem make_cosine_law_problem(std::uint64_t seed, double noise_arcsec = 100.0,
                                                 std::array<int, 3> association = {0, 1, 2}) {
   const std::array<std::array<double, 3>, 3> beacons = {

@@ -248,7 +248,7 @@ T parse_choice(const std::string& text, const char* option,
 CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
   auto* cmd = app.add_subcommand(
       "gdop",
-      "Map of the geometric dilution of precision (Kelly, paper 002) over a region, on a\n"
+      "Map of the geometric dilution of precision (Kelly 2004) over a region, on a\n"
       "logarithmic colour scale (pale = precise, dark = imprecise), beacons marked.\n"
       "Models: range (two ranges, beacons 1-2): GDOP = |det H^-1| = 1/|sin theta|;\n"
       "bearing (two bearings, known heading, beacons 1-2): GDOP = r1 r2/|sin theta|;\n"

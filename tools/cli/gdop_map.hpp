@@ -1,4 +1,4 @@
-// `setloc gdop`: maps of Kelly's geometric dilution of precision (paper 002)
+// `setloc gdop`: maps of the geometric dilution of precision of Kelly (2004)
 // over a region (../shared/spec/cli.md): the closed forms of setloc/gdop.hpp,
 // or the standard deviations of C_x = sigma^2 H^-1 H^-T, on a log colour scale.
 #pragma once

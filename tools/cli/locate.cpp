@@ -247,7 +247,8 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   auto* cmd = app.add_subcommand(
       "locate",
       "Guaranteed 3-D initial pose from the azimuth/elevation of three indistinguishable\n"
-      "beacons (paper 001): every pose consistent with the error bounds, as candidates,\n"
+      "beacons (Bouvet & Garcia 2001): every pose consistent with the error bounds, as "
+      "candidates,\n"
       "pruned over the scene's stops until one remains. Input: a scene as JSON (see\n"
       "../shared/spec/cli.md); output: one JSON object (with --jsonl: one per line).");
   cmd->add_option("--epsilon", o->epsilon, "Paving precision in metres (default: the scene's, else 0.1)")
@@ -258,11 +259,13 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
           std::map<std::string, PavingMethod>{{"contract", PavingMethod::kContract},
                                               {"bisect", PavingMethod::kBisect}},
           CLI::ignore_case));
-  cmd->add_option("--prediction", o->engine.prediction,
-                  "boxes: predict every box (default); hull: one hull per candidate (paper 001)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, Prediction>{{"boxes", Prediction::kBoxes}, {"hull", Prediction::kHull}},
-          CLI::ignore_case));
+  cmd->add_option(
+         "--prediction", o->engine.prediction,
+         "boxes: predict every box (default); hull: one hull per candidate (Bouvet & Garcia 2001)")
+      ->transform(
+          CLI::CheckedTransformer(std::map<std::string, Prediction>{{"boxes", Prediction::kBoxes},
+                                                                    {"hull", Prediction::kHull}},
+                                  CLI::ignore_case));
   cmd->add_flag("--jsonl", o->jsonl, "One scene per input line, one result per output line, in order");
   cmd->add_flag("--all-stops", o->engine.all_stops, "Process every stop, even after a unique candidate");
   cmd->add_option("--threads", o->engine.threads, "Worker threads (default: all cores)")

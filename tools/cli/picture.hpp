@@ -1,5 +1,5 @@
 // Pictures of a localization run (SVG): per stop, the subpaving projected on
-// (r1, r2), (r1, r3), (r2, r3) coloured by candidate (paper 001, Figs. 2, 5),
+// (r1, r2), (r1, r3), (r2, r3) coloured by candidate (Bouvet & Garcia 2001, Figs. 2, 5),
 // and a top view of the beacons with every candidate's position box and pose
 // (Figs. 3, 6).
 #pragma once

@@ -509,11 +509,12 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
   }
   auto* cmd = app.add_subcommand(
       "simulate2d",
-      "The improved-GGT paper's simulation study (paper 000, Section IV): a robot at every\n"
-      "point (i step, j step) of the square [0,SIDE]^2 (SIDE 100; at most 2001 points a side)\n"
-      "with a random heading (seeded, the same for any --threads; uniform in\n"
-      "(-180, 180]) measures the bearings of three beacons, rounds them to the goniometer\n"
-      "resolution and computes its pose. Position error = distance from the true position;\n"
+      "The simulation study of the improved GGT (Esteves, Carvalho & Couto 2006, Section IV;\n"
+      "see docs/references.md): a robot at every point (i step, j step) of the square\n"
+      "[0,SIDE]^2 (SIDE 100; at most 2001 points a side) with a random heading (seeded, the\n"
+      "same for any --threads; uniform in (-180, 180]) measures the bearings of three\n"
+      "beacons, rounds them to the goniometer resolution and computes its pose. Position\n"
+      "error = distance from the true position;\n"
       "orientation error = |computed - true heading| in degrees. Writes, per configuration\n"
       "NAME, DIR/NAME-position.png and DIR/NAME-orientation.png (grey maps, darker = larger\n"
       "error; the scale saturates at the --clip-percentile of the errors; points without a\n"

@@ -1,5 +1,5 @@
 // Uniqueness certificate for a candidate (parametric Krawczyk test): with
-// F(r, a) = g(r) - a (paper 001, eq. 7), m = mid [x], Y ~ J(m)^-1,
+// F(r, a) = g(r) - a (Bouvet & Garcia 2001, eq. 7), m = mid [x], Y ~ J(m)^-1,
 //   K = m - Y F(m, [a]) + (I - Y J([x])) ([x] - m).
 // K inside the interior of [x] proves that for every a in [a] the box [x] holds
 // exactly one r with g(r) = a (Krawczyk 1969; Neumaier 1990, Thm 5.1.8).

@@ -1,4 +1,4 @@
-// One distance equation of paper 001 (eq. 4): d^2 = r_i^2 + r_j^2 - a r_i r_j,
+// One distance equation of Bouvet & Garcia 2001 (eq. 4): d^2 = r_i^2 + r_j^2 - a r_i r_j,
 // for some a in [a] and d^2 in [d2], with r_i, r_j > 0. Equivalently
 // g(r_i, r_j) = (r_i^2 + r_j^2 - d^2) / (r_i r_j) lies in [a]. Both functions
 // below are exact up to outward rounding: they evaluate g and the constraint's

@@ -1,4 +1,4 @@
-// Guaranteed 3-D initial localization from unlabelled beacons (paper 001):
+// Guaranteed 3-D initial localization from unlabelled beacons (Bouvet & Garcia 2001):
 // stop 0: R(0) = union over the six associations of {r in [range]^3 : g(r) in [a]}
 // (eq. 9, 11), split into connected components (candidates); later stops: each
 // candidate predicted through the odometry (eq. 13-16) and updated with the new
@@ -28,7 +28,7 @@ enum class PavingMethod {
 
 enum class Prediction {
   kBoxes,  // keep every predicted box (less inflation)
-  kHull,   // one hull per candidate, as in paper 001 §4.1
+  kHull,   // one hull per candidate, as in Bouvet & Garcia 2001, §4.1
 };
 
 struct LocateOptions {

@@ -1,4 +1,4 @@
-// The 6-DoF pose from the sensor-beacon distances (paper 001, eq. 6):
+// The 6-DoF pose from the sensor-beacon distances (Bouvet & Garcia 2001, eq. 6):
 // world_T_vehicle = world_T_beacons * (sensor_T_beacons)^-1 * sensor_T_vehicle,
 // where F_B is the frame on the three beacons (origin B1, x towards B2, z normal
 // to the beacon plane), built once from the world positions and once from the
@@ -43,7 +43,7 @@ Eigen::Isometry3d world_T_sensor_from_distances(const std::array<Eigen::Vector3d
 Pose vehicle_pose(const Eigen::Isometry3d& world_T_sensor, const Mounting& mounting,
                   const Eigen::Vector3d& r, const Association& m);
 
-// Newton-Raphson on a = g(r) (paper 001, eq. 7) with g_p = (r_i^2 + r_j^2 - d_p^2) /
+// Newton-Raphson on a = g(r) (Bouvet & Garcia 2001, eq. 7) with g_p = (r_i^2 + r_j^2 - d_p^2) /
 // (r_i r_j) over the beacon pairs p. Converges to |dr| <= 1e-13 |r| or fails
 // (singular Jacobian, r leaving r > 0, no convergence in max_iterations).
 struct NewtonOptions {

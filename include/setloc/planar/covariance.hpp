@@ -1,4 +1,4 @@
-// First-order error propagation of a planar fix (Kelly, paper 002, eq. 10):
+// First-order error propagation of a planar fix (Kelly 2004, eq. 10):
 // z = h(x) with z the three bearings lambda_i = atan2(y_i - y, x_i - x) - theta
 // and x = (x, y, theta), H = dh/dx, and C_x = (H^T C_z^-1 H)^-1 with
 // C_z = sigma^2 I. H does not depend on theta.

@@ -1,5 +1,5 @@
-// Improved Generalized Geometric Triangulation (Esteves, Carvalho, Couto 2006,
-// paper 000, Fig. 2, steps 1-21 with step 14): (x, y, theta) of a robot from
+// Improved Generalized Geometric Triangulation (Esteves, Carvalho & Couto 2006,
+// Fig. 2, steps 1-21 with step 14): (x, y, theta) of a robot from
 // the bearings of three beacons at known positions, by tan(tau) = num / den
 // (step 11), tau the angle at beacon 1 from the ray away from beacon 2 to the
 // direction robot -> beacon 1. Any beacon order, the collinear configurations

@@ -1,7 +1,8 @@
 // Inclusion tests decide boxes against X: kInside means [x] ⊂ X, kOutside [x] ∩ X = ∅, kUnknown
 // is always correct. ImageTest: X = {x : f(x) ∈ [y]} from an inclusion function [f] (f(x) ∈
 // [f]([x]) for x in [x]); [f]([x]) ⊂ [y] is inside, [f]([x]) ∩ [y] = ∅ outside (Jaulin & Walter
-// 1993; paper 001 §3.1). Tests run in several threads at once and must not keep mutable state.
+// 1993; Bouvet & Garcia 2001, §3.1). Tests run in several threads at once and must not keep mutable
+// state.
 #pragma once
 
 #include <concepts>

@@ -1,6 +1,6 @@
-// SIVIA (Jaulin & Walter 1993; paper 001 §3.1, eq. 9) over the bisection tree of [x0]: a box proven
-// inside X is inner, one proven outside is dropped, any other is cut until its cell is at most
-// epsilon wide, then kept as boundary. kContract first contracts each box (with
+// SIVIA (Jaulin & Walter 1993; Bouvet & Garcia 2001, §3.1, eq. 9) over the bisection tree of [x0]:
+// a box proven inside X is inner, one proven outside is dropped, any other is cut until its cell is
+// at most epsilon wide, then kept as boundary. kContract first contracts each box (with
 // contract_wider_than > 0, each box that wide and each boundary box as it leaves) and tests the
 // contracted box. Either way inner ⊂ X ⊂ inner ∪ boundary, also when a limit stops the run.
 // Work stealing over the tree; the paving is the same for any number of threads.

@@ -1,7 +1,7 @@
-// A subpaving of [x0] for X (paper 001 eq. 9): inner ⊂ X ⊂ inner ∪ boundary (Jaulin & Walter's
-// X- and X+ = inner ∪ boundary; `outside`, when asked for, holds boxes proven out of X). Also when
-// incomplete: what a limit left unexamined is in boundary. Boxes have disjoint interiors and come
-// in canonical order (lattice.hpp), so a paving does not depend on the number of threads.
+// A subpaving of [x0] for X (Bouvet & Garcia 2001, eq. 9): inner ⊂ X ⊂ inner ∪ boundary (Jaulin &
+// Walter's X- and X+ = inner ∪ boundary; `outside`, when asked for, holds boxes proven out of X).
+// Also when incomplete: what a limit left unexamined is in boundary. Boxes have disjoint interiors
+// and come in canonical order (lattice.hpp), so a paving does not depend on the number of threads.
 #pragma once
 
 #include <cstdint>
