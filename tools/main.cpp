@@ -1,6 +1,5 @@
 // The setloc command: parses arguments, calls the library, prints.
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <exception>
 
@@ -11,6 +10,27 @@
 #include "cli/study3d.hpp"
 #include "cli/triangulate.hpp"
 #include "setloc/interval.hpp"
+#include "setloc/version.hpp"
+
+namespace {
+
+// The version and whether this build's floating-point assumptions hold: the
+// guarantee rests on them (setloc::interval_self_check).
+int print_version() {
+  const char* why = nullptr;
+  const bool ok = setloc::interval_self_check(&why);
+  std::printf("setloc %s\n", setloc::version());
+  if (ok) {
+    std::printf(
+        "rounding self-check: passed (outward rounding effective, no flush-to-zero, no excess "
+        "precision)\n");
+    return setloc::cli::kExitOk;
+  }
+  std::printf("rounding self-check: FAILED: %s (no result of this build can be trusted)\n", why);
+  return setloc::cli::kExitInternal;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace setloc::cli;
@@ -19,7 +39,16 @@ int main(int argc, char** argv) {
       "Exit codes: 0 success, 2 unusable input or arguments, 3 resource limit hit\n"
       "(partial results printed, marked incomplete), 1 internal error."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "setloc 0.1.0");
+  app.option_defaults()->always_capture_default();
+  int version_exit = kExitOk;
+  app.add_flag_callback(
+         "--version",
+         [&version_exit] {
+           version_exit = print_version();
+           throw CLI::Success();
+         },
+         "Print the version and the result of the build's rounding self-check, then exit")
+      ->trigger_on_parse();
 
   TriangulateOptions triangulate;
   CLI::App* triangulate_cmd = add_triangulate_command(app, &triangulate);
@@ -37,7 +66,7 @@ int main(int argc, char** argv) {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       const int code = app.exit(e);
-      return code == 0 ? kExitOk : kExitBadInput;
+      return code == 0 ? version_exit : kExitBadInput;
     }
     const char* why = nullptr;
     if (!setloc::interval_self_check(&why)) {

@@ -12,6 +12,7 @@
 #include <memory>
 #include <utility>
 
+#include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/png_image.hpp"
@@ -230,19 +231,6 @@ std::string title_of(const GdopOptions& o, GdopQuantity q) {
   return std::string(gdop::to_string(o.model)) + ": " + what + sigma;
 }
 
-template <typename T>
-T parse_choice(const std::string& text, const char* option,
-               const std::vector<std::pair<const char*, T>>& choices) {
-  std::string lower = text;
-  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  std::string names;
-  for (const auto& [name, value] : choices) {
-    if (lower == name) return value;
-    names += names.empty() ? name : std::string(", ") + name;
-  }
-  throw InputError(std::string(option) + ": '" + text + "' is not one of " + names);
-}
-
 }  // namespace
 
 CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
@@ -261,45 +249,46 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
   auto beacons_text = std::make_shared<std::string>();
   auto region_text = std::make_shared<std::string>();
   auto size_text = std::make_shared<std::string>();
-  auto model_text = std::make_shared<std::string>();
-  auto quantity_text = std::make_shared<std::string>();
   auto scale_min = std::make_shared<double>(0.0);
   auto scale_max = std::make_shared<double>(0.0);
   cmd->add_option("--beacons", *beacons_text, "Beacon positions X1,Y1,X2,Y2,...")->required();
-  cmd->add_option("--model", *model_text, "range | bearing | triangulation")->required();
+  add_choice(cmd, "--model", &options->model,
+             {{"range", gdop::Model::kRange},
+              {"bearing", gdop::Model::kBearing},
+              {"triangulation", gdop::Model::kTriangulation}},
+             "range: two ranges; bearing: two bearings, known heading; triangulation: three "
+             "bearings, unknown heading")
+      ->required()
+      ->default_str("");
   cmd->add_option("--out", options->out, "Output PNG file")->required();
   auto* region = cmd->add_option(
       "--region", *region_text, "X0,Y0,X1,Y1 (default: the beacons' bounding box enlarged by 50%)");
   auto* size = cmd->add_option("--size", *size_text,
                                "W,H pixels (default: 800 on the long side, square pixels)");
-  cmd->add_option("--resolution", options->resolution, "World units per pixel (instead of --size)")
+  cmd->add_option("--resolution", options->resolution,
+                  "World units per pixel, instead of --size (0: from the size)")
       ->excludes(size);
-  cmd->add_option("--quantity", *quantity_text,
-                  "gdop (|det H^-1|) | position | heading (default: gdop for range and "
-                  "bearing, position for triangulation)");
+  add_choice(cmd, "--quantity", &options->quantity,
+             {{"gdop", GdopQuantity::kDeterminant},
+              {"position", GdopQuantity::kPosition},
+              {"heading", GdopQuantity::kHeading}},
+             "gdop: |det H^-1|; position, heading: standard deviations (default: gdop for range "
+             "and bearing, position for triangulation)");
   cmd->add_option("--sigma-deg", options->sigma_deg,
-                  "Bearing standard deviation in degrees for position/heading (default 1)");
+                  "Bearing standard deviation in degrees, for position and heading");
   cmd->add_option("--sigma-range", options->sigma_range,
-                  "Range standard deviation for --model range --quantity position (default 1)");
+                  "Range standard deviation, for --model range --quantity position");
   auto* smin = cmd->add_option("--scale-min", *scale_min,
                                "Value at the pale end of the scale (default: 1st percentile)");
+  smin->default_str("");
   auto* smax = cmd->add_option("--scale-max", *scale_max,
                                "Value at the dark end of the scale (default: 99th percentile)");
-  cmd->add_option("--compression", options->compression, "zlib level of the PNG, 0-9 (default 2)")
+  smax->default_str("");
+  cmd->add_option("--compression", options->compression, "zlib level of the PNG")
       ->check(CLI::Range(0, 9));
-  cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")
+  cmd->add_option("--threads", options->threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->final_callback([=] {
-    options->model = parse_choice<gdop::Model>(*model_text, "--model",
-                                               {{"range", gdop::Model::kRange},
-                                                {"bearing", gdop::Model::kBearing},
-                                                {"triangulation", gdop::Model::kTriangulation}});
-    if (!quantity_text->empty()) {
-      options->quantity = parse_choice<GdopQuantity>(*quantity_text, "--quantity",
-                                                     {{"gdop", GdopQuantity::kDeterminant},
-                                                      {"position", GdopQuantity::kPosition},
-                                                      {"heading", GdopQuantity::kHeading}});
-    }
     const std::vector<double> b = parse_number_list(*beacons_text, "--beacons");
     if (b.size() % 2 != 0 || b.size() < 4) {
       throw InputError(

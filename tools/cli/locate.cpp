@@ -1,17 +1,18 @@
 #include "cli/locate.hpp"
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <tbb/parallel_pipeline.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/line_reader.hpp"
@@ -253,22 +254,17 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       "../shared/spec/cli.md); output: one JSON object (with --jsonl: one per line).");
   cmd->add_option("--epsilon", o->epsilon, "Paving precision in metres (default: the scene's, else 0.1)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--method", o->engine.method,
-                  "contract: contractors before bisection (default); bisect: the paper's plain SIVIA")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, PavingMethod>{{"contract", PavingMethod::kContract},
-                                              {"bisect", PavingMethod::kBisect}},
-          CLI::ignore_case));
-  cmd->add_option(
-         "--prediction", o->engine.prediction,
-         "boxes: predict every box (default); hull: one hull per candidate (Bouvet & Garcia 2001)")
-      ->transform(
-          CLI::CheckedTransformer(std::map<std::string, Prediction>{{"boxes", Prediction::kBoxes},
-                                                                    {"hull", Prediction::kHull}},
-                                  CLI::ignore_case));
+  add_choice(cmd, "--method", &o->engine.method,
+             {{"contract", PavingMethod::kContract}, {"bisect", PavingMethod::kBisect}},
+             "contract: contractors before bisection; bisect: plain SIVIA, as in Bouvet & Garcia "
+             "(2001)");
+  add_choice(
+      cmd, "--prediction", &o->engine.prediction,
+      {{"boxes", Prediction::kBoxes}, {"hull", Prediction::kHull}},
+      "boxes: predict every box; hull: one hull per candidate, as in Bouvet & Garcia (2001)");
   cmd->add_flag("--jsonl", o->jsonl, "One scene per input line, one result per output line, in order");
   cmd->add_flag("--all-stops", o->engine.all_stops, "Process every stop, even after a unique candidate");
-  cmd->add_option("--threads", o->engine.threads, "Worker threads (default: all cores)")
+  cmd->add_option("--threads", o->engine.threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-boxes", o->engine.max_boxes,
                   "Stop with status incomplete (exit 3) after evaluating this many boxes")

@@ -22,6 +22,7 @@
 #include <system_error>
 #include <vector>
 
+#include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/png_image.hpp"
@@ -526,24 +527,21 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
       "Configurations (NAME):" +
           configs);
   cmd->add_option("--out", options->out_dir, "Output directory (created if missing)")->required();
-  cmd->add_option("--step", options->step, "Grid spacing (default 0.1: 1001 x 1001 points)");
+  cmd->add_option("--step", options->step, "Grid spacing (0.1: 1001 x 1001 points)");
   cmd->add_option("--resolution-deg", options->resolution_deg,
                   "Goniometer resolution in degrees: bearings in [0, 360) are rounded to a "
-                  "multiple of it (default 1; 0: exact bearings)");
-  cmd->add_option("--seed", options->seed, "Seed of the random headings (default 1)");
-  cmd->add_option("--method", options->method,
-                  "ggt: improved Generalized Geometric Triangulation (default); total: ToTal")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, PlanarMethod>{{"ggt", PlanarMethod::kGgt},
-                                              {"total", PlanarMethod::kTotal}},
-          CLI::ignore_case));
-  cmd->add_option("--side", options->side, "Side of the square (default 100)");
+                  "multiple of it (0: exact bearings)");
+  cmd->add_option("--seed", options->seed, "Seed of the random headings");
+  add_choice(cmd, "--method", &options->method,
+             {{"ggt", PlanarMethod::kGgt}, {"total", PlanarMethod::kTotal}},
+             "ggt: improved Generalized Geometric Triangulation; total: ToTal");
+  cmd->add_option("--side", options->side, "Side of the square");
   cmd->add_option("--clip-percentile", options->clip_percentile,
                   "Percentile of the errors (over points with a fix) where the grey scale "
-                  "saturates (default 99)");
-  cmd->add_option("--compression", options->compression, "zlib level of the PNGs, 0-9 (default 2)")
+                  "saturates");
+  cmd->add_option("--compression", options->compression, "zlib level of the PNGs")
       ->check(CLI::Range(0, 9));
-  cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")
+  cmd->add_option("--threads", options->threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   return cmd;
 }

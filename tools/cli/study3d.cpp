@@ -164,7 +164,8 @@ CLI::App* add_study3d_command(CLI::App& app, Study3dOptions* o) {
       ->check(CLI::Range(0.0, 36000.0));
   cmd->add_option("--epsilon", o->epsilon, "Paving precision (metres)")->check(CLI::PositiveNumber);
   cmd->add_flag("--untracked", o->untracked, "Measurements in arbitrary order at every stop");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")
+      ->check(CLI::NonNegativeNumber);
   return cmd;
 }
 

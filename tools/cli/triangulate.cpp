@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
@@ -282,14 +283,11 @@ CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options) {
   auto beacons_text = std::make_shared<std::string>();
   cmd->add_option("--beacons", *beacons_text, "Beacon positions X1,Y1,X2,Y2,X3,Y3 (metres)")
       ->required();
-  cmd->add_option("--method", options->method,
-                  "ggt: improved Generalized Geometric "
-                  "Triangulation (default); total: ToTal (Pierlot & Van Droogenbroeck 2014)")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, PlanarMethod>{{"ggt", PlanarMethod::kGgt},
-                                              {"total", PlanarMethod::kTotal}},
-          CLI::ignore_case));
-  cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")
+  add_choice(cmd, "--method", &options->method,
+             {{"ggt", PlanarMethod::kGgt}, {"total", PlanarMethod::kTotal}},
+             "ggt: improved Generalized Geometric Triangulation (Esteves, Carvalho & Couto "
+             "2006); total: ToTal (Pierlot & Van Droogenbroeck 2014)");
+  cmd->add_option("--threads", options->threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("input", options->input, "CSV file, or - for standard input (default)");
   cmd->final_callback([options, beacons_text] {
