@@ -164,7 +164,9 @@ TEST(LocateCli, EmptyInputAndMissingFilesExitTwo) {
 TEST(LocateCli, HelpDescribesEveryOption) {
   const auto r = run_setloc("locate --help");
   EXPECT_EQ(r.exit_code, 0);
-  for (const char* opt : {"--epsilon", "--method", "--jsonl", "--all-stops", "--threads", "--max-boxes", "--deadline"}) {
+  for (const char* opt :
+       {"--epsilon", "--method", "--jsonl", "--all-stops", "--threads", "--max-boxes", "--deadline",
+        "--json", "--summary", "--compact", "--output"}) {
     EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
   }
 }

@@ -5,17 +5,22 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/line_reader.hpp"
+#include "cli/locate_summary.hpp"
 #include "cli/picture.hpp"
 #include "cli/scene_json.hpp"
 #include "setloc/error.hpp"
@@ -61,6 +66,7 @@ json candidate_json(const Candidate& c) {
 
 struct Outcome {
   json result;
+  std::optional<LocateResult> located;  // absent for unusable input
   int exit_code = kExitOk;
   std::vector<std::string> messages;  // for standard error
 };
@@ -76,6 +82,7 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options, c
     engine.keep_boxes = !options.picture.empty();
     const LocateResult r = locate(in.scene, engine);
     out.result = result_to_json(r);
+    out.located = r;
     if (!options.picture.empty()) write_locate_svg(options.picture, in.scene, r);
     if (r.status == LocateStatus::kIncomplete) {
       out.exit_code = kExitIncomplete;
@@ -105,6 +112,37 @@ void print_messages(const Outcome& o) {
   for (const auto& m : o.messages) std::fprintf(stderr, "%s\n", m.c_str());
 }
 
+// --output FILE, or standard output.
+class JsonSink {
+ public:
+  explicit JsonSink(const std::string& path) : path_(path) {
+    if (path.empty()) return;
+    file_ = std::fopen(path.c_str(), "wb");
+    if (!file_) fail();
+  }
+  ~JsonSink() {
+    if (file_) std::fclose(file_);
+  }
+  JsonSink(const JsonSink&) = delete;
+  JsonSink& operator=(const JsonSink&) = delete;
+
+  std::FILE* get() const { return file_ ? file_ : stdout; }
+  void close() {
+    if (!file_) return;
+    std::FILE* f = std::exchange(file_, nullptr);
+    if (std::ferror(f) != 0 || std::fclose(f) != 0) fail();
+  }
+
+ private:
+  [[noreturn]] void fail() const {
+    throw InputError("--output: cannot write " + path_ + ": " + std::strerror(errno));
+  }
+  std::string path_;
+  std::FILE* file_ = nullptr;
+};
+
+void write_text(const std::string& s, std::FILE* out) { std::fwrite(s.data(), 1, s.size(), out); }
+
 int run_single(const LocateCommandOptions& options, std::FILE* in, const std::string& name) {
   std::string text;
   char buf[1 << 16];
@@ -114,12 +152,16 @@ int run_single(const LocateCommandOptions& options, std::FILE* in, const std::st
     if (text.size() > (std::size_t{64} << 20)) throw InputError(name + ": scene larger than 64 MiB");
   }
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(name + ": empty input, expected a scene object");
+  const LocateOutput where = choose_output(options, isatty(fileno(stdout)) != 0);
+  JsonSink sink(options.output);
   Outcome o = solve_text(text, options, name + ": ");
   print_messages(o);
   if (o.exit_code == kExitBadInput) return kExitBadInput;  // nothing to print but the message
-  std::string s = o.result.dump(2);
-  s.push_back('\n');
-  std::fwrite(s.data(), 1, s.size(), stdout);
+  if (where.summary_on_stdout) write_text(locate_summary(*o.located), stdout);
+  if (where.json_on_stdout || !options.output.empty()) {
+    write_text((options.compact ? o.result.dump() : o.result.dump(2)) + "\n", sink.get());
+  }
+  sink.close();
   return o.exit_code;
 }
 
@@ -130,6 +172,8 @@ struct Line {
 };
 
 int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::string& name) {
+  JsonSink sink(options.output);
+  std::FILE* const out = sink.get();
   LineReader reader(in);
   LineChunk chunk;
   std::size_t next = 0;
@@ -190,9 +234,7 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
           tbb::make_filter<Line*, void>(tbb::filter_mode::serial_in_order, [&](Line* l) {
             std::unique_ptr<Line> owned(l);
             print_messages(owned->outcome);
-            std::string s = owned->outcome.result.dump();
-            s.push_back('\n');
-            std::fwrite(s.data(), 1, s.size(), stdout);
+            write_text(owned->outcome.result.dump() + "\n", out);
             exit_code = worst(exit_code, owned->outcome.exit_code);
             ++done;
             if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
@@ -201,7 +243,8 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
             }
           }));
   if (progress) std::fprintf(stderr, "\rsetloc locate: %zu scenes\n", done);
-  std::fflush(stdout);
+  std::fflush(out);
+  sink.close();
   return exit_code;
 }
 
@@ -244,6 +287,13 @@ json result_to_json(const LocateResult& r) {
   return j;
 }
 
+LocateOutput choose_output(const LocateCommandOptions& o, bool stdout_is_terminal) {
+  LocateOutput out;
+  out.summary_on_stdout = !o.jsonl && (o.summary || (stdout_is_terminal && !o.json));
+  out.json_on_stdout = o.output.empty() && !out.summary_on_stdout;
+  return out;
+}
+
 CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   auto* cmd = app.add_subcommand(
       "locate",
@@ -262,7 +312,19 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       cmd, "--prediction", &o->engine.prediction,
       {{"boxes", Prediction::kBoxes}, {"hull", Prediction::kHull}},
       "boxes: predict every box; hull: one hull per candidate, as in Bouvet & Garcia (2001)");
-  cmd->add_flag("--jsonl", o->jsonl, "One scene per input line, one result per output line, in order");
+  auto* jsonl = cmd->add_flag(
+      "--jsonl", o->jsonl, "One scene per input line, one JSON result per output line, in order");
+  auto* as_json = cmd->add_flag(
+      "--json", o->json, "The JSON result on standard output even on a terminal (piped: always)");
+  cmd->add_flag("--summary", o->summary,
+                "A short summary for a person on standard output even when piped (on a terminal: "
+                "the default)")
+      ->excludes(as_json)
+      ->excludes(jsonl);
+  cmd->add_flag("--compact", o->compact, "The JSON result on one line instead of indented");
+  cmd->add_option("--output", o->output,
+                  "Write the JSON result to this file; standard output then gets the summary on a "
+                  "terminal or with --summary, else nothing");
   cmd->add_flag("--all-stops", o->engine.all_stops, "Process every stop, even after a unique candidate");
   cmd->add_option("--threads", o->engine.threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);

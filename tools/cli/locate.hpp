@@ -20,9 +20,22 @@ struct LocateCommandOptions {
   LocateOptions engine;
   std::optional<double> epsilon;  // --epsilon, overrides the scene's
   bool jsonl = false;
+  bool json = false;     // --json: the JSON on standard output even on a terminal
+  bool summary = false;  // --summary: the summary even when standard output is piped
+  bool compact = false;  // --compact: the JSON on one line
+  std::string output;    // --output FILE: the JSON goes there
   std::string input = "-";
   std::string picture;            // --picture FILE.svg
 };
+
+// What goes to standard output: the summary for a person, the JSON, or
+// nothing (the JSON went to --output). Piped, without --summary or --output,
+// it is the JSON, as the contract fixes.
+struct LocateOutput {
+  bool summary_on_stdout = false;
+  bool json_on_stdout = false;
+};
+LocateOutput choose_output(const LocateCommandOptions& options, bool stdout_is_terminal);
 
 CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* options);
 

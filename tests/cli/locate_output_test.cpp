@@ -1,0 +1,189 @@
+// What `setloc locate` writes where: the summary for a person (a function of
+// the result, tested directly), the JSON piped exactly as the contract fixes,
+// --json, --summary, --compact, --output.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli/locate.hpp"
+#include "cli/locate_summary.hpp"
+#include "run_command.hpp"
+
+namespace setloc::testing {
+namespace {
+
+using nlohmann::json;
+using setloc::cli::LocateCommandOptions;
+
+const std::string kScene = std::string(SETLOC_SOURCE_DIR) + "/examples/paper001_scene.json";
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+Candidate candidate(const Association& m, std::size_t boxes) {
+  Candidate c;
+  c.association = m;
+  c.boxes = boxes;
+  c.enclosure.position = {Interval(13.9, 14.1), Interval(-18.1, -17.9), Interval(-0.1, 0.1)};
+  c.enclosure.rpy_deg = {Interval(-0.5, 0.5), Interval(-0.5, 0.5), Interval(34.5, 35.5)};
+  return c;
+}
+
+LocateResult two_stops_to_one() {
+  LocateResult r;
+  r.status = LocateStatus::kUnique;
+  r.stops.resize(2);
+  r.stops[0].boxes = 1;
+  r.stops[0].candidates = {candidate({1, 2, 0}, 1), candidate({0, 1, 2}, 0)};
+  r.stops[1].boxes = 2;
+  r.stops[1].candidates = {candidate({1, 2, 0}, 2)};
+  Pose p;
+  p.position = {14.0, -18.0, 0.0};
+  p.rpy_deg = {0.0, 0.0, 35.0};
+  p.association = {1, 2, 0};
+  r.pose = p;
+  r.pose_stop = 1;
+  return r;
+}
+
+TEST(LocateSummary, CountsCandidatesAndBoxesPerStopWithPlurals) {
+  const std::string s = cli::locate_summary(two_stops_to_one());
+  EXPECT_TRUE(has(s, "stop 0: 2 candidates, 1 box\n")) << s;
+  EXPECT_TRUE(has(s, "stop 1: 1 candidate, 2 boxes\n")) << s;
+  EXPECT_EQ(cli::count_of(0, "candidate"), "0 candidates");
+  EXPECT_EQ(cli::count_of(1, "box", "boxes"), "1 box");
+  EXPECT_EQ(cli::count_of(3, "box", "boxes"), "3 boxes");
+}
+
+TEST(LocateSummary, GivesStatusPoseWithItsBoxAttitudeAndAssociationInWords) {
+  const std::string s = cli::locate_summary(two_stops_to_one());
+  EXPECT_TRUE(has(s, "status: unique: one candidate left at stop 1")) << s;
+  EXPECT_TRUE(has(s, "  x          14.000 m   [13.900, 14.100]\n")) << s;
+  EXPECT_TRUE(has(s, "  z           0.000 m   [-0.100, 0.100]\n")) << s;
+  EXPECT_TRUE(has(s, "  roll        0.000 deg [-0.500, 0.500]\n")) << s;
+  EXPECT_TRUE(has(s, "  yaw        35.000 deg [34.500, 35.500]\n")) << s;
+  EXPECT_TRUE(
+      has(s, "measurement 0 is beacon 2, measurement 1 is beacon 0, measurement 2 is beacon 1"))
+      << s;
+}
+
+TEST(LocateSummary, AnAmbiguousResultListsTheCandidatesLeft) {
+  LocateResult r = two_stops_to_one();
+  r.status = LocateStatus::kAmbiguous;
+  r.pose.reset();
+  r.pose_stop = -1;
+  r.stops.pop_back();
+  const std::string s = cli::locate_summary(r);
+  EXPECT_TRUE(has(s, "status: ambiguous: 2 candidates left after the last stop (0)")) << s;
+  EXPECT_TRUE(has(s, "candidate 1: measurement 0 is beacon 0, measurement 1 is beacon 1")) << s;
+  EXPECT_FALSE(has(s, "pose at")) << s;
+}
+
+TEST(LocateSummary, AnEmptyResultSaysNoPoseIsConsistent) {
+  LocateResult r;
+  r.status = LocateStatus::kEmpty;
+  r.stops.resize(1);
+  EXPECT_TRUE(has(cli::locate_summary(r), "stop 0: 0 candidates, 0 boxes"));
+  EXPECT_TRUE(has(cli::locate_summary(r), "status: empty: no pose is consistent"));
+}
+
+TEST(LocateOutput, APersonAtATerminalGetsTheSummaryAndAPipeTheJson) {
+  struct Case {
+    bool tty, json, summary, jsonl;
+    std::string output;
+    bool summary_on_stdout, json_on_stdout;
+  };
+  const Case cases[] = {
+      {false, false, false, false, "", false, true},  // piped: the contract's JSON
+      {true, false, false, false, "", true, false},   // terminal: the summary
+      {true, true, false, false, "", false, true},    // --json on a terminal
+      {false, false, true, false, "", true, false},   // --summary piped
+      {false, false, false, false, "r.json", false, false},
+      {true, false, false, false, "r.json", true, false},
+      {true, false, false, true, "", false, true},  // --jsonl: JSON lines, also on a terminal
+  };
+  for (const Case& c : cases) {
+    LocateCommandOptions o;
+    o.json = c.json;
+    o.summary = c.summary;
+    o.jsonl = c.jsonl;
+    o.output = c.output;
+    const cli::LocateOutput out = cli::choose_output(o, c.tty);
+    EXPECT_EQ(out.summary_on_stdout, c.summary_on_stdout)
+        << c.tty << c.json << c.summary << c.output;
+    EXPECT_EQ(out.json_on_stdout, c.json_on_stdout) << c.tty << c.json << c.summary << c.output;
+  }
+}
+
+TEST(LocateOutput, PipedOutputIsTheIndentedJsonOfTheContract) {
+  const auto r = run_setloc("locate " + kScene);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(r.out, j.dump(2) + "\n");  // byte for byte what the JSON library writes, indented 2
+  EXPECT_EQ(j["status"], "unique");
+}
+
+TEST(LocateOutput, SummaryIsPrintedEvenWhenPiped) {
+  const auto r = run_setloc("locate --summary " + kScene);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "stop 0: 6 candidates, ")) << r.out;
+  EXPECT_TRUE(has(r.out, "stop 1: 1 candidate, ")) << r.out;
+  EXPECT_TRUE(has(r.out, "status: unique")) << r.out;
+  EXPECT_TRUE(has(r.out,
+                  "measurement 0 is beacon 2, measurement 1 is beacon 0, measurement 2 is "
+                  "beacon 1"))
+      << r.out;
+  EXPECT_FALSE(has(r.out, "{")) << r.out;
+}
+
+TEST(LocateOutput, CompactJsonIsOneLineWithTheSameResult) {
+  const auto indented = run_setloc("locate " + kScene);
+  const auto compact = run_setloc("locate --json --compact " + kScene);
+  ASSERT_EQ(compact.exit_code, 0) << compact.err;
+  ASSERT_EQ(lines_of(compact.out).size(), 1u);
+  json a = json::parse(indented.out), b = json::parse(compact.out);
+  EXPECT_EQ(compact.out, b.dump() + "\n");
+  a.erase("stats");  // times differ from run to run
+  b.erase("stats");
+  EXPECT_EQ(a, b);
+}
+
+TEST(LocateOutput, OutputFileGetsTheJsonAndStandardOutputTheSummaryOrNothing) {
+  const std::string file = scratch_path("result.json");
+  const auto quiet = run_setloc("locate --output " + file + " " + kScene);
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.out, "");
+  const std::string text = read_file(file);
+  EXPECT_EQ(text, json::parse(text).dump(2) + "\n");
+  EXPECT_EQ(json::parse(text)["status"], "unique");
+
+  const auto both = run_setloc("locate --summary --compact --output " + file + " " + kScene);
+  ASSERT_EQ(both.exit_code, 0) << both.err;
+  EXPECT_TRUE(has(both.out, "status: unique")) << both.out;
+  EXPECT_EQ(lines_of(read_file(file)).size(), 1u);
+}
+
+TEST(LocateOutput, JsonLinesGoToTheOutputFileOneLinePerScene) {
+  const std::string file = scratch_path("results.jsonl");
+  const std::string scene = json::parse(read_file(kScene)).dump();
+  const auto r = run_setloc("locate --jsonl --output " + file + " -", scene + "\n" + scene + "\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "");
+  const auto lines = lines_of(read_file(file));
+  ASSERT_EQ(lines.size(), 2u);
+  for (const auto& l : lines) EXPECT_EQ(json::parse(l)["status"], "unique");
+}
+
+TEST(LocateOutput, UnusableOutputOptionsExitTwo) {
+  const auto unwritable = run_setloc("locate --output /nonexistent-dir/r.json " + kScene);
+  EXPECT_EQ(unwritable.exit_code, 2);
+  EXPECT_TRUE(has(unwritable.err, "--output: cannot write /nonexistent-dir/r.json"))
+      << unwritable.err;
+  EXPECT_EQ(run_setloc("locate --json --summary " + kScene).exit_code, 2);
+  EXPECT_EQ(run_setloc("locate --jsonl --summary -").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace setloc::testing
