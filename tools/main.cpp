@@ -5,6 +5,7 @@
 
 #include "cli/exit_codes.hpp"
 #include "cli/gdop_map.hpp"
+#include "cli/help_topics.hpp"
 #include "cli/locate.hpp"
 #include "cli/simulate2d.hpp"
 #include "cli/study3d.hpp"
@@ -60,6 +61,8 @@ int main(int argc, char** argv) {
   CLI::App* gdop_cmd = add_gdop_command(app, &gdop);
   Study3dOptions study3d;
   CLI::App* study3d_cmd = add_study3d_command(app, &study3d);
+  HelpOptions help;
+  CLI::App* help_cmd = add_help_command(app, &help);
 
   try {
     try {
@@ -78,6 +81,7 @@ int main(int argc, char** argv) {
     if (simulate2d_cmd->parsed()) return run_simulate2d(simulate2d);
     if (gdop_cmd->parsed()) return run_gdop(gdop);
     if (study3d_cmd->parsed()) return run_study3d(study3d);
+    if (help_cmd->parsed()) return run_help(help);
   } catch (const InputError& e) {
     std::fprintf(stderr, "setloc: %s\n", e.what());
     return kExitBadInput;
