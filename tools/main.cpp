@@ -38,7 +38,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "setloc: guaranteed localization of vehicles from beacon angles.\n"
       "Exit codes: 0 success, 2 unusable input or arguments, 3 resource limit hit\n"
-      "(partial results printed, marked incomplete), 1 internal error."};
+      "(partial results printed, marked incomplete), 1 internal error.\n"
+      "setloc help lists short help topics; the full description is docs/cli.md.",
+      "setloc"};
   app.require_subcommand(1);
   app.option_defaults()->always_capture_default();
   int version_exit = kExitOk;

@@ -9,3 +9,10 @@ if(TARGET setloc_tool)
     SETLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli setloc_tool)
 endif()
+
+# No shipped text (README.md, docs/, sources, --help) names a path outside the repository.
+if(TARGET setloc_tool)
+  add_test(NAME cli_no_path_outside_the_repository
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/no_outside_paths.sh $<TARGET_FILE:setloc_tool>
+                   ${PROJECT_SOURCE_DIR})
+endif()

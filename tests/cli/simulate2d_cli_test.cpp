@@ -1,5 +1,5 @@
 // `setloc simulate2d` through the real command: the files and columns of
-// ../shared/spec/cli.md, the point counts, the paper's small errors away from
+// docs/cli.md, the point counts, the paper's small errors away from
 // the singular set, reproducibility across thread counts, argument errors.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // `setloc triangulate` through the real command: the contract of
-// ../shared/spec/cli.md, row by row.
+// docs/cli.md, row by row.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Exit codes of the setloc command (../shared/spec/cli.md, "General rules").
+// Exit codes of the setloc command (docs/cli.md, "Exit codes").
 #pragma once
 
 #include <stdexcept>

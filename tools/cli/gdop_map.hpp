@@ -1,5 +1,5 @@
 // `setloc gdop`: maps of the geometric dilution of precision of Kelly (2004)
-// over a region (../shared/spec/cli.md): the closed forms of setloc/gdop.hpp,
+// over a region (docs/cli.md): the closed forms of setloc/gdop.hpp,
 // or the standard deviations of C_x = sigma^2 H^-1 H^-T, on a log colour scale.
 #pragma once
 

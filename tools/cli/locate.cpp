@@ -298,10 +298,11 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   auto* cmd = app.add_subcommand(
       "locate",
       "Guaranteed 3-D initial pose from the azimuth/elevation of three indistinguishable\n"
-      "beacons (Bouvet & Garcia 2001): every pose consistent with the error bounds, as "
-      "candidates,\n"
-      "pruned over the scene's stops until one remains. Input: a scene as JSON (see\n"
-      "../shared/spec/cli.md); output: one JSON object (with --jsonl: one per line).");
+      "beacons (Bouvet & Garcia 2001): every pose consistent with the error bounds, as\n"
+      "candidates, pruned over the scene's stops until one remains. Input: a scene as JSON\n"
+      "(setloc help scene). Output: on a terminal a short summary; piped, or with --json,\n"
+      "the JSON result (with --jsonl: one line per scene; setloc help output).\n"
+      "Full description: docs/cli.md; works cited: docs/references.md.");
   cmd->add_option("--epsilon", o->epsilon, "Paving precision in metres (default: the scene's, else 0.1)")
       ->check(CLI::PositiveNumber);
   add_choice(cmd, "--method", &o->engine.method,

@@ -1,5 +1,5 @@
 // `setloc locate`: guaranteed 3-D initial pose of a scene (or, with --jsonl,
-// of one scene per line), as JSON (../shared/spec/cli.md).
+// of one scene per line), as JSON (docs/cli.md).
 #pragma once
 
 #include <cstdio>

@@ -1,5 +1,5 @@
 // `setloc simulate2d`: the simulation study of Esteves, Carvalho & Couto 2006, Section IV
-// (../shared/spec/cli.md). For each of five beacon configurations, a robot at
+// (docs/cli.md). For each of five beacon configurations, a robot at
 // every point (i step, j step) of the square [0, side]^2 with a random heading
 // measures the three bearings, rounds them to the goniometer resolution and
 // solves the fix; the position error |p_computed - p| and the orientation

@@ -1,5 +1,5 @@
 // `setloc triangulate`: planar three-beacon fixes for a CSV of bearings
-// (../shared/spec/cli.md). Streams in bounded memory, parallel over chunks of
+// (docs/cli.md). Streams in bounded memory, parallel over chunks of
 // rows, output rows in input order, one per input row.
 #pragma once
 
