@@ -22,6 +22,7 @@
 #include <system_error>
 #include <vector>
 
+#include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/png_image.hpp"
@@ -509,11 +510,12 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
   }
   auto* cmd = app.add_subcommand(
       "simulate2d",
-      "The improved-GGT paper's simulation study (paper 000, Section IV): a robot at every\n"
-      "point (i step, j step) of the square [0,SIDE]^2 (SIDE 100; at most 2001 points a side)\n"
-      "with a random heading (seeded, the same for any --threads; uniform in\n"
-      "(-180, 180]) measures the bearings of three beacons, rounds them to the goniometer\n"
-      "resolution and computes its pose. Position error = distance from the true position;\n"
+      "The simulation study of the improved GGT (Esteves, Carvalho & Couto 2006, Section IV;\n"
+      "see docs/references.md): a robot at every point (i step, j step) of the square\n"
+      "[0,SIDE]^2 (SIDE 100; at most 2001 points a side) with a random heading (seeded, the\n"
+      "same for any --threads; uniform in (-180, 180]) measures the bearings of three\n"
+      "beacons, rounds them to the goniometer resolution and computes its pose. Position\n"
+      "error = distance from the true position;\n"
       "orientation error = |computed - true heading| in degrees. Writes, per configuration\n"
       "NAME, DIR/NAME-position.png and DIR/NAME-orientation.png (grey maps, darker = larger\n"
       "error; the scale saturates at the --clip-percentile of the errors; points without a\n"
@@ -525,24 +527,21 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
       "Configurations (NAME):" +
           configs);
   cmd->add_option("--out", options->out_dir, "Output directory (created if missing)")->required();
-  cmd->add_option("--step", options->step, "Grid spacing (default 0.1: 1001 x 1001 points)");
+  cmd->add_option("--step", options->step, "Grid spacing (0.1: 1001 x 1001 points)");
   cmd->add_option("--resolution-deg", options->resolution_deg,
                   "Goniometer resolution in degrees: bearings in [0, 360) are rounded to a "
-                  "multiple of it (default 1; 0: exact bearings)");
-  cmd->add_option("--seed", options->seed, "Seed of the random headings (default 1)");
-  cmd->add_option("--method", options->method,
-                  "ggt: improved Generalized Geometric Triangulation (default); total: ToTal")
-      ->transform(CLI::CheckedTransformer(
-          std::map<std::string, PlanarMethod>{{"ggt", PlanarMethod::kGgt},
-                                              {"total", PlanarMethod::kTotal}},
-          CLI::ignore_case));
-  cmd->add_option("--side", options->side, "Side of the square (default 100)");
+                  "multiple of it (0: exact bearings)");
+  cmd->add_option("--seed", options->seed, "Seed of the random headings");
+  add_choice(cmd, "--method", &options->method,
+             {{"ggt", PlanarMethod::kGgt}, {"total", PlanarMethod::kTotal}},
+             "ggt: improved Generalized Geometric Triangulation; total: ToTal");
+  cmd->add_option("--side", options->side, "Side of the square");
   cmd->add_option("--clip-percentile", options->clip_percentile,
                   "Percentile of the errors (over points with a fix) where the grey scale "
-                  "saturates (default 99)");
-  cmd->add_option("--compression", options->compression, "zlib level of the PNGs, 0-9 (default 2)")
+                  "saturates");
+  cmd->add_option("--compression", options->compression, "zlib level of the PNGs")
       ->check(CLI::Range(0, 9));
-  cmd->add_option("--threads", options->threads, "Worker threads (default: all cores)")
+  cmd->add_option("--threads", options->threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   return cmd;
 }
