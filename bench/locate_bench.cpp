@@ -2,7 +2,7 @@
 // each scene (median, p95, max), boxes evaluated by contract against bisect on
 // the same scenes, and the rate at which the truth was covered (always 1).
 //
-//   build/bench/bench_locate [--scenes N] [--stops S] [--bisect] [--threads T]
+//   build/bench/bench_locate [--scenes N] [--stops S] [--threads T] [--epsilon E] [--bisect] [--hull]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -86,15 +86,17 @@ void print(const char* name, const Row& r) {
 
 int main(int argc, char** argv) {
   int scenes = 200, stops = 1, threads = 1;
+  double epsilon = 0.1;
   bool bisect = false, hull = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) scenes = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--stops") && i + 1 < argc) stops = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--epsilon") && i + 1 < argc) epsilon = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--bisect")) bisect = true;
     else if (!std::strcmp(argv[i], "--hull")) hull = true;
     else {
-      std::fprintf(stderr, "usage: bench_locate [--scenes N] [--stops S] [--threads T] [--bisect] [--hull]\n");
+      std::fprintf(stderr, "usage: bench_locate [--scenes N] [--stops S] [--threads T] [--epsilon E] [--bisect] [--hull]\n");
       return 2;
     }
   }
@@ -107,8 +109,9 @@ int main(int argc, char** argv) {
   LocateOptions lo;
   lo.threads = threads;
   lo.keep_boxes = true;
-  std::printf("bench_locate: %d seeded scenes, %d stop(s), errors +-100 arcsec, eps 0.1 m, %d thread(s)\n",
-              scenes, stops, threads);
+  lo.epsilon = epsilon;
+  std::printf("bench_locate: %d seeded scenes, %d stop(s), errors +-100 arcsec, eps %g m, %d thread(s)\n",
+              scenes, stops, epsilon, threads);
   const Row contract = run(sims, lo);
   print("contract", contract);
   if (hull) {

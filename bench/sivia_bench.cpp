@@ -7,7 +7,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "../tests/sivia/cosine_law.hpp"
+#include "setloc/locate/distance_set.hpp"
+#include "setloc/simulation.hpp"
 #include "sivia/components.hpp"
 #include "sivia/contractor.hpp"
 #include "sivia/hc4.hpp"
@@ -17,29 +18,55 @@
 namespace setloc::sivia {
 namespace {
 
-using testing::CosineLawContractor;
-using testing::CosineLawProblem;
-using testing::CosineLawTest;
+// The engine's variants: kBisect is `--method bisect` (the natural inclusion function),
+// kSeparator `--method contract` (DistanceSet::separate with the exact projection on the boxes
+// within epsilon, as locate() builds it), kContractHc4 `--method hc4`; kContractProjection runs
+// the ring's contract() and test() as two calls, kRingOnly the ring separator alone.
+enum Variant {
+  kBisect = 0,
+  kContractProjection = 1,
+  kContractHc4 = 2,
+  kSeparator = 3,
+  kRingOnly = 4
+};
 
-enum Variant { kBisect = 0, kContractProjection = 1, kContractHc4 = 2, kSeparator = 3 };
+// One stop of three beacons about 30 m apart seen from about 50 m, ±100" (simulation.hpp).
+struct Problem {
+  Scene scene;
+  std::array<double, 3> truth{};
+  Box<3> initial = Box<3>::filled(Interval(1.0, 200.0));
+};
 
-const CosineLawProblem& problem() {
-  static const CosineLawProblem p = testing::make_cosine_law_problem(20240601);
+const Problem& problem() {
+  static const Problem p = [] {
+    const std::array<Eigen::Vector3d, 3> beacons = {Eigen::Vector3d(48.0, 3.0, 16.0),
+                                                    Eigen::Vector3d(52.0, 17.0, -7.0),
+                                                    Eigen::Vector3d(46.0, -14.0, -9.0)};
+    std::mt19937_64 rng(20240601);
+    Problem q;
+    q.scene = simulate_stop(beacons, Eigen::Isometry3d::Identity(), 100.0, ErrorDraw::kUniform,
+                            &rng);
+    for (int k = 0; k < 3; ++k) q.truth[k] = beacons[k].norm();
+    return q;
+  }();
   return p;
 }
 
 Paving<3> pave_cosine_law(int variant, double epsilon, int threads) {
-  const CosineLawProblem& p = problem();
-  static const CosineLawTest test(p);
-  static const CosineLawContractor projection(p);
-  static const Hc4<3> hc4 = testing::cosine_law_hc4(p);
+  const Problem& p = problem();
+  static const DistanceSet set = distance_set(p.scene, 0, {0, 1, 2});
+  static const Hc4<3> hc4 = distance_hc4(set);
   PaverOptions o;
   o.epsilon = epsilon;
   o.threads = threads;
   o.mode = variant == kBisect ? Mode::kBisect : Mode::kContract;
-  if (variant == kContractHc4) return pave(test, hc4, p.initial, o);
-  if (variant == kSeparator) return pave_separated(projection, p.initial, o);
-  return pave(test, projection, p.initial, o);
+  if (variant == kBisect) return pave(NaturalDistanceTest(set), p.initial, o);
+  if (variant == kContractHc4) return pave(hc4, hc4, p.initial, o);
+  if (variant == kSeparator) {
+    return pave_separated(distance_set(p.scene, 0, {0, 1, 2}, epsilon), p.initial, o);
+  }
+  if (variant == kRingOnly) return pave_separated(set, p.initial, o);
+  return pave(set, set, p.initial, o);
 }
 
 void report(benchmark::State& state, const Paving<3>& p, std::uint64_t evaluations) {
@@ -91,23 +118,17 @@ BENCHMARK(BM_CosineLaw)
     ->Args({kContractProjection, 5, 1})
     ->Args({kSeparator, 5, 1})
     ->Args({kSeparator, 5, 2})
+    ->Args({kRingOnly, 100, 1})
+    ->Args({kRingOnly, 10, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 // All six beacon-measurement associations in one paving (paper 001 eq. 11): the union of the six
 // sets, decided by union_test and contracted by union_of. Args: contract, threads.
 void BM_SixAssociations(benchmark::State& state) {
-  const auto problem_for = [](std::array<int, 3> m) {
-    return testing::make_cosine_law_problem(20240601, 100.0, m);
-  };
-  static const std::array<CosineLawProblem, 6> p = {problem_for({0, 1, 2}), problem_for({0, 2, 1}),
-                                                    problem_for({1, 0, 2}), problem_for({1, 2, 0}),
-                                                    problem_for({2, 0, 1}), problem_for({2, 1, 0})};
-  const auto test = union_test<3>(CosineLawTest(p[0]), CosineLawTest(p[1]), CosineLawTest(p[2]),
-                                  CosineLawTest(p[3]), CosineLawTest(p[4]), CosineLawTest(p[5]));
-  const auto ctc =
-      union_of<3>(CosineLawContractor(p[0]), CosineLawContractor(p[1]), CosineLawContractor(p[2]),
-                  CosineLawContractor(p[3]), CosineLawContractor(p[4]), CosineLawContractor(p[5]));
+  const auto set = [](int a) { return distance_set(problem().scene, 0, kAssociations[a]); };
+  const auto test = union_test<3>(set(0), set(1), set(2), set(3), set(4), set(5));
+  const auto ctc = union_of<3>(set(0), set(1), set(2), set(3), set(4), set(5));
   PaverOptions o;
   o.epsilon = 0.1;
   o.mode = state.range(0) == 0 ? Mode::kBisect : Mode::kContract;
@@ -115,7 +136,7 @@ void BM_SixAssociations(benchmark::State& state) {
   std::uint64_t evaluations = 0;
   Paving<3> last;
   for (auto _ : state) {
-    last = pave(test, ctc, p[0].initial, o);
+    last = pave(test, ctc, problem().initial, o);
     evaluations += last.stats.boxes_evaluated;
   }
   report(state, last, evaluations);
@@ -132,14 +153,14 @@ BENCHMARK(BM_SixAssociations)
 // The inclusion test alone on the boxes a bisect paving evaluates: the cost of one evaluation.
 void BM_CosineLawTestOnly(benchmark::State& state) {
   struct Recorder {
-    const CosineLawTest* inner;
+    const DistanceSet* inner;
     std::vector<Box<3>>* boxes;
     Verdict test(const Box<3>& b) const {
       boxes->push_back(b);
       return inner->test(b);
     }
   };
-  const CosineLawTest t(problem());
+  const DistanceSet t = distance_set(problem().scene, 0, {0, 1, 2});
   std::vector<Box<3>> boxes;
   PaverOptions o;
   o.epsilon = 0.1;

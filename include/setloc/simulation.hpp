@@ -62,6 +62,13 @@ struct SimulatedScene {
 
 SimulatedScene simulate_scene(const SimulationOptions& options, std::mt19937_64* rng);
 
+// One stop seen from a known sensor pose: measurement k is of beacon k (the
+// identity association), each angle off the truth by an error drawn as `how`
+// within +-bound_arcsec, which is also the scene's stated bound; range 1 to 200 m.
+Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons,
+                    const Eigen::Isometry3d& world_T_sensor, double bound_arcsec, ErrorDraw how,
+                    std::mt19937_64* rng);
+
 // The direction (azimuth, elevation in degrees) of a point in the sensor frame.
 Direction direction_of(const Eigen::Vector3d& p_sensor);
 

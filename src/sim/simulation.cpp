@@ -23,6 +23,16 @@ double draw(ErrorDraw how, double bound, std::mt19937_64* rng) {
   return 0.0;
 }
 
+// The direction of a point in the sensor frame, with errors drawn within the bounds.
+Direction measure(const Eigen::Vector3d& p_sensor, ErrorDraw how, double azimuth_bound_arcsec,
+                  double elevation_bound_arcsec, std::mt19937_64* rng) {
+  Direction d = direction_of(p_sensor);
+  d.azimuth_deg += draw(how, azimuth_bound_arcsec, rng) / 3600.0;
+  d.elevation_deg += draw(how, elevation_bound_arcsec, rng) / 3600.0;
+  d.elevation_deg = std::clamp(d.elevation_deg, -90.0, 90.0);
+  return d;
+}
+
 std::array<Eigen::Vector3d, 3> draw_beacons(const SimulationOptions& o, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (;;) {
@@ -135,11 +145,8 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
     for (int m = 0; m < 3; ++m) {
       const int k = beacon_of[m];
       const Eigen::Vector3d p = sensor_T_world * s.beacons[k];
-      Direction d = direction_of(p);
-      d.azimuth_deg += draw(o.angle_errors, o.azimuth_error_arcsec, rng) / 3600.0;
-      d.elevation_deg += draw(o.angle_errors, o.elevation_error_arcsec, rng) / 3600.0;
-      d.elevation_deg = std::clamp(d.elevation_deg, -90.0, 90.0);
-      st.measurements[m] = d;
+      st.measurements[m] = measure(p, o.angle_errors, o.azimuth_error_arcsec,
+                                   o.elevation_error_arcsec, rng);
       assoc[k] = m;
       r[k] = p.norm();
     }
@@ -150,6 +157,22 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
     sim.association.push_back(assoc);
   }
   return sim;
+}
+
+Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons,
+                    const Eigen::Isometry3d& world_T_sensor, double bound_arcsec, ErrorDraw how,
+                    std::mt19937_64* rng) {
+  Scene s;
+  s.beacons = beacons;
+  s.azimuth_error_arcsec = bound_arcsec;
+  s.elevation_error_arcsec = bound_arcsec;
+  Stop st;
+  const Eigen::Isometry3d sensor_T_world = world_T_sensor.inverse();
+  for (int k = 0; k < 3; ++k) {
+    st.measurements[k] = measure(sensor_T_world * beacons[k], how, bound_arcsec, bound_arcsec, rng);
+  }
+  s.stops.push_back(st);
+  return s;
 }
 
 }  // namespace setloc

@@ -31,7 +31,7 @@ void expect_in_help(std::initializer_list<HelpPart> parts) {
 }
 
 TEST(Conventions, EnumeratedOptionsShowTheirNamesAndTheirDefault) {
-  expect_in_help({{"locate", "--method {contract,bisect}=contract"},
+  expect_in_help({{"locate", "--method {contract,bisect,hc4}=contract"},
                   {"locate", "--prediction {boxes,hull}=boxes"},
                   {"triangulate", "--method {ggt,total}=ggt"},
                   {"simulate2d", "--method {ggt,total}=ggt"},
@@ -50,7 +50,7 @@ TEST(Conventions, AWrongNameExitsTwoListingTheValidNames) {
     std::string args, message;
   };
   const Case cases[] = {
-      {"locate --method foo -", "--method: 'foo' is not one of {contract,bisect}"},
+      {"locate --method foo -", "--method: 'foo' is not one of {contract,bisect,hc4}"},
       {"locate --prediction all -", "--prediction: 'all' is not one of {boxes,hull}"},
       {"triangulate --beacons 0,0,30,0,15,20 --method nope -",
        "--method: 'nope' is not one of {ggt,total}"},

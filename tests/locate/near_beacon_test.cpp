@@ -41,10 +41,11 @@ SimulatedScene drive_past_beacon() {
   return sim;
 }
 
-TEST(NearBeacon, TheIssuesSceneHoldsTheTruthAtEveryStopWithEitherMethod) {
+TEST(NearBeacon, TheIssuesSceneHoldsTheTruthAtEveryStopWithEveryMethod) {
   const SimulatedScene sim = drive_past_beacon();
   EXPECT_NEAR(sim.r[3][0], 0.3, 1e-12);
-  for (const PavingMethod method : {PavingMethod::kContract, PavingMethod::kBisect}) {
+  for (const PavingMethod method :
+       {PavingMethod::kContract, PavingMethod::kBisect, PavingMethod::kHc4}) {
     LocateOptions lo;
     lo.all_stops = true;
     lo.keep_boxes = true;
@@ -78,8 +79,8 @@ struct Tally {
   int scenes = 0, stops = 0, missed = 0, empty = 0, incomplete = 0, overturned = 0, rechecked = 0;
   int below_range = 0;  // stops whose true distance fell below the initial range
   int bisect_missed = 0, bisect_only = 0, compared = 0;
-  int not_enclosed = 0;
-  int bisect_incomplete = 0;  // the covering candidate's position box misses the true position
+  int not_enclosed = 0;       // the covering candidate's position box misses the true position
+  int bisect_incomplete = 0;  // bisect runs that hit the box limit
 };
 
 void tally(const SimulatedScene& sim, const LocateResult& r, Tally* t, bool count_stops) {
@@ -106,7 +107,8 @@ void tally(const SimulatedScene& sim, const LocateResult& r, Tally* t, bool coun
 }
 
 // The truth is in a candidate of the true association at every stop, for the
-// contract method at the default epsilon; then bisect and contract at a
+// contract method (the distance set's separator) and for HC4 at the default
+// epsilon (both counted in the same tally); then bisect and contract at a
 // coarser epsilon, stop by stop: every stop where a bisect candidate holds
 // the truth has a contract candidate holding it too.
 // The bisect comparison runs on every compare_every-th scene: untracked,
@@ -124,6 +126,9 @@ Tally run_near_passes(std::uint64_t seed, int scenes, bool tracked, int compare_
     lo.keep_boxes = true;
     lo.threads = 1;
     tally(sim, locate(sim.scene, lo), &t, true);
+    lo.method = PavingMethod::kHc4;
+    tally(sim, locate(sim.scene, lo), &t, true);
+    lo.method = PavingMethod::kContract;
     if (i % compare_every != 0) continue;
     lo.epsilon = 0.4;
     const LocateResult fast = locate(sim.scene, lo);
@@ -153,12 +158,12 @@ void expect_guaranteed(const Tally& t) {
   EXPECT_EQ(t.empty, 0);
   EXPECT_EQ(t.incomplete, 0);
   EXPECT_EQ(t.overturned, 0) << "of " << t.rechecked << " empty stops rechecked";
-  EXPECT_GE(t.stops, 4 * t.scenes) << "scenes are followed over their stops";
+  EXPECT_GE(t.stops, 2 * 4 * t.scenes) << "scenes are followed over their stops, twice";
   EXPECT_GT(t.below_range, t.scenes / 4) << "the passes come closer than the initial range";
 }
 
 TEST(NearBeacon, TrackedPassesKeepTheTruthAtEveryStopAndAgreeWithBisect) {
-  const Tally t = run_near_passes(1301, scaled(1500), true, 2);
+  const Tally t = run_near_passes(1301, scaled(1500), true, 1);
   expect_guaranteed(t);
   EXPECT_LT(t.bisect_incomplete, t.scenes / 5) << "bisect runs hitting the box limit";
 }

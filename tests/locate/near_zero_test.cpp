@@ -9,11 +9,11 @@
 #include <cmath>
 #include <random>
 
-#include "../sivia/cosine_law.hpp"
 #include "distance_problem.hpp"
 #include "locate_testing.hpp"
 #include "setloc/locate/certificate.hpp"
 #include "setloc/locate/distance_constraint.hpp"
+#include "setloc/locate/distance_set.hpp"
 #include "sivia/paver.hpp"
 
 namespace setloc {
@@ -251,40 +251,34 @@ bool feasible(const NearScene& s, const Eigen::Vector3d& r) {
   return true;
 }
 
-sivia::testing::CosineLawProblem cosine_law_problem(const NearScene& s) {
-  sivia::testing::CosineLawProblem p;
-  for (int q = 0; q < 3; ++q) {
-    p.pairs[q] = {kBeaconPairs[q][0], kBeaconPairs[q][1], s.a[q], s.d2[q]};
-  }
-  return p;
-}
-
 TEST(NearZero, EveryTestContractorAndSeparatorKeepsTheTruthOnBoxesTouchingTheBeacon) {
   std::mt19937_64 rng(1314);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int lost = 0, wrong_inside = 0, inside_boxes = 0;
   for (int trial = 0; trial < scaled(40000); ++trial) {
     const NearScene s = near_scene(rng);
-    const locate_detail::DistanceSystem sys = locate_detail::distance_system(s.a, s.d2);
+    const DistanceSet set(s.a, s.d2);
+    const NaturalDistanceTest natural(set);
+    const sivia::Hc4<3> hc4 = distance_hc4(set);
     const Box3 x = box_around(s, trial % 4, rng);
-    const auto problem = cosine_law_problem(s);
-    // The engine's contractor and exact test (contract mode), and the paper's natural test.
+    // The distance set's contractor, test and separator (contract mode), the
+    // paper's natural test (bisect) and HC4.
     Box3 y = x;
-    locate_detail::DistanceContractor(sys).contract(y);
+    set.contract(y);
     if (!holds(y, s.r)) ++lost;
-    if (locate_detail::DistanceTest(sys).test(y) == sivia::Verdict::kOutside) ++lost;
-    if (locate_detail::NaturalDistanceTest(sys).test(x) == sivia::Verdict::kOutside) ++lost;
-    // The ring separator and HC4 of the set inverter.
+    if (set.test(x) == sivia::Verdict::kOutside) ++lost;
+    if (set.test(y) == sivia::Verdict::kOutside) ++lost;
     Box3 z = x;
-    if (sivia::testing::CosineLawContractor(problem).separate(z) == sivia::Verdict::kOutside ||
-        !holds(z, s.r))
-      ++lost;
-    if (sivia::testing::CosineLawTest(problem).test(x) == sivia::Verdict::kOutside) ++lost;
+    if (set.separate(z) == sivia::Verdict::kOutside || !holds(z, s.r)) ++lost;
+    if (natural.test(x) == sivia::Verdict::kOutside) ++lost;
     Box3 h = x;
-    sivia::testing::cosine_law_hc4(problem).contract(h);
-    if (!holds(h, s.r)) ++lost;
+    hc4.contract(h);
+    if (!holds(h, s.r) || hc4.test(h) == sivia::Verdict::kOutside) ++lost;
     // "inside" is a proof: every point of the box is a solution.
-    if (locate_detail::DistanceTest(sys).test(x) == sivia::Verdict::kInside && x.is_bounded()) {
+    const bool says_inside = set.test(x) == sivia::Verdict::kInside ||
+                             natural.test(x) == sivia::Verdict::kInside ||
+                             hc4.test(x) == sivia::Verdict::kInside;
+    if (says_inside && x.is_bounded()) {
       ++inside_boxes;
       for (int k = 0; k < 20; ++k) {
         Eigen::Vector3d p;
@@ -302,29 +296,25 @@ TEST(NearZero, PavingsOfBoxesTouchingTheBeaconCoverTheTruthWithEveryMethod) {
   int lost = 0;
   for (int trial = 0; trial < scaled(400); ++trial) {
     const NearScene s = near_scene(rng);
-    const locate_detail::DistanceSystem sys = locate_detail::distance_system(s.a, s.d2);
+    const DistanceSet set(s.a, s.d2);
+    const sivia::Hc4<3> hc4 = distance_hc4(set);
     Box3 x;
     for (int k = 0; k < 3; ++k) x[k] = Interval(std::fmax(0.0, s.r[k] - 2.0), s.r[k] + 2.0);
     x[0] = Interval(0.0, x[0].hi());
     sivia::PaverOptions po;
     po.epsilon = 0.05;
     po.threads = 1;
-    const auto problem = cosine_law_problem(s);
     const auto covers = [&](const sivia::Paving<3>& p) {
       for (std::size_t i = 0; i < p.size(); ++i)
         if (holds(p.box(i).box, s.r)) return true;
       return false;
     };
     po.mode = sivia::Mode::kContract;
-    if (!covers(sivia::pave(locate_detail::DistanceTest(sys),
-                            locate_detail::DistanceContractor(sys), x, po)))
-      ++lost;
-    if (!covers(sivia::pave_separated(sivia::testing::CosineLawContractor(problem), x, po))) ++lost;
-    if (!covers(sivia::pave(sivia::testing::CosineLawTest(problem),
-                            sivia::testing::cosine_law_hc4(problem), x, po)))
-      ++lost;
+    if (!covers(sivia::pave_separated(set, x, po))) ++lost;
+    if (!covers(sivia::pave(set, set, x, po))) ++lost;
+    if (!covers(sivia::pave(hc4, hc4, x, po))) ++lost;
     po.mode = sivia::Mode::kBisect;
-    if (!covers(sivia::pave(locate_detail::NaturalDistanceTest(sys), x, po))) ++lost;
+    if (!covers(sivia::pave(NaturalDistanceTest(set), x, po))) ++lost;
   }
   EXPECT_EQ(lost, 0);
 }

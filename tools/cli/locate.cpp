@@ -309,9 +309,11 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   cmd->add_option("--epsilon", o->epsilon, "Paving precision in metres (default: the scene's, else 0.1)")
       ->check(CLI::PositiveNumber);
   add_choice(cmd, "--method", &o->engine.method,
-             {{"contract", PavingMethod::kContract}, {"bisect", PavingMethod::kBisect}},
-             "contract: contractors before bisection; bisect: plain SIVIA, as in Bouvet & Garcia "
-             "(2001)");
+             {{"contract", PavingMethod::kContract},
+              {"bisect", PavingMethod::kBisect},
+              {"hc4", PavingMethod::kHc4}},
+             "contract: the distance set's separator before bisection; bisect: plain SIVIA, as in "
+             "Bouvet & Garcia (2001); hc4: HC4Revise contraction, an independent cross-check");
   add_choice(
       cmd, "--prediction", &o->engine.prediction,
       {{"boxes", Prediction::kBoxes}, {"hull", Prediction::kHull}},

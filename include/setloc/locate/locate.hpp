@@ -21,9 +21,11 @@
 
 namespace setloc {
 
+// How each distance set is paved (include/setloc/locate/distance_set.hpp).
 enum class PavingMethod {
-  kContract,  // contraction (exact projections) before bisection
+  kContract,  // DistanceSet's separator: the ring projection and test (the default)
   kBisect,    // the paper's plain SIVIA: natural inclusion function, bisection only
+  kHc4,       // HC4Revise on the polynomial form: an independent contractor, for cross-checks
 };
 
 enum class Prediction {

@@ -1,20 +1,45 @@
-#include "cosine_law.hpp"
+// The distance set of the engine (include/setloc/locate/distance_set.hpp) as a set inversion
+// workload: three beacons about 30 m apart seen from about 50 m, ±100", r in [1, 200]³. Its
+// separator against the paper's natural inclusion function and HC4, on sampled points and boxes,
+// and the pavings of every method.
+#include "setloc/locate/distance_set.hpp"
 
 #include <gtest/gtest.h>
 
 #include <random>
 #include <vector>
 
+#include "../sivia/sivia_testing.hpp"
+#include "setloc/simulation.hpp"
 #include "sivia/components.hpp"
 #include "sivia/paver.hpp"
-#include "sivia_testing.hpp"
+#include "sivia/separator.hpp"
 
 namespace setloc::sivia {
 namespace {
 
-using testing::CosineLawContractor;
-using testing::CosineLawProblem;
-using testing::CosineLawTest;
+// One stop from a theodolite at the origin, level and heading +x; errors uniform within ±100".
+struct SeenFromOrigin {
+  Scene scene;
+  std::array<double, 3> truth{};  // the true distances (inside every guaranteed result)
+  Box<3> initial = Box<3>::filled(Interval(1.0, 200.0));
+};
+
+SeenFromOrigin seen_from_origin(std::uint64_t seed) {
+  const std::array<Eigen::Vector3d, 3> beacons = {Eigen::Vector3d(48.0, 3.0, 16.0),
+                                                  Eigen::Vector3d(52.0, 17.0, -7.0),
+                                                  Eigen::Vector3d(46.0, -14.0, -9.0)};
+  std::mt19937_64 rng(seed);
+  SeenFromOrigin p;
+  p.scene = simulate_stop(beacons, Eigen::Isometry3d::Identity(), 100.0, ErrorDraw::kUniform, &rng);
+  for (int k = 0; k < 3; ++k) p.truth[k] = beacons[k].norm();
+  return p;
+}
+
+// The set of an association (the identity holds the truth).
+DistanceSet set_of(const SeenFromOrigin& p, const Association& m = {0, 1, 2}) {
+  return distance_set(p.scene, 0, m);
+}
 
 PaverOptions options(Mode mode, int threads = 1) {
   PaverOptions o;
@@ -26,7 +51,7 @@ PaverOptions options(Mode mode, int threads = 1) {
 
 // Points proven to satisfy the constraints, sampled in the hulls of the components (inflated by
 // half a metre) and around the truth.
-std::vector<Point<3>> solutions(const CosineLawTest& test, const std::vector<Box<3>>& regions,
+std::vector<Point<3>> solutions(const DistanceSet& test, const std::vector<Box<3>>& regions,
                                 std::mt19937_64& rng, int per_region) {
   std::vector<Point<3>> pts;
   for (Box<3> r : regions) {
@@ -43,24 +68,26 @@ Box<3> around(const std::array<double, 3>& p, double half_width) {
   return b;
 }
 
-class CosineLaw : public ::testing::Test {
+class DistanceSetWorkload : public ::testing::Test {
  protected:
-  const CosineLawProblem problem = testing::make_cosine_law_problem(20240601);
-  const CosineLawTest test{problem};
-  const CosineLawContractor projection{problem};
-  const Hc4<3> hc4 = testing::cosine_law_hc4(problem);
+  const SeenFromOrigin problem = seen_from_origin(20240601);
+  const DistanceSet test = set_of(problem);
+  const DistanceSet& projection = test;
+  const NaturalDistanceTest natural{test};
+  const Hc4<3> hc4 = distance_hc4(test);
 };
 
-TEST_F(CosineLaw, TrueDistancesAreNeverProvenOutside) {
+TEST_F(DistanceSetWorkload, TrueDistancesAreNeverProvenOutside) {
   EXPECT_NE(testing::classify<3>(test, problem.truth), Verdict::kOutside);
   EXPECT_NE(testing::classify<3>(hc4, problem.truth), Verdict::kOutside);
   for (std::uint64_t seed = 1; seed < 50; ++seed) {
-    const CosineLawProblem p = testing::make_cosine_law_problem(seed);
-    EXPECT_NE(testing::classify<3>(CosineLawTest(p), p.truth), Verdict::kOutside) << seed;
+    const SeenFromOrigin p = seen_from_origin(seed);
+    EXPECT_NE(testing::classify<3>(set_of(p), p.truth), Verdict::kOutside) << seed;
+    EXPECT_NE(testing::classify<3>(NaturalDistanceTest(set_of(p)), p.truth), Verdict::kOutside);
   }
 }
 
-TEST_F(CosineLaw, ContractorsKeepEverySampledSolutionOfTheirBox) {
+TEST_F(DistanceSetWorkload, ContractorsKeepEverySampledSolutionOfTheirBox) {
   std::mt19937_64 rng(testing::seed_from_test_name());
   const auto pts = testing::sample_inside(test, around(problem.truth, 1.5), 400, rng);
   ASSERT_EQ(pts.size(), 400u);
@@ -81,7 +108,7 @@ TEST_F(CosineLaw, ContractorsKeepEverySampledSolutionOfTheirBox) {
   EXPECT_GT(shrunk, 100);  // not vacuous: the projection does cut boxes
 }
 
-TEST_F(CosineLaw, TestVerdictsHoldOnSampledPoints) {
+TEST_F(DistanceSetWorkload, TestVerdictsHoldOnSampledPoints) {
   std::mt19937_64 rng(testing::seed_from_test_name());
   const auto centres = testing::sample_inside(test, around(problem.truth, 1.5), 500, rng);
   std::uniform_real_distribution<double> small(0.0005, 0.05);
@@ -98,7 +125,8 @@ TEST_F(CosineLaw, TestVerdictsHoldOnSampledPoints) {
       b[k] = Interval(c[k] - w, c[k] + w);
     }
     const Verdict v = test.test(b);
-    const Verdict slow = test.slow_test(b);  // the core's operators: never the opposite verdict
+    // The paper's natural inclusion function, with the core's operators: never the opposite.
+    const Verdict slow = natural.test(b);
     EXPECT_FALSE((v == Verdict::kInside && slow == Verdict::kOutside) ||
                  (v == Verdict::kOutside && slow == Verdict::kInside));
     if (v == Verdict::kUnknown) continue;
@@ -112,7 +140,7 @@ TEST_F(CosineLaw, TestVerdictsHoldOnSampledPoints) {
   EXPECT_GT(outside, 100);
 }
 
-TEST_F(CosineLaw, EveryModeCoversTheTruthAndSampledSolutions) {
+TEST_F(DistanceSetWorkload, EveryModeCoversTheTruthAndSampledSolutions) {
   std::mt19937_64 rng(testing::seed_from_test_name());
   const Paving<3> bisect = pave(test, problem.initial, options(Mode::kBisect));
   const Paving<3> contract = pave(test, projection, problem.initial, options(Mode::kContract));
@@ -132,7 +160,7 @@ TEST_F(CosineLaw, EveryModeCoversTheTruthAndSampledSolutions) {
 
 // Contracting only wide boxes (the default, 4 epsilons), every box, or none: the same guarantee
 // and the same components; contracting fewer boxes costs more evaluations, none costs bisect's.
-TEST_F(CosineLaw, EveryContractionThresholdCoversTheSolutionsWithTheSameComponents) {
+TEST_F(DistanceSetWorkload, EveryContractionThresholdCoversTheSolutionsWithTheSameComponents) {
   std::mt19937_64 rng(testing::seed_from_test_name());
   const Paving<3> bisect = pave(test, problem.initial, options(Mode::kBisect));
   std::vector<Component<3>> reference;
@@ -155,7 +183,7 @@ TEST_F(CosineLaw, EveryContractionThresholdCoversTheSolutionsWithTheSameComponen
   EXPECT_EQ(previous, bisect.stats.boxes_evaluated);  // contracting nothing is bisecting
 }
 
-TEST_F(CosineLaw, ContractAndBisectModesGiveTheSameComponentCount) {
+TEST_F(DistanceSetWorkload, ContractAndBisectModesGiveTheSameComponentCount) {
   const Paving<3> bisect = pave(test, problem.initial, options(Mode::kBisect));
   const Paving<3> contract = pave(test, projection, problem.initial, options(Mode::kContract));
   const Paving<3> hc4_paving = pave(test, hc4, problem.initial, options(Mode::kContract));
@@ -173,7 +201,7 @@ TEST_F(CosineLaw, ContractAndBisectModesGiveTheSameComponentCount) {
   }
 }
 
-TEST_F(CosineLaw, PavingIsTheSameForOneTwoAndFourThreads) {
+TEST_F(DistanceSetWorkload, PavingIsTheSameForOneTwoAndFourThreads) {
   const Paving<3> one = pave(test, projection, problem.initial, options(Mode::kContract, 1));
   for (int threads : {2, 4}) {
     const Paving<3> many =
@@ -194,13 +222,13 @@ TEST_F(CosineLaw, PavingIsTheSameForOneTwoAndFourThreads) {
 // separate() is contract() then the test, box by box: the same contracted box and verdict, on
 // boxes of every size around the solutions (where pairs hold the whole box, or are cut) and
 // anywhere in the initial box, for the true association and a wrong one.
-TEST_F(CosineLaw, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
+TEST_F(DistanceSetWorkload, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
   std::mt19937_64 rng(testing::seed_from_test_name());
   std::array<int, 3> verdicts{};  // by Verdict
-  for (const std::array<int, 3> association : {std::array{0, 1, 2}, std::array{1, 0, 2}}) {
-    const CosineLawProblem p = testing::make_cosine_law_problem(7, 100.0, association);
-    const CosineLawTest t(p);
-    const CosineLawContractor c(p);
+  for (const Association association : {Association{0, 1, 2}, Association{1, 0, 2}}) {
+    const SeenFromOrigin p = seen_from_origin(7);
+    const DistanceSet t = set_of(p, association);
+    const DistanceSet& c = t;
     // Centres near the solution set: the boxes of a coarse paving of it.
     const Paving<3> near = pave(t, c, p.initial, options(Mode::kContract));
     ASSERT_GT(near.size(), 10u);
@@ -236,11 +264,11 @@ TEST_F(CosineLaw, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
   EXPECT_GT(verdicts[static_cast<int>(Verdict::kUnknown)], 500);
 }
 
-TEST_F(CosineLaw, SeparatedPavingIsTheContractModesOnAnyThreadCount) {
+TEST_F(DistanceSetWorkload, SeparatedPavingIsTheContractModesOnAnyThreadCount) {
   for (std::uint64_t seed : {20240601u, 11u, 12u}) {
-    const CosineLawProblem p = testing::make_cosine_law_problem(seed);
-    const CosineLawTest t(p);
-    const CosineLawContractor c(p);
+    const SeenFromOrigin p = seen_from_origin(seed);
+    const DistanceSet t = set_of(p);
+    const DistanceSet& c = t;
     const Paving<3> contract = pave(t, c, p.initial, options(Mode::kContract, 1));
     for (int threads : {1, 2}) {
       const Paving<3> separated = pave_separated(c, p.initial, options(Mode::kBisect, threads));

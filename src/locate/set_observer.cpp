@@ -1,0 +1,422 @@
+#include "setloc/locate/set_observer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "distance_problem.hpp"
+#include "setloc/locate/distance_set.hpp"
+#include "setloc/p3p.hpp"
+#include "setloc/planar/ggt.hpp"
+#include "sivia/components.hpp"
+#include "sivia/paver.hpp"
+#include "sivia/separator.hpp"
+
+namespace setloc {
+
+using locate_detail::Box3;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Everything one stop's candidates are built from.
+struct StopContext {
+  const Scene* scene;
+  int stop = 0;
+  StopIntervals intervals;
+  std::array<Eigen::Vector3d, 3> directions;  // measured unit vectors
+  std::array<Interval, 3> d2;
+  Eigen::Vector3d d2_mid;
+};
+
+StopContext stop_context(const Scene& scene, int stop) {
+  StopContext c;
+  c.scene = &scene;
+  c.stop = stop;
+  c.intervals = stop_intervals(scene.stops[stop], scene);
+  for (int m = 0; m < 3; ++m) c.directions[m] = unit_vector(scene.stops[stop].measurements[m]);
+  c.d2 = squared_beacon_distances(scene);
+  for (int p = 0; p < 3; ++p) c.d2_mid[p] = c.d2[p].mid();
+  return c;
+}
+
+// The paving budget shared by every set inversion of a run.
+class Budget {
+ public:
+  Budget(const LocateOptions& o, Clock::time_point start)
+      : remaining_(o.max_boxes),
+        deadline_(start + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(o.deadline_seconds))) {}
+  sivia::PaverOptions paver_options(const LocateOptions& o) const {
+    sivia::PaverOptions p;
+    p.mode = o.method == PavingMethod::kContract ? sivia::Mode::kContract : sivia::Mode::kBisect;
+    p.epsilon = o.epsilon;
+    p.threads = o.threads;
+    p.max_evaluations = std::max<std::uint64_t>(remaining_, 1);
+    p.max_boxes = std::max<std::size_t>(remaining_, 1);
+    p.deadline = deadline_;
+    return p;
+  }
+  void spend(std::uint64_t evaluations) {
+    remaining_ = evaluations >= remaining_ ? 0 : remaining_ - evaluations;
+  }
+  bool exhausted() const { return remaining_ == 0 || Clock::now() >= deadline_; }
+
+ private:
+  std::uint64_t remaining_;
+  Clock::time_point deadline_;
+};
+
+struct PavedSet {
+  sivia::Paving<3> paving;
+  std::vector<sivia::Component<3>> components;  // of paving
+  bool incomplete = false;
+  std::string why;
+};
+
+// The paving of one set, stated once for every method: X (this stop's distance
+// set, decided by the method's own separator), intersected with the union of
+// the predicted boxes at later stops.
+template <class Sep>
+sivia::Paving<3> pave_set(const Sep& set, const Box3& x0, const std::vector<Box3>* predicted,
+                          bool contract_to_prediction, const sivia::PaverOptions& po) {
+  if (predicted == nullptr) return sivia::pave_separated(set, x0, po);
+  const sivia::BoxUnion<3> prediction(predicted);
+  if (contract_to_prediction) {
+    return sivia::pave_separated(sivia::intersection<3>(prediction, set), x0, po);
+  }
+  // bisect contracts nothing, the prediction included
+  return sivia::pave_separated(
+      sivia::intersection<3>(sivia::test_only<3>(prediction), set), x0, po);
+}
+
+// Set inversion of one association's distance set over x0, optionally
+// restricted to the union of predicted boxes, then its connected components.
+PavedSet pave_association(const StopContext& ctx, const Association& m, const Box3& x0,
+                          const std::vector<Box3>* predicted, const LocateOptions& options,
+                          Budget* budget, LocateStats* stats) {
+  const DistanceSet set(ctx.intervals.for_association(m), ctx.d2, options.epsilon);
+  const sivia::PaverOptions po = budget->paver_options(options);
+  sivia::Paving<3> paving;
+  switch (options.method) {
+    case PavingMethod::kContract:
+      paving = pave_set(set, x0, predicted, true, po);
+      break;
+    case PavingMethod::kBisect:
+      paving = pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false, po);
+      break;
+    case PavingMethod::kHc4: {
+      const sivia::Hc4<3> hc4 = distance_hc4(set);
+      paving = pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
+      break;
+    }
+  }
+  stats->boxes_evaluated += paving.stats.boxes_evaluated;
+  stats->bisections += paving.stats.bisections;
+  budget->spend(paving.stats.boxes_evaluated);
+  PavedSet out;
+  if (paving.stats.incomplete()) {
+    out.incomplete = true;
+    out.why = std::string("the ") + sivia::to_string(paving.stats.termination) + " was reached";
+  }
+  sivia::connected_components(paving, &out.components);
+  out.paving = std::move(paving);
+  return out;
+}
+
+RBox rbox(const Box3& b) { return {b[0], b[1], b[2]}; }
+
+bool holds_point(const sivia::Paving<3>& paving, const sivia::Component<3>& c,
+                 const Eigen::Vector3d& r) {
+  for (const std::uint32_t k : c.members) {
+    const auto& pb = paving.box(k);
+    bool in = true;
+    for (int k = 0; k < 3 && in; ++k) {
+      // a floating-point root is within ~1e-9 relative of the exact one
+      const double tol = 1e-9 * std::fabs(r[k]);
+      in = pb.box[k].lo() - tol <= r[k] && r[k] <= pb.box[k].hi() + tol;
+    }
+    if (in) return true;
+  }
+  return false;
+}
+
+Candidate make_candidate(const StopContext& ctx, const Association& m, const sivia::Paving<3>& paving,
+                         const sivia::Component<3>& comp, const std::vector<Eigen::Vector3d>& roots) {
+  Candidate c;
+  c.association = m;
+  c.r_hull = rbox(comp.hull);
+  c.boxes = comp.count;
+  c.volume = comp.volume;
+  const Eigen::Vector3d* seed_root = nullptr;
+  for (const auto& root : roots) {
+    if (holds_point(paving, comp, root)) {
+      c.holds_root = true;
+      seed_root = &root;
+      break;
+    }
+  }
+  c.enclosure = enclose_pose(ctx.scene->beacons, ctx.intervals.directions, m, c.r_hull,
+                             ctx.scene->sensor_in_vehicle);
+  // Newton-Raphson on the measured (central) a, from the root or the hull's centre.
+  Eigen::Vector3d a;
+  for (int p = 0; p < 3; ++p) {
+    a[p] = 2.0 * ctx.directions[m[kBeaconPairs[p][0]]].dot(ctx.directions[m[kBeaconPairs[p][1]]]);
+  }
+  const Eigen::Vector3d start =
+      seed_root ? *seed_root : Eigen::Vector3d(comp.hull[0].mid(), comp.hull[1].mid(), comp.hull[2].mid());
+  Eigen::Vector3d r = start;
+  if (const auto polished = newton_distances(a, ctx.d2_mid, start)) {
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) {
+      const double slack = 1e-6 * (*polished)[k] + 1e-9;
+      inside = inside && comp.hull[k].lo() - slack <= (*polished)[k] &&
+               (*polished)[k] <= comp.hull[k].hi() + slack;
+    }
+    if (inside) {
+      r = *polished;
+      c.newton_converged = true;
+    }
+  }
+  // Without convergence inside the component the pose is that of its centre.
+  c.pose = vehicle_pose(world_T_sensor_from_distances(ctx.scene->beacons, ctx.directions, m, r),
+                        ctx.scene->sensor_in_vehicle, r, m);
+  // Kept for the next stop's prediction; dropped at the end unless asked for.
+  c.box_list.reserve(comp.count);
+  for (const std::uint32_t k : comp.members) c.box_list.push_back(rbox(paving.box(k).box));
+  return c;
+}
+
+// P3P roots of the measured directions, per association, inside the range box.
+std::array<std::vector<Eigen::Vector3d>, 6> p3p_roots(const StopContext& ctx) {
+  std::array<std::vector<Eigen::Vector3d>, 6> out;
+  std::vector<P3PAssociatedPose> sols;
+  p3p_all_associations(ctx.directions, ctx.scene->beacons, &sols);
+  for (const auto& s : sols) {
+    for (int a = 0; a < 6; ++a) {
+      if (kAssociations[a] == s.association) out[a].push_back(s.pose.lambda);
+    }
+  }
+  return out;
+}
+
+int association_index(const Association& m) {
+  for (int a = 0; a < 6; ++a)
+    if (kAssociations[a] == m) return a;
+  return 0;
+}
+
+// Every elevation interval holds 0: the planar case.
+bool level_with_beacons(const StopContext& ctx) {
+  for (const DirectionBox& d : ctx.intervals.directions) {
+    if (!d.elevation.contains(0.0)) return false;
+  }
+  return true;
+}
+
+// GGT on the azimuths for every association; the sensor is level, its height
+// that of the beacons' plane at the fix.
+std::vector<PlanarFix> planar_fixes(const StopContext& ctx) {
+  const Scene& s = *ctx.scene;
+  const planar::Beacons b2 = {{{s.beacons[0].x(), s.beacons[0].y()},
+                               {s.beacons[1].x(), s.beacons[1].y()},
+                               {s.beacons[2].x(), s.beacons[2].y()}}};
+  const Eigen::Vector3d n = (s.beacons[1] - s.beacons[0]).cross(s.beacons[2] - s.beacons[0]);
+  std::vector<PlanarFix> out;
+  for (const Association& m : kAssociations) {
+    planar::Bearings bearings{};
+    for (int k = 0; k < 3; ++k) {
+      bearings[k] = std::atan2(ctx.directions[m[k]].y(), ctx.directions[m[k]].x());
+    }
+    const planar::Fix fix = planar::ggt(b2, bearings);
+    PlanarFix pf;
+    pf.association = m;
+    pf.ok = fix.status == planar::FixStatus::kOk;
+    pf.reliability = fix.reliability;
+    if (pf.ok) {
+      // Height of the beacons' plane at (x, y); their mean height if the plane is vertical.
+      double z = (s.beacons[0].z() + s.beacons[1].z() + s.beacons[2].z()) / 3.0;
+      if (std::fabs(n.z()) > 1e-12 * n.norm()) {
+        z = s.beacons[0].z() - (n.x() * (fix.x - s.beacons[0].x()) + n.y() * (fix.y - s.beacons[0].y())) / n.z();
+      }
+      Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
+      world_T_sensor.linear() = Eigen::AngleAxisd(fix.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      world_T_sensor.translation() = Eigen::Vector3d(fix.x, fix.y, z);
+      Eigen::Vector3d r;
+      for (int k = 0; k < 3; ++k) r[k] = (s.beacons[k] - world_T_sensor.translation()).norm();
+      pf.pose = vehicle_pose(world_T_sensor, s.sensor_in_vehicle, r, m);
+    }
+    out.push_back(pf);
+  }
+  return out;
+}
+
+
+// A candidate of the current stop moved to the next one: its boxes predicted
+// one by one, their hull, and the associations it may have there.
+struct Predicted {
+  int parent = 0;
+  std::vector<Box3> boxes;
+  Box3 hull;
+};
+
+}  // namespace
+
+struct SetObserver::Impl {
+  const Scene* scene;
+  LocateOptions options;
+  Budget budget;
+  Box3 range;
+  LocateStats stats;
+  StopContext ctx;  // of the current stop
+  StopResult current;
+  std::vector<Predicted> predictions;
+  bool incomplete = false;
+  std::string why;
+
+  Impl(const Scene& s, const LocateOptions& o, Clock::time_point start)
+      : scene(&s), options(o), budget(o, start), range(locate_detail::range_box(s)) {
+    ctx.stop = -1;
+  }
+
+  // One stop's candidates with a method: at stop 0 (first) the six
+  // associations over the range box; later each prediction paved again with
+  // the associations it may have at this stop, inside its predicted boxes.
+  StopResult pave_stop(const StopContext& c, bool first, PavingMethod method, bool* cut, std::string* cut_why) {
+    LocateOptions o = options;
+    o.method = method;
+    StopResult out;
+    const auto roots = p3p_roots(c);
+    auto add = [&](const Association& m, const PavedSet& set, int parent) {
+      if (set.incomplete) {
+        *cut = true;
+        *cut_why = set.why;
+      }
+      for (const auto& comp : set.components) {
+        out.boxes += comp.count;
+        Candidate cand = make_candidate(c, m, set.paving, comp, roots[association_index(m)]);
+        cand.parent = parent;
+        out.candidates.push_back(std::move(cand));
+      }
+    };
+    if (first) {
+      for (int a = 0; a < 6; ++a) {
+        const auto t = Clock::now();
+        PavedSet set = pave_association(c, kAssociations[a], range, nullptr, o, &budget, &stats);
+        stats.paving_ms += ms_since(t);
+        add(kAssociations[a], set, -1);
+        // The cross-check of the guarantee: every exact root inside the range box is covered.
+        for (const auto& root : roots[a]) {
+          bool in_range = true;
+          for (int k = 0; k < 3; ++k) in_range = in_range && range[k].interior_contains(root[k]);
+          if (!in_range) continue;
+          bool covered = false;
+          for (const auto& comp : set.components) covered = covered || holds_point(set.paving, comp, root);
+          if (!covered && !set.incomplete) ++stats.uncovered_roots;
+        }
+      }
+    } else {
+      for (std::size_t pi = 0; pi < predictions.size() && !*cut; ++pi) {
+        const Predicted& pr = predictions[pi];
+        std::vector<Association> assocs;
+        if (scene->tracked) {
+          assocs.push_back(current.candidates[pr.parent].association);
+        } else {
+          assocs.assign(kAssociations.begin(), kAssociations.end());
+        }
+        for (const Association& m : assocs) {
+          const auto t = Clock::now();
+          PavedSet set = pave_association(c, m, pr.hull, &pr.boxes, o, &budget, &stats);
+          stats.paving_ms += ms_since(t);
+          add(m, set, pr.parent);
+          if (*cut) break;
+        }
+      }
+    }
+    out.planar = level_with_beacons(c);
+    if (out.planar) out.planar_fixes = planar_fixes(c);
+    return out;
+  }
+
+  // Paves a stop, and before an empty result is kept, paves it again with
+  // bisect, which shares no code with the separator beyond the interval core.
+  // Boxes it finds replace the empty result and are counted in
+  // stats.empty_overturned (always 0 unless the fast method lost a solution).
+  bool advance(int stop, bool first) {
+    StopContext c = stop_context(*scene, stop);
+    bool cut = false;
+    std::string cut_why;
+    StopResult next = pave_stop(c, first, options.method, &cut, &cut_why);
+    if (!cut && next.candidates.empty() && options.method != PavingMethod::kBisect) {
+      ++stats.empty_rechecked;
+      next = pave_stop(c, first, PavingMethod::kBisect, &cut, &cut_why);
+      if (cut) {
+        cut_why += " while checking with bisect that the stop has no solution";
+      } else if (!next.candidates.empty()) {
+        ++stats.empty_overturned;
+      }
+    }
+    if (cut) {
+      incomplete = true;
+      why = cut_why;
+      // A stop cut short would not be a superset: keep the previous one,
+      // except at stop 0 where there is none (its candidates are reported as
+      // what was found, under "incomplete").
+      if (!first) return false;
+    }
+    ctx = std::move(c);
+    current = std::move(next);
+    predictions.clear();
+    return !cut;
+  }
+};
+
+SetObserver::SetObserver(const Scene& scene, const LocateOptions& options, Clock::time_point start)
+    : impl_(std::make_unique<Impl>(scene, options, start)) {}
+
+SetObserver::~SetObserver() = default;
+
+bool SetObserver::init() { return impl_->advance(0, true); }
+
+void SetObserver::predict(const Interval& delta, const Interval& alpha) {
+  Impl& s = *impl_;
+  s.predictions.clear();
+  for (std::size_t ci = 0; ci < s.current.candidates.size(); ++ci) {
+    const Candidate& cand = s.current.candidates[ci];
+    // x-components of beacon k's direction at the current stop.
+    std::array<Interval, 3> c;
+    for (int k = 0; k < 3; ++k) {
+      const DirectionBox& d = s.ctx.intervals.directions[cand.association[k]];
+      c[k] = cos(d.elevation) * cos(d.azimuth);
+    }
+    Predicted p;
+    p.parent = static_cast<int>(ci);
+    p.boxes.reserve(cand.box_list.size());
+    p.hull = Box3::empty();
+    for (const RBox& b : cand.box_list) {
+      p.boxes.push_back(locate_detail::predict(Box3(b), c, delta, alpha));
+      p.hull = hull(p.hull, p.boxes.back());
+    }
+    // The range bounds the initial box only (Bouvet & Garcia 2001, eq. 12):
+    // later stops keep every predicted distance, however near a beacon.
+    if (p.hull.is_empty()) continue;
+    if (s.options.prediction == Prediction::kHull) p.boxes.assign(1, p.hull);
+    s.predictions.push_back(std::move(p));
+  }
+}
+
+bool SetObserver::update(int stop) { return impl_->advance(stop, false); }
+
+const StopResult& SetObserver::candidates() const { return impl_->current; }
+int SetObserver::stop() const { return impl_->ctx.stop; }
+bool SetObserver::incomplete() const { return impl_->incomplete; }
+const std::string& SetObserver::why() const { return impl_->why; }
+const LocateStats& SetObserver::stats() const { return impl_->stats; }
+
+}  // namespace setloc
