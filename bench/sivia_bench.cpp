@@ -19,9 +19,10 @@ namespace setloc::sivia {
 namespace {
 
 // The engine's variants: kBisect is `--method bisect` (the natural inclusion function),
-// kSeparator `--method contract` (DistanceSet::separate with the exact projection on the boxes
-// within epsilon, as locate() builds it), kContractHc4 `--method hc4`; kContractProjection runs
-// the ring's contract() and test() as two calls, kRingOnly the ring separator alone.
+// kSeparator `--method contract` (DistanceSet::separate as locate() builds it: the ring, then
+// the exact projection on what it leaves undecided), kContractHc4 `--method hc4`;
+// kContractProjection runs the ring's contract() and test() as two calls, kRingOnly the ring
+// separator alone.
 enum Variant {
   kBisect = 0,
   kContractProjection = 1,
@@ -55,6 +56,7 @@ const Problem& problem() {
 Paving<3> pave_cosine_law(int variant, double epsilon, int threads) {
   const Problem& p = problem();
   static const DistanceSet set = distance_set(p.scene, 0, {0, 1, 2});
+  static const DistanceSet ring = distance_set(p.scene, 0, {0, 1, 2}, DistanceSet::Projection::kRing);
   static const Hc4<3> hc4 = distance_hc4(set);
   PaverOptions o;
   o.epsilon = epsilon;
@@ -62,11 +64,9 @@ Paving<3> pave_cosine_law(int variant, double epsilon, int threads) {
   o.mode = variant == kBisect ? Mode::kBisect : Mode::kContract;
   if (variant == kBisect) return pave(NaturalDistanceTest(set), p.initial, o);
   if (variant == kContractHc4) return pave(hc4, hc4, p.initial, o);
-  if (variant == kSeparator) {
-    return pave_separated(distance_set(p.scene, 0, {0, 1, 2}, epsilon), p.initial, o);
-  }
-  if (variant == kRingOnly) return pave_separated(set, p.initial, o);
-  return pave(set, set, p.initial, o);
+  if (variant == kSeparator) return pave_separated(set, p.initial, o);
+  if (variant == kRingOnly) return pave_separated(ring, p.initial, o);
+  return pave(ring, ring, p.initial, o);
 }
 
 void report(benchmark::State& state, const Paving<3>& p, std::uint64_t evaluations) {

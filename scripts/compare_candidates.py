@@ -85,6 +85,15 @@ def main():
           f"{within_one} of {cands} candidates within one epsilon")
     if truth:
         print(f"stops whose truth is in no candidate: old {uncovered['old']}, new {uncovered['new']}")
+    kinds = {}
+    for p in problems:
+        k = ("status" if "status" in p else "stops" if "stops against" in p else
+             "candidate count" if "candidates against" in p else
+             "associations" if "associations" in p else "hull" if "epsilons apart" in p else
+             "truth" if "truth" in p else "results")
+        kinds[k] = kinds.get(k, 0) + 1
+    for k, n_k in sorted(kinds.items()):
+        print(f"differences in {k}: {n_k}")
     for p in problems[:30]:
         print("  " + p)
     if len(problems) > 30:

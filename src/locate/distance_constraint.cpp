@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "sivia/fast_interval.hpp"
+
 namespace setloc {
 namespace {
 
@@ -97,6 +99,117 @@ void add_tangent(double A, const Interval& D, const Interval& x, const Interval&
   if (!in.is_empty()) *hull = hull->is_empty() ? in : setloc::hull(*hull, in);
 }
 
+
+// The same projection in branch-free outward steps (sivia/fast_interval.hpp) on
+// plain doubles, for boxes where every bound lies in [2^-200, 2^200] and d^2 in
+// [2^-400, 2^400]: every square, product and quotient below is then a normal
+// double, and each step bounds the exact result as the core's operators do.
+namespace fast {
+
+using sivia::down;
+using sivia::down_nonneg;
+using sivia::up;
+using sivia::up_nonneg;
+
+constexpr double kMin = 0x1p-200, kMaxBound = 0x1p200, kMinD2 = 0x1p-400, kMaxD2 = 0x1p400;
+
+struct Range {
+  double lo, hi;
+  bool empty() const { return !(lo <= hi); }
+};
+
+void add(Range* hull, double lo, double hi) {
+  if (!(lo <= hi)) return;
+  if (hull->empty()) {
+    *hull = {lo, hi};
+    return;
+  }
+  hull->lo = std::fmin(hull->lo, lo);
+  hull->hi = std::fmax(hull->hi, hi);
+}
+
+// The range of h(t) = (t^2 + c^2 - D) / (c t) over t in [t1, t2] for the point
+// c > 0 and D in [d_lo, d_hi], as edge_range() for t, c > 0.
+Range edge_range(double c, double t1, double t2, double d_lo, double d_hi) {
+  const double c2l = down_nonneg(c * c), c2h = up_nonneg(c * c);
+  const auto h_lo = [&](double t) {  // at D = d_hi
+    const double num = down(down_nonneg(down_nonneg(t * t) + c2l) - d_hi);
+    return num >= 0.0 ? down_nonneg(num / up_nonneg(c * t)) : down(num / down_nonneg(c * t));
+  };
+  const auto h_hi = [&](double t) {  // at D = d_lo
+    const double num = up(up_nonneg(up_nonneg(t * t) + c2h) - d_lo);
+    return num >= 0.0 ? up_nonneg(num / down_nonneg(c * t)) : up(num / up_nonneg(c * t));
+  };
+  Range r{std::fmin(h_lo(t1), h_lo(t2)), std::fmax(h_hi(t1), h_hi(t2))};
+  // The interior minimum 2 sqrt(c^2 - D) / c at t = sqrt(c^2 - D), when c^2 > D.
+  const double k_lo = down(c2l - d_hi), k_hi = up(c2h - d_hi);
+  if (k_hi > 0.0) {
+    const double root_lo = k_lo > 0.0 ? down_nonneg(std::sqrt(k_lo)) : 0.0;
+    const double root_hi = up_nonneg(std::sqrt(k_hi));
+    if (root_lo <= t2 && t1 <= root_hi) r.lo = std::fmin(r.lo, down_nonneg(2.0 * root_lo / c));
+  }
+  return r;
+}
+
+bool edge_feasible(double c, const Interval& rj, const DistanceConstraint& k) {
+  const double d2 = k.d2.mid();
+  for (double r : {rj.lo(), rj.hi(), rj.mid()}) {
+    const double g = (r * r + c * c - d2) / (c * r);
+    if (k.a.lo() <= g && g <= k.a.hi()) return true;
+  }
+  const Range g = edge_range(c, rj.lo(), rj.hi(), k.d2.lo(), k.d2.hi());
+  return g.lo <= k.a.hi() && k.a.lo() <= g.hi;
+}
+
+// The roots x in [x_lo, x_hi] of x^2 - A y x + y^2 - D = 0 for the points A, y, D.
+void add_edge_roots(double A, double D, double y, double x_lo, double x_hi, Range* hull) {
+  const double ay_l = down(A * y), ay_h = up(A * y);
+  double ay2_l, ay2_h;
+  if (ay_l >= 0.0) {
+    ay2_l = down_nonneg(ay_l * ay_l);
+    ay2_h = up_nonneg(ay_h * ay_h);
+  } else if (ay_h <= 0.0) {
+    ay2_l = down_nonneg(ay_h * ay_h);
+    ay2_h = up_nonneg(ay_l * ay_l);
+  } else {
+    ay2_l = 0.0;
+    ay2_h = up_nonneg(std::fmax(ay_l * ay_l, ay_h * ay_h));
+  }
+  const double y2_l = down_nonneg(y * y), y2_h = up_nonneg(y * y);
+  // (A y)^2 - 4 (y^2 - D); the products by 4 are exact.
+  const double disc_lo = down(down(ay2_l - 4.0 * y2_h) + 4.0 * D);
+  const double disc_hi = up(up(ay2_h - 4.0 * y2_l) + 4.0 * D);
+  if (disc_hi < 0.0) return;
+  const double s_lo = disc_lo > 0.0 ? down_nonneg(std::sqrt(disc_lo)) : 0.0;
+  const double s_hi = up_nonneg(std::sqrt(disc_hi));
+  const double plus_lo = down(down(ay_l + s_lo) * 0.5), plus_hi = up(up(ay_h + s_hi) * 0.5);
+  const double minus_lo = down(down(ay_l - s_hi) * 0.5), minus_hi = up(up(ay_h - s_lo) * 0.5);
+  add(hull, std::fmax(plus_lo, x_lo), std::fmin(plus_hi, x_hi));
+  add(hull, std::fmax(minus_lo, x_lo), std::fmin(minus_hi, x_hi));
+}
+
+// The vertical tangent x* = 2 sqrt(D / (4 - A^2)), y* = A x* / 2 of the curve.
+void add_tangent(double A, double D, double x_lo, double x_hi, double y_lo, double y_hi,
+                 Range* hull) {
+  if (!(A > 0.0 && A < 2.0)) return;
+  const double q_lo = down(4.0 - up_nonneg(A * A)), q_hi = up(4.0 - down_nonneg(A * A));
+  // 4 - A^2 > 0 for every double A < 2; a rounding that leaves no positive lower
+  // bound leaves x* unbounded above.
+  const double xs_lo = 2.0 * down_nonneg(std::sqrt(down_nonneg(D / q_hi)));
+  const double xs_hi = q_lo > 0.0 ? 2.0 * up_nonneg(std::sqrt(up_nonneg(D / q_lo))) : detail::kInf;
+  const double ys_lo = down_nonneg(down_nonneg(A * xs_lo) * 0.5);
+  const double ys_hi = xs_hi == detail::kInf ? detail::kInf : up_nonneg(up_nonneg(A * xs_hi) * 0.5);
+  if (!(ys_lo <= y_hi && y_lo <= ys_hi)) return;
+  add(hull, std::fmax(xs_lo, x_lo), std::fmin(xs_hi, x_hi));
+}
+
+bool applies(const Interval& ri, const Interval& rj, const DistanceConstraint& c) {
+  return ri.lo() >= kMin && ri.hi() <= kMaxBound && rj.lo() >= kMin && rj.hi() <= kMaxBound &&
+         c.d2.lo() >= kMinD2 && c.d2.hi() <= kMaxD2 && !c.a.is_empty();
+}
+
+}  // namespace fast
+
 }  // namespace
 
 Interval g_range(const Interval& ri, const Interval& rj, const Interval& d2) {
@@ -129,6 +242,25 @@ Interval project_distance(const Interval& ri, const Interval& rj, const Distance
   add_tangent(a_hi, d_hi, ri, rj, &out);
   add_tangent(a_lo, d_lo, ri, rj, &out);
   return out;
+}
+
+Interval project_distance_fast(const Interval& ri, const Interval& rj, const DistanceConstraint& c) {
+  if (ri.is_empty() || rj.is_empty()) return Interval::empty();
+  if (!fast::applies(ri, rj, c)) return project_distance(ri, rj, c);
+  const bool lo_ok = fast::edge_feasible(ri.lo(), rj, c);
+  const bool hi_ok = fast::edge_feasible(ri.hi(), rj, c);
+  if (lo_ok && hi_ok) return ri;
+  fast::Range out{detail::kInf, -detail::kInf};
+  if (lo_ok) fast::add(&out, ri.lo(), ri.lo());
+  if (hi_ok) fast::add(&out, ri.hi(), ri.hi());
+  const double a_lo = std::fmax(c.a.lo(), -2.0), a_hi = std::fmin(c.a.hi(), 2.0);
+  for (double y : {rj.lo(), rj.hi()}) {
+    fast::add_edge_roots(a_hi, c.d2.hi(), y, ri.lo(), ri.hi(), &out);
+    fast::add_edge_roots(a_lo, c.d2.lo(), y, ri.lo(), ri.hi(), &out);
+  }
+  fast::add_tangent(a_hi, c.d2.hi(), ri.lo(), ri.hi(), rj.lo(), rj.hi(), &out);
+  fast::add_tangent(a_lo, c.d2.lo(), ri.lo(), ri.hi(), rj.lo(), rj.hi(), &out);
+  return out.empty() ? Interval::empty() : Interval(out.lo, out.hi);
 }
 
 }  // namespace setloc

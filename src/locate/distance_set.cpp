@@ -180,8 +180,8 @@ Ring make_ring(int i, int j, const Interval& a_in, const Interval& d2) {
 }  // namespace
 
 DistanceSet::DistanceSet(const std::array<Interval, 3>& a, const std::array<Interval, 3>& d2,
-                         double exact_width)
-    : exact_width_(exact_width) {
+                         Projection projection)
+    : projection_(projection) {
   for (int p = 0; p < 3; ++p) {
     constraints_[p] = {intersect(a[p], Interval(-2.0, 2.0)), d2[p]};
     rings_[p] = make_ring(kBeaconPairs[p][0], kBeaconPairs[p][1], a[p], d2[p]);
@@ -204,7 +204,7 @@ void DistanceSet::contract_exact(DistanceBox& r) const {
       for (int side = 0; side < 2; ++side) {
         const int u = side ? j : i, v = side ? i : j;
         const Interval before = r[u];
-        r[u] = project_distance(r[u], r[v], constraints_[p]);
+        r[u] = project_distance_fast(r[u], r[v], constraints_[p]);
         if (r[u].is_empty()) {
           r = DistanceBox::empty();
           return;
@@ -231,7 +231,7 @@ void DistanceSet::contract(DistanceBox& r) const {
       return;
     }
   }
-  if (within_exact_width(r)) contract_exact(r);
+  if (projection_ == Projection::kRingThenExact && !r.is_empty()) contract_exact(r);
 }
 
 Verdict DistanceSet::separate(DistanceBox& r) const {
@@ -251,15 +251,10 @@ Verdict DistanceSet::separate(DistanceBox& r) const {
     if (!project_ring(q, s, &r[q.i], &r[q.j])) return Verdict::kOutside;
   }
   const Verdict v = fast_verdict(rings_, r, held);
-  if (v != Verdict::kUnknown || !within_exact_width(r)) return v;
+  if (v != Verdict::kUnknown || projection_ == Projection::kRing) return v;
   contract_exact(r);
   if (r.is_empty()) return Verdict::kOutside;
   return fast_box(r) ? fast_verdict(rings_, r, {}) : core_verdict(rings_, r);
-}
-
-bool DistanceSet::within_exact_width(const DistanceBox& r) const {
-  return r[0].width() <= exact_width_ && r[1].width() <= exact_width_ &&
-         r[2].width() <= exact_width_;
 }
 
 Verdict NaturalDistanceTest::test(const DistanceBox& r) const {
@@ -274,9 +269,10 @@ Verdict NaturalDistanceTest::test(const DistanceBox& r) const {
   return inside ? Verdict::kInside : Verdict::kUnknown;
 }
 
-DistanceSet distance_set(const Scene& scene, int stop, const Association& m, double exact_width) {
+DistanceSet distance_set(const Scene& scene, int stop, const Association& m,
+                         DistanceSet::Projection projection) {
   return DistanceSet(stop_intervals(scene.stops.at(stop), scene).for_association(m),
-                     squared_beacon_distances(scene), exact_width);
+                     squared_beacon_distances(scene), projection);
 }
 
 sivia::Hc4<3> distance_hc4(const DistanceSet& set) {

@@ -101,7 +101,7 @@ sivia::Paving<3> pave_set(const Sep& set, const Box3& x0, const std::vector<Box3
 PavedSet pave_association(const StopContext& ctx, const Association& m, const Box3& x0,
                           const std::vector<Box3>* predicted, const LocateOptions& options,
                           Budget* budget, LocateStats* stats) {
-  const DistanceSet set(ctx.intervals.for_association(m), ctx.d2, options.epsilon);
+  const DistanceSet set(ctx.intervals.for_association(m), ctx.d2);
   const sivia::PaverOptions po = budget->paver_options(options);
   sivia::Paving<3> paving;
   switch (options.method) {

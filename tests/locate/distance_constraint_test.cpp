@@ -58,14 +58,23 @@ TEST(DistanceConstraint, GRangeHoldsEverySampledValueAndIsTight) {
   EXPECT_LT(worst_gap, 0.5);
 }
 
-TEST(DistanceConstraint, ProjectionNeverLosesASampledSolution) {
+using Projection = Interval (*)(const Interval&, const Interval&, const DistanceConstraint&);
+
+class ProjectionOf : public ::testing::TestWithParam<Projection> {};
+
+INSTANTIATE_TEST_SUITE_P(CoreAndFast, ProjectionOf,
+                         ::testing::Values(&project_distance, &project_distance_fast),
+                         [](const auto& info) { return info.index == 0 ? "Core" : "Fast"; });
+
+TEST_P(ProjectionOf, NeverLosesASampledSolution) {
+  const Projection project = GetParam();
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int failures = 0, solutions = 0, contracted = 0;
   for (int trial = 0; trial < 20000; ++trial) {
     const RandomCase c = random_case(rng);
-    const Interval pi_ = project_distance(c.ri, c.rj, c.c);
-    const Interval pj = project_distance(c.rj, c.ri, c.c);
+    const Interval pi_ = project(c.ri, c.rj, c.c);
+    const Interval pj = project(c.rj, c.ri, c.c);
     EXPECT_TRUE(pi_.subset_of(c.ri));
     EXPECT_TRUE(pj.subset_of(c.rj));
     if (pi_.width() < 0.9 * c.ri.width() || pi_.is_empty()) ++contracted;
@@ -89,6 +98,43 @@ TEST(DistanceConstraint, ProjectionNeverLosesASampledSolution) {
   EXPECT_EQ(failures, 0);
   EXPECT_GT(solutions, 100000);
   EXPECT_GT(contracted, 1000);  // the contractor does contract
+}
+
+// The fast projection evaluates the same candidates as the core's, each bound rounded outward in
+// two-operation steps instead of the core's: the results agree within a few ulps, and neither
+// is empty where the other holds more than a point. Also with d^2 an interval, and on boxes
+// outside the fast domain (then it is the core's).
+TEST(DistanceConstraint, FastProjectionAgreesWithTheCoreWithinUlps) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int differ = 0, cases = 0, contracted = 0;
+  double worst = 0.0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    RandomCase c = random_case(rng);
+    if (trial % 3 == 1) c.c.d2 = Interval(c.c.d2.lo() * (1.0 - 1e-3 * u(rng)), c.c.d2.hi() * (1.0 + 1e-3 * u(rng)));
+    if (trial % 1000 == 7) c.ri = Interval(0x1p-210, c.ri.hi());  // outside the fast domain
+    for (const bool swap : {false, true}) {
+      const Interval& x = swap ? c.rj : c.ri;
+      const Interval& y = swap ? c.ri : c.rj;
+      const Interval core = project_distance(x, y, c.c);
+      const Interval fast = project_distance_fast(x, y, c.c);
+      ++cases;
+      if (!fast.is_empty() && fast.width() < 0.9 * x.width()) ++contracted;
+      const double tol = 1e-12 * x.mag();
+      if (core.is_empty() != fast.is_empty()) {
+        const Interval& other = core.is_empty() ? fast : core;
+        if (other.width() > tol) ++differ;
+        continue;
+      }
+      if (core.is_empty()) continue;
+      const double gap = std::fmax(std::fabs(core.lo() - fast.lo()), std::fabs(core.hi() - fast.hi()));
+      worst = std::fmax(worst, gap / x.mag());
+      if (gap > tol) ++differ;
+    }
+  }
+  EXPECT_EQ(differ, 0) << "of " << cases;
+  EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(contracted, 20000);
 }
 
 TEST(DistanceConstraint, ProjectionOfABoxWithoutSolutionsIsEmpty) {

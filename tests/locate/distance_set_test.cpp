@@ -37,9 +37,12 @@ SeenFromOrigin seen_from_origin(std::uint64_t seed) {
 }
 
 // The set of an association (the identity holds the truth).
-DistanceSet set_of(const SeenFromOrigin& p, const Association& m = {0, 1, 2}) {
-  return distance_set(p.scene, 0, m);
+DistanceSet set_of(const SeenFromOrigin& p, const Association& m = {0, 1, 2},
+                   DistanceSet::Projection projection = DistanceSet::Projection::kRingThenExact) {
+  return distance_set(p.scene, 0, m, projection);
 }
+
+constexpr auto kRing = DistanceSet::Projection::kRing;
 
 PaverOptions options(Mode mode, int threads = 1) {
   PaverOptions o;
@@ -219,16 +222,20 @@ TEST_F(DistanceSetWorkload, PavingIsTheSameForOneTwoAndFourThreads) {
   }
 }
 
-// separate() is contract() then the test, box by box: the same contracted box and verdict, on
-// boxes of every size around the solutions (where pairs hold the whole box, or are cut) and
-// anywhere in the initial box, for the true association and a wrong one.
+// With the ring alone, separate() is contract() then the test, box by box: the same contracted
+// box and verdict, on boxes of every size around the solutions (where pairs hold the whole box,
+// or are cut) and anywhere in the initial box, for the true association and a wrong one. With the
+// exact step (the engine's), separate() leaves a box that holds contract()'s and a verdict that
+// never contradicts contract-then-test.
 TEST_F(DistanceSetWorkload, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
   std::mt19937_64 rng(testing::seed_from_test_name());
   std::array<int, 3> verdicts{};  // by Verdict
+  int exact_cut = 0;              // boxes the exact step shrank beyond the ring's
   for (const Association association : {Association{0, 1, 2}, Association{1, 0, 2}}) {
     const SeenFromOrigin p = seen_from_origin(7);
-    const DistanceSet t = set_of(p, association);
+    const DistanceSet t = set_of(p, association, kRing);
     const DistanceSet& c = t;
+    const DistanceSet engine = set_of(p, association);
     // Centres near the solution set: the boxes of a coarse paving of it.
     const Paving<3> near = pave(t, c, p.initial, options(Mode::kContract));
     ASSERT_GT(near.size(), 10u);
@@ -256,8 +263,21 @@ TEST_F(DistanceSetWorkload, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
         ASSERT_EQ(separated, contracted) << n;
       }
       ++verdicts[static_cast<int>(v)];
+      Box<3> e_separated = b, e_contracted = b;
+      const Verdict ev = engine.separate(e_separated);
+      engine.contract(e_contracted);
+      const Verdict ew = e_contracted.is_empty() ? Verdict::kOutside : engine.test(e_contracted);
+      ASSERT_TRUE(e_separated.subset_of(separated)) << n;
+      if (ev != Verdict::kOutside) {
+        ASSERT_TRUE(e_contracted.subset_of(e_separated)) << n;
+      }
+      ASSERT_FALSE((ev == Verdict::kInside && ew == Verdict::kOutside) ||
+                   (ev == Verdict::kOutside && ew == Verdict::kInside))
+          << n;
+      if (v == Verdict::kUnknown && !(e_separated == separated)) ++exact_cut;
     }
   }
+  EXPECT_GT(exact_cut, 500) << "the exact step cuts what the ring leaves";
   // Not vacuous: every verdict occurs.
   EXPECT_GT(verdicts[static_cast<int>(Verdict::kInside)], 500);
   EXPECT_GT(verdicts[static_cast<int>(Verdict::kOutside)], 500);
@@ -267,7 +287,7 @@ TEST_F(DistanceSetWorkload, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
 TEST_F(DistanceSetWorkload, SeparatedPavingIsTheContractModesOnAnyThreadCount) {
   for (std::uint64_t seed : {20240601u, 11u, 12u}) {
     const SeenFromOrigin p = seen_from_origin(seed);
-    const DistanceSet t = set_of(p);
+    const DistanceSet t = set_of(p, {0, 1, 2}, kRing);
     const DistanceSet& c = t;
     const Paving<3> contract = pave(t, c, p.initial, options(Mode::kContract, 1));
     for (int threads : {1, 2}) {

@@ -85,8 +85,9 @@ void expect_steps_pass_neighbours(Step up_step, Step down_step, bool nonneg) {
   }
 }
 
-// The steps applied to a computed sum, product and square root enclose the exact result, which
-// __float128 holds exactly (sums and products of these doubles) or checks by squaring (roots).
+// The steps applied to a computed sum, product, square root and quotient enclose the exact
+// result, which __float128 holds exactly (sums and products of these doubles) or checks by
+// squaring (roots) or multiplying back (quotients).
 void expect_steps_enclose_exact_results(Step up_step, Step down_step, bool nonneg) {
   std::mt19937_64 rng(testing::seed_from_test_name());
   std::uniform_real_distribution<double> mantissa(nonneg ? 0.0 : -2.0, 2.0);
@@ -111,6 +112,17 @@ void expect_steps_enclose_exact_results(Step up_step, Step down_step, bool nonne
       const __float128 fa = static_cast<__float128>(std::fabs(a));
       ASSERT_LE(lo * lo, fa);
       ASSERT_GE(hi * hi, fa);
+      // Quotients (IEEE division is correctly rounded as well): q_lo * b <= a <= q_hi * b for
+      // b > 0, in __float128, where the products of two doubles are exact.
+      if (b != 0.0) {
+        const double quotient = va / vb;
+        const double ql = down_step(quotient), qh = up_step(quotient);
+        const __float128 fb = static_cast<__float128>(b), fa_signed = static_cast<__float128>(a);
+        const __float128 lo_b = static_cast<__float128>(ql) * fb;
+        const __float128 hi_b = static_cast<__float128>(qh) * fb;
+        ASSERT_LE(b > 0.0 ? lo_b : hi_b, fa_signed) << a << " / " << b << " mode " << mode;
+        ASSERT_GE(b > 0.0 ? hi_b : lo_b, fa_signed) << a << " / " << b << " mode " << mode;
+      }
     }
   }
 }

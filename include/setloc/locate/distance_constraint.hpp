@@ -22,4 +22,10 @@ Interval g_range(const Interval& ri, const Interval& rj, const Interval& d2);
 // satisfies the constraint (the exact projection, outward rounded); empty if none.
 Interval project_distance(const Interval& ri, const Interval& rj, const DistanceConstraint& c);
 
+// project_distance() in branch-free outward steps on plain doubles where every
+// bound of the boxes lies in [2^-200, 2^200] and d^2 in [2^-400, 2^400] (the
+// same candidates, each bound rounded outward; within a few ulps of it);
+// elsewhere project_distance() itself.
+Interval project_distance_fast(const Interval& ri, const Interval& rj, const DistanceConstraint& c);
+
 }  // namespace setloc

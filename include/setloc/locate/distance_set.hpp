@@ -8,7 +8,7 @@
 //
 // Three ways to decide a box, all guaranteed (docs/guarantee.md):
 //  - DistanceSet: the ring test and its projection in (u, v), in branch-free outward steps
-//    (sivia/fast_interval.hpp) on boxes within (0, 2^250]³, then on the narrow boxes it leaves
+//    (sivia/fast_interval.hpp) on boxes within (0, 2^250]³, then on the boxes it leaves
 //    undecided the exact projection of distance_constraint.hpp; boxes touching 0 or beyond take
 //    the exact projection and the test with the core's operators. What the engine's default
 //    method (contract) runs.
@@ -34,25 +34,30 @@ using DistanceBox = sivia::Box<3>;
 
 class DistanceSet {
  public:
+  enum class Projection {
+    // The ring decides what it can; every box it leaves undecided also takes the exact
+    // projection of each equation, to a fixpoint (distance_constraint.hpp). The engine's.
+    kRingThenExact,
+    // The ring's projection and test alone: about 4x more boxes, each cheaper, and looser hulls.
+    kRing,
+  };
+
   // a: 2 cos(angle between the measured directions) and d2: the squared beacon distance, per
   // beacon pair (kBeaconPairs). [a] is taken within [-2, 2], where every cosine lies.
-  // exact_width: a box no wider than this that the ring cannot decide also takes the exact
-  // projection (the engine passes the paving's epsilon: the boxes about to be kept as boundary
-  // boxes, whose hull is the candidate, are contracted as tightly as one equation allows; 0: the
-  // ring alone).
   DistanceSet(const std::array<Interval, 3>& a, const std::array<Interval, 3>& d2,
-              double exact_width = 0.0);
+              Projection projection = Projection::kRingThenExact);
 
   // kInside when every r of the box is in the set, kOutside when none is, else kUnknown.
   sivia::Verdict test(const DistanceBox& r) const;
 
   // Shrinks r without losing a point of the set (empty when it proves none is left): the ring
-  // projections, and for a box within exact_width the exact ones.
+  // projections, then (kRingThenExact) the exact ones.
   void contract(DistanceBox& r) const;
 
   // contract(), then test() on what is left, sharing the work: a pair whose ring holds the whole
   // box is neither projected nor tested again (sivia/separator.hpp), and the exact projection
-  // runs only when the ring leaves the box undecided.
+  // runs only when the ring leaves the box undecided (so a decided box may be left larger than
+  // contract() leaves it; the verdict is the same or sharper).
   sivia::Verdict separate(DistanceBox& r) const;
 
   const std::array<DistanceConstraint, 3>& constraints() const { return constraints_; }
@@ -70,9 +75,8 @@ class DistanceSet {
 
  private:
   void contract_exact(DistanceBox& r) const;
-  bool within_exact_width(const DistanceBox& r) const;
 
-  double exact_width_;
+  Projection projection_;
   std::array<DistanceConstraint, 3> constraints_;
   std::array<Ring, 3> rings_;
 };
@@ -92,7 +96,7 @@ class NaturalDistanceTest {
 // The distance set of association m (beacon k seen as measurement m[k]) at stop `stop` of a
 // scene, from the measurement intervals locate() builds (measurement.hpp).
 DistanceSet distance_set(const Scene& scene, int stop, const Association& m,
-                         double exact_width = 0.0);
+                         DistanceSet::Projection projection = DistanceSet::Projection::kRingThenExact);
 
 // HC4Revise on the constraints as the paper writes them, r_i² + r_j² − [a] r_i r_j ∈ [d²].
 sivia::Hc4<3> distance_hc4(const DistanceSet& set);

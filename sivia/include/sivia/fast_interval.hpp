@@ -1,6 +1,6 @@
 // Branch-free outward rounding: up(x) >= succ(x), down(x) <= pred(x) for finite |x| <= kFastBound
 // in every IEEE rounding mode, since |x| 2^-52 + 2^-1074 is at least the gap to either neighbour.
-// Applied to a computed + - × sqrt (within one ulp in every mode) they bound the exact result, as
+// Applied to a computed + - × / sqrt (within one ulp in every mode) they bound the exact result, as
 // the core's next_up/next_down do (proof: docs/sivia.md). Infinities, NaN and huge values must use
 // the core. mul_fast/sqr_fast: products of non-negative intervals without the sign cases.
 #pragma once
