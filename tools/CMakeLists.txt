@@ -1,6 +1,8 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Everything of the command but main(): parsing, formatting, subcommands.
 # A library so that tests and fuzz targets reach the readers directly.
@@ -9,6 +11,8 @@ add_library(setloc_cli STATIC ${SETLOC_CLI_SOURCES})
 target_include_directories(setloc_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(setloc_cli PUBLIC setloc::setloc CLI11::CLI11 nlohmann_json::nlohmann_json
                       PNG::PNG)
+# The figures (cli/figure.cpp); the core library and its package know nothing of Cairo.
+target_link_libraries(setloc_cli PRIVATE PkgConfig::CAIRO)
 setloc_target_defaults(setloc_cli)
 
 add_executable(setloc_tool main.cpp)

@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "cli/png_image.hpp"
+#include "figure_files.hpp"
 #include "run_command.hpp"
 
 namespace setloc::testing {
@@ -34,11 +34,11 @@ TEST(GdopCli, EveryModelWritesAColourMapAndASummaryRow) {
                               " --out " + png);
     ASSERT_EQ(r.exit_code, 0) << model << ": " << r.err;
     std::string error;
-    const auto image = cli::read_png(png, &error);
+    const auto image = read_png(png, &error);
     ASSERT_TRUE(image.has_value()) << model << ": " << error;
-    EXPECT_EQ(image->channels(), 3) << model;
-    EXPECT_GT(image->width(), 800) << model;
-    EXPECT_GT(image->height(), 800) << model;
+    EXPECT_EQ(image->channels, 3) << model;
+    EXPECT_GT(image->width, 800) << model;
+    EXPECT_GT(image->height, 800) << model;
     const auto row = summary_of(r.out);
     EXPECT_EQ(row.at("model"), model);
     EXPECT_EQ(row.at("width"), "800");

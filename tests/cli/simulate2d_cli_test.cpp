@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "cli/png_image.hpp"
+#include "figure_files.hpp"
 #include "run_command.hpp"
 
 namespace setloc::testing {
@@ -57,12 +57,12 @@ void expect_outputs(const std::string& dir, int points_per_side, const CommandRe
     for (const char* kind : {"position", "orientation"}) {
       const std::string path = dir + "/" + c + "-" + kind + ".png";
       std::string error;
-      const auto image = cli::read_png(path, &error);
+      const auto image = read_png(path, &error);
       ASSERT_TRUE(image.has_value()) << path << ": " << error;
       // The map (one pixel per point, or enlarged) plus axes and the scale bar.
-      EXPECT_GT(image->width(), points_per_side) << path;
-      EXPECT_GT(image->height(), points_per_side) << path;
-      EXPECT_EQ(image->channels(), 1) << path << " is a grey map";
+      EXPECT_GT(image->width, points_per_side) << path;
+      EXPECT_GT(image->height, points_per_side) << path;
+      EXPECT_EQ(image->channels, 1) << path << " is a grey map";
     }
   }
   std::vector<std::string> header;

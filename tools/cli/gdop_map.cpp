@@ -15,7 +15,7 @@
 #include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
-#include "cli/png_image.hpp"
+#include "cli/map_figure.hpp"
 
 namespace setloc::cli {
 namespace {
@@ -41,10 +41,8 @@ Colour colour_scale(double t) {
   const Stop& a = kStops[k - 1];
   const Stop& b = kStops[k];
   const double u = (t - a.t) / (b.t - a.t);
-  const auto mix = [u](double p, double q) {
-    return static_cast<std::uint8_t>(std::lround(p + (q - p) * u));
-  };
-  return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b)};
+  const auto mix = [u](double p, double q) { return static_cast<int>(std::lround(p + (q - p) * u)); };
+  return Colour::rgb8(mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b));
 }
 
 GdopQuantity resolved_quantity(const GdopOptions& o) {
@@ -91,13 +89,13 @@ std::array<double, 4> default_region(const std::vector<planar::Point2>& b) {
   return {cx - 0.5 * w, cy - 0.5 * h, cx + 0.5 * w, cy + 0.5 * h};
 }
 
-struct Raster {
+struct Grid {
   int width = 0, height = 0;
   std::array<double, 4> region{};
 };
 
-Raster raster_of(const GdopOptions& o) {
-  Raster r;
+Grid grid_of(const GdopOptions& o) {
+  Grid r;
   r.region = o.region ? *o.region : default_region(o.beacons);
   const double w = r.region[2] - r.region[0], h = r.region[3] - r.region[1];
   if (o.width > 0) {
@@ -209,23 +207,23 @@ std::string title_of(const GdopOptions& o, GdopQuantity q) {
   char sigma[48] = "";
   if (q != GdopQuantity::kDeterminant) {
     if (o.model == gdop::Model::kRange) {
-      std::snprintf(sigma, sizeof sigma, ", SIGMA %g", o.sigma_range);
+      std::snprintf(sigma, sizeof sigma, ", \u03c3 = %g", o.sigma_range);
     } else {
-      std::snprintf(sigma, sizeof sigma, ", SIGMA %g DEG", o.sigma_deg);
+      std::snprintf(sigma, sizeof sigma, ", \u03c3 = %g\u00b0", o.sigma_deg);
     }
   }
   std::string what;
   switch (q) {
     case GdopQuantity::kDeterminant:
-      what = o.model == gdop::Model::kRange     ? "GDOP |DET H^-1| = 1/|SIN THETA|"
-             : o.model == gdop::Model::kBearing ? "GDOP |DET H^-1| = R1 R2/|SIN THETA|"
-                                                : "GDOP |DET H^-1|";
+      what = o.model == gdop::Model::kRange     ? "GDOP |det H\u207b\u00b9| = 1/|sin \u03b8|"
+             : o.model == gdop::Model::kBearing ? "GDOP |det H\u207b\u00b9| = r1 r2/|sin \u03b8|"
+                                                : "GDOP |det H\u207b\u00b9|";
       break;
     case GdopQuantity::kPosition:
-      what = "POSITION SD (C_XX + C_YY)^1/2";
+      what = "position SD (C_xx + C_yy)^1/2";
       break;
     default:
-      what = "HEADING SD (DEG)";
+      what = "heading SD (\u00b0)";
       break;
   }
   return std::string(gdop::to_string(o.model)) + ": " + what + sigma;
@@ -260,7 +258,7 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
              "bearings, unknown heading")
       ->required()
       ->default_str("");
-  cmd->add_option("--out", options->out, "Output PNG file")->required();
+  cmd->add_option("--out", options->out, "Output file: PNG, or SVG or PDF when its name ends in .svg or .pdf")->required();
   auto* region = cmd->add_option(
       "--region", *region_text, "X0,Y0,X1,Y1 (default: the beacons' bounding box enlarged by 50%)");
   auto* size = cmd->add_option("--size", *size_text,
@@ -324,7 +322,7 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
 
 int run_gdop(const GdopOptions& o) {
   check_options(o);
-  const Raster r = raster_of(o);
+  const Grid r = grid_of(o);
   const ThreadLimit limit(o.threads);
   const GdopQuantity q = resolved_quantity(o);
   planar::Beacons b{};
@@ -356,49 +354,46 @@ int run_gdop(const GdopOptions& o) {
     return std::clamp((std::log10(v) - log_lo) / log_span, 0.0, 1.0);
   };
 
-  Image raster(r.width, r.height, 3);
+  MapFigure map;
+  map.raster = Raster(r.width, r.height);
   for (std::size_t j = 0; j < h; ++j) {
-    std::uint8_t* row = raster.row(static_cast<int>(j));
     for (std::size_t i = 0; i < w; ++i) {
       const Colour c = colour_scale(t_of(values[j * w + i]));
-      row[3 * i] = c.r;
-      row[3 * i + 1] = c.g;
-      row[3 * i + 2] = c.b;
+      map.raster.set(static_cast<int>(i), static_cast<int>(j), static_cast<std::uint8_t>(std::lround(255 * c.r)),
+                     static_cast<std::uint8_t>(std::lround(255 * c.g)),
+                     static_cast<std::uint8_t>(std::lround(255 * c.b)));
     }
   }
-
-  ScaleBar bar;
-  bar.title = q == GdopQuantity::kHeading    ? "SD (DEG)"
-              : q == GdopQuantity::kPosition ? "SD"
-                                             : "GDOP";
-  bar.colour = colour_scale;
+  map.x0 = r.region[0], map.x1 = r.region[2], map.y0 = r.region[1], map.y1 = r.region[3];
+  map.bar.title = q == GdopQuantity::kHeading    ? "SD (\u00b0)"
+                  : q == GdopQuantity::kPosition ? "SD"
+                                                 : "GDOP";
+  map.bar.colour = colour_scale;
   // Powers of ten, or 1-2-5 steps when the scale spans less than two decades.
   for (double mult : {1.0, 2.0, 5.0}) {
     for (double e = std::floor(log_lo); e <= std::ceil(log_lo + log_span); e += 1.0) {
       const double v = mult * std::pow(10.0, e);
       const double t = (std::log10(v) - log_lo) / log_span;
-      if (t >= -1e-9 && t <= 1.0 + 1e-9)
-        bar.ticks.push_back({std::clamp(t, 0.0, 1.0), short_number(v)});
+      if (t >= -1e-9 && t <= 1.0 + 1e-9) map.bar.ticks.push_back({std::clamp(t, 0.0, 1.0), short_number(v)});
     }
     if (log_span > 2.0) break;
   }
-  if (bar.ticks.size() < 2) {
-    bar.ticks = {{0.0, short_number(lo)}, {1.0, short_number(hi)}};
-  }
-  bar.notes = {"LOG SCALE, CLIPPED TO [" + short_number(lo) + ", " + short_number(hi) + "]",
-               std::string(o.scale_min || o.scale_max ? "SET BY --SCALE-MIN/MAX" : "(P1 TO P99)") +
-                   ", DARKEST ALSO SINGULAR",
-               "MEDIAN " + short_number(st.median)};
-  std::vector<MapMarker> markers;
+  if (map.bar.ticks.size() < 2) map.bar.ticks = {{0.0, short_number(lo)}, {1.0, short_number(hi)}};
+  map.notes = {"Log scale clipped to [" + short_number(lo) + ", " + short_number(hi) + "] " +
+                   (o.scale_min || o.scale_max ? "(set by --scale-min, --scale-max)" : "(P1 to P99)") +
+                   "; darkest also singular",
+               "Median " + short_number(st.median) +
+                   (static_cast<int>(o.beacons.size()) > gdop::beacons_used(o.model)
+                        ? "; beacons in brackets are drawn, not used"
+                        : "")};
   for (std::size_t i = 0; i < o.beacons.size(); ++i) {
     const bool used = static_cast<int>(i) < gdop::beacons_used(o.model);
-    markers.push_back({o.beacons[i].x, o.beacons[i].y,
-                       used ? std::to_string(i + 1) : "(" + std::to_string(i + 1) + ")"});
+    const std::string name = "B" + std::to_string(i + 1);
+    map.markers.push_back({o.beacons[i].x, o.beacons[i].y, used ? name : "(" + name + ")"});
   }
-  const MapFrame frame{r.region[0] + 0.5 * dx, r.region[2] - 0.5 * dx, r.region[1] + 0.5 * dy,
-                       r.region[3] - 0.5 * dy};
+  map.title = title_of(o, q);
   try {
-    write_png(compose_map(raster, frame, title_of(o, q), markers, bar, 3), o.out, o.compression);
+    write_map(map, o.out, format_of(o.out, FigureFormat::kPng), {false, o.compression});
   } catch (const InputError& e) {
     throw InputError(std::string("--out: ") + e.what());
   }

@@ -25,7 +25,7 @@
 #include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
-#include "cli/png_image.hpp"
+#include "cli/map_figure.hpp"
 #include "setloc/planar/ggt.hpp"
 #include "setloc/planar/total.hpp"
 
@@ -371,48 +371,47 @@ std::string percentile_name(double p) {
   return text;
 }
 
-// Grey map, darker = larger: 255 at 0, 0 from the clip up and where there is no fix.
-Image error_figure(const StudyConfiguration& c, const ErrorMaps& maps, const std::vector<float>& e,
-                   const Stats& s, const Simulate2dOptions& o, const char* what, const char* unit) {
+// Grey map, darker = larger: white at 0, black from the clip up and where there is no fix.
+MapFigure error_figure(const StudyConfiguration& c, const ErrorMaps& maps, const std::vector<float>& e,
+                       const Stats& s, const Simulate2dOptions& o, const char* what, const char* unit) {
   const int n = maps.n;
-  Image raster(n, n, 1);
+  MapFigure map;
+  map.raster = Raster(n, n);
   const double per_unit = 255.0 / s.clip;
   for (int j = 0; j < n; ++j) {
-    std::uint8_t* row = raster.row(n - 1 - j);
     const float* src = e.data() + static_cast<std::size_t>(j) * n;
     for (int i = 0; i < n; ++i) {
       // NaN (no fix) fails the comparison and is black too.
       const double darkness = src[i] * per_unit;
-      row[i] = darkness < 255.0 ? static_cast<std::uint8_t>(255.5 - darkness) : 0;
+      const auto v = darkness < 255.0 ? static_cast<std::uint8_t>(255.5 - darkness) : std::uint8_t{0};
+      map.raster.set(i, n - 1 - j, v, v, v);
     }
   }
   const double last = (n - 1) * o.step;
-  const MapFrame frame{0.0, last, 0.0, last};
-  std::vector<MapMarker> markers;
-  for (int k = 0; k < 3; ++k)
-    markers.push_back({c.beacons[k].x, c.beacons[k].y, std::to_string(k + 1)});
-  ScaleBar bar;
-  bar.title = std::string("ERROR") + (unit[0] ? std::string(" (") + unit + ")" : "");
-  bar.colour = [](double t) {
-    return Colour::grey(static_cast<std::uint8_t>(std::lround(255.0 * (1.0 - t))));
-  };
+  map.x0 = map.y0 = -0.5 * o.step;
+  map.x1 = map.y1 = last + 0.5 * o.step;
+  for (int k = 0; k < 3; ++k) {
+    map.markers.push_back({c.beacons[k].x, c.beacons[k].y, "B" + std::to_string(k + 1)});
+  }
+  map.bar.title = std::string("error") + (unit[0] ? std::string(" (") + unit + ")" : "");
+  map.bar.colour = [](double t) { return Colour{1.0 - t, 1.0 - t, 1.0 - t}; };
   for (double v : nice_ticks(0.0, s.clip, 5)) {
-    if (v <= s.clip * (1.0 + 1e-12)) bar.ticks.push_back({v / s.clip, short_number(v)});
+    if (v <= s.clip * (1.0 + 1e-12)) map.bar.ticks.push_back({v / s.clip, short_number(v)});
   }
-  if (bar.ticks.empty() || bar.ticks.back().first < 0.92) {
-    bar.ticks.push_back({1.0, short_number(s.clip)});
+  if (map.bar.ticks.empty() || map.bar.ticks.back().value < 0.92) {
+    map.bar.ticks.push_back({1.0, short_number(s.clip)});
   }
-  bar.ticks.back().second = ">=" + bar.ticks.back().second;
-  bar.notes = {
-      "SCALE CLIPPED AT " + percentile_name(o.clip_percentile) + " = " + short_number(s.clip),
-      "BLACK: CLIPPED OR NO FIX (" + std::to_string(s.no_fix) + ")",
-      "MEDIAN " + short_number(s.median) + ", MAX " + short_number(s.max)};
+  map.bar.ticks.back().label = "\u2265 " + map.bar.ticks.back().label;
+  map.notes = {
+      "Scale clipped at " + percentile_name(o.clip_percentile) + " = " + short_number(s.clip) +
+          "; black: clipped or no fix (" + std::to_string(s.no_fix) + " points without a fix)",
+      "Median " + short_number(s.median) + ", max " + short_number(s.max) + "; beacons B1, B2, B3"};
   char resolution[32];
   std::snprintf(resolution, sizeof resolution, "%g", o.resolution_deg);
-  const std::string title = std::string(c.name) + ": " + what + " (" +
-                            (o.method == PlanarMethod::kGgt ? "GGT" : "TOTAL") + ", " + resolution +
-                            " DEG GONIOMETER)";
-  return compose_map(raster, frame, title, markers, bar, 1);
+  map.title = std::string(c.name) + ": " + what + " (" +
+              (o.method == PlanarMethod::kGgt ? "GGT" : "ToTal") + ", " + resolution +
+              "\u00b0 goniometer)";
+  return map;
 }
 
 struct Row {
@@ -579,12 +578,12 @@ int run_simulate2d(const Simulate2dOptions& o) {
     summarise_row(m, o.clip_percentile, position, &rows[c]);
     const std::string stem = (fs::path(o.out_dir) / config.name).string();
     if (position) {
-      write_png(error_figure(config, m, m.position, rows[c].position, o, "POSITION ERROR", ""),
-                stem + "-position.png", o.compression);
+      write_map(error_figure(config, m, m.position, rows[c].position, o, "position error", ""),
+                stem + "-position.png", FigureFormat::kPng, {true, o.compression});
     } else {
-      write_png(error_figure(config, m, m.orientation_deg, rows[c].orientation, o,
-                             "ORIENTATION ERROR", "DEG"),
-                stem + "-orientation.png", o.compression);
+      write_map(error_figure(config, m, m.orientation_deg, rows[c].orientation, o,
+                             "orientation error", "\u00b0"),
+                stem + "-orientation.png", FigureFormat::kPng, {true, o.compression});
     }
   });
   std::string table = summary_header();

@@ -1,0 +1,110 @@
+// Every figure type through the real command, read back: the page has its
+// size, text was drawn (dark pixels in the title band; glyphs in an SVG), and
+// the data region holds the data where it should (a map's singular line, the
+// bars, the points).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "figure_files.hpp"
+#include "run_command.hpp"
+
+namespace setloc::testing {
+namespace {
+
+Pixels png_of(const std::string& path) {
+  std::string error;
+  const auto image = read_png(path, &error);
+  EXPECT_TRUE(image.has_value()) << path << ": " << error;
+  return image.value_or(Pixels{});
+}
+
+void expect_title_drawn(const Pixels& p, int top, int bottom) {
+  EXPECT_GT(p.count(p.width / 2 - 200, top, p.width / 2 + 200, bottom, dark), 60)
+      << "dark text pixels in the title band";
+}
+
+// Two beacons on y = 50 in [0, 100]^2: the range GDOP is singular on their
+// baseline and near 1 on the circle with the baseline as diameter.
+const std::string kGdop =
+    "gdop --beacons 35,50,65,50 --model range --region 0,0,100,100 --size 480,480 --out ";
+
+TEST(Figures, AGdopMapHasItsSizeATitleAndTheSingularLineWhereTheBeaconsAre) {
+  const std::string png = scratch_path("map.png");
+  ASSERT_EQ(run_setloc(kGdop + png).exit_code, 0);
+  const Pixels p = png_of(png);
+  // 480 map pixels, 78 left for the y labels, 28 + 22 + 76 for the colour bar;
+  // 58 above for the title, 62 + 2 notes of 17 + 8 below.
+  EXPECT_EQ(p.width, 684);
+  EXPECT_EQ(p.height, 642);
+  EXPECT_EQ(p.channels, 3);
+  expect_title_drawn(p, 8, 34);
+  const int x0 = 78, y0 = 58, side = 480;
+  EXPECT_GT(p.count(x0, y0, x0 + side, y0 + side, not_white), side * side * 95 / 100)
+      << "the colour map fills its area";
+  const auto page = [&](double x, double y) { return p.at(x0 + static_cast<int>(x / 100 * side), y0 + static_cast<int>((100 - y) / 100 * side)); };
+  EXPECT_TRUE(dark(page(50, 50))) << "singular between the beacons";
+  EXPECT_FALSE(dark(page(50, 70))) << "good geometry off the baseline";
+  const auto bar_top = p.at(600, y0 + 3), bar_bottom = p.at(600, y0 + side - 3);
+  EXPECT_TRUE(dark(bar_top)) << "the colour bar's dark end is at the top";
+  EXPECT_GT(bar_bottom[0] + bar_bottom[1], 400) << "and its pale end at the bottom";
+  EXPECT_GT(p.count(610, y0, 684, y0 + side, dark), 40) << "the colour bar's tick labels";
+  EXPECT_EQ(p.count(620, 560, 684, 642, not_white), 0) << "the corner is background";
+}
+
+TEST(Figures, AGdopMapIsWrittenAsSvgOrPdfByItsName) {
+  const std::string svg = scratch_path("map.svg"), pdf = scratch_path("map.pdf");
+  ASSERT_EQ(run_setloc(kGdop + svg).exit_code, 0);
+  ASSERT_EQ(run_setloc(kGdop + pdf).exit_code, 0);
+  const std::string text = read_file(svg);
+  const auto page = read_svg_page(text);
+  ASSERT_TRUE(page.has_value()) << text.substr(0, 300);
+  EXPECT_EQ(page->width, 684);
+  EXPECT_EQ(page->height, 642);
+  EXPECT_EQ(page->view_box, "0 0 684 642");
+  EXPECT_GT(page->glyph_symbols, 10) << "text was drawn";
+  EXPECT_GT(page->glyphs_used, 60);
+  EXPECT_NE(text.find("<image"), std::string::npos) << "the map raster";
+  EXPECT_EQ(read_file(pdf).substr(0, 5), "%PDF-");
+}
+
+TEST(Figures, AnErrorMapIsGreyWithItsSizeATitleAndDarkPixelsNearTheBeaconCircle) {
+  const std::string dir = scratch_path("maps");
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(run_setloc("simulate2d --out " + dir + " --step 2").exit_code, 0);
+  const Pixels p = png_of(dir + "/noncollinear-ccw-position.png");
+  // 51 points a side, enlarged 10 times to 510.
+  EXPECT_EQ(p.width, 78 + 510 + 28 + 22 + 76);
+  EXPECT_EQ(p.height, 58 + 510 + 62 + 2 * 17 + 8);
+  EXPECT_EQ(p.channels, 1);
+  expect_title_drawn(p, 8, 34);
+  const int x0 = 78, y0 = 58, side = 510;
+  const int area = side * side;
+  EXPECT_GT(p.count(x0, y0, x0 + side, y0 + side, dark), area / 200) << "large errors";
+  EXPECT_GT(p.count(x0, y0, x0 + side, y0 + side, near_colour(255, 255, 255, 8)), area / 3)
+      << "small errors";
+  // The centre of the beacons' circle, (50, 40.6), is far from it: small errors.
+  const auto centre = p.at(x0 + static_cast<int>(51.0 / 102 * side), y0 + static_cast<int>((102 - 41.6) / 102 * side));
+  EXPECT_GT(centre[0], 200) << "pale inside the circle";
+}
+
+TEST(Figures, TheStudyChartsHaveTheirSizeATitleBarsAndPoints) {
+  const std::string dir = scratch_path("study");
+  ASSERT_EQ(run_setloc("study3d --out " + dir + " --scenes 24 --stops 3 --seed 9").exit_code, 0);
+  for (const char* name : {"candidates.png", "stops.png", "error_vs_gdop.png"}) {
+    const Pixels p = png_of(dir + "/" + name);
+    EXPECT_EQ(p.width, 640) << name;
+    EXPECT_EQ(p.height, 420) << name;
+    expect_title_drawn(p, 6, 30);
+    EXPECT_GT(p.count(0, 360, 640, 420, dark), 60) << name << ": tick labels and the axis title";
+  }
+  const int ax0 = 78, ay0 = 46, ax1 = 618, ay1 = 352;
+  EXPECT_GT(png_of(dir + "/candidates.png").count(ax0, ay0, ax1, ay1, near_colour(31, 119, 180)), 2000)
+      << "bars";
+  EXPECT_GT(png_of(dir + "/error_vs_gdop.png").count(ax0, ay0, ax1, ay1, near_colour(225, 104, 104, 30)), 20)
+      << "points";
+}
+
+}  // namespace
+}  // namespace setloc::testing
