@@ -1,17 +1,20 @@
 // Every figure type through the real command, read back: the page has its
 // size, text was drawn (dark pixels in the title band; glyphs in an SVG), and
 // the data region holds the data where it should (a map's singular line, the
-// bars, the points).
+// bars, the points, the boxes and path of a run). Captions count with plurals.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <string>
 
+#include "cli/picture.hpp"
 #include "figure_files.hpp"
 #include "run_command.hpp"
 
 namespace setloc::testing {
 namespace {
+
+const std::string kScene = std::string(SETLOC_SOURCE_DIR) + "/examples/paper001_scene.json";
 
 Pixels png_of(const std::string& path) {
   std::string error;
@@ -104,6 +107,66 @@ TEST(Figures, TheStudyChartsHaveTheirSizeATitleBarsAndPoints) {
       << "bars";
   EXPECT_GT(png_of(dir + "/error_vs_gdop.png").count(ax0, ay0, ax1, ay1, near_colour(225, 104, 104, 30)), 20)
       << "points";
+}
+
+// The example: 6 candidates at stop 0, 1 after a one-metre move; two rows of subpavings.
+TEST(Figures, TheLocatePictureHasItsSizeATitleTheBeaconsThePathAndTheBoxes) {
+  const std::string png = scratch_path("run.png");
+  ASSERT_EQ(run_setloc("locate --json --picture " + png + " " + kScene).exit_code, 0);
+  const Pixels p = png_of(png);
+  // 96 above the top views of 340, 110 under them, 380 a stop row.
+  EXPECT_EQ(p.height, 96 + 340 + 110 + 2 * 380);
+  EXPECT_GE(p.width, 78 + 3 * 270 + 2 * 92);
+  EXPECT_EQ(p.channels, 3);
+  expect_title_drawn(p, 8, 32);
+  const int top = 96, view = 340, top_x = 78, close_x = 78 + 340 + 92;
+  EXPECT_GT(p.count(top_x, top, top_x + view, top + view, dark), 250) << "beacons, final pose";
+  EXPECT_GT(p.count(close_x, top, close_x + view, top + view, near_colour(31, 119, 180, 40)), 30)
+      << "stop 0's box on the path";
+  EXPECT_GT(p.count(close_x, top, close_x + view, top + view, near_colour(90, 90, 90, 20)), 20)
+      << "the path from stop 0 to stop 1";
+  EXPECT_GT(p.count(close_x, top, close_x + view, top + view, dark), 60) << "arrow, stop numbers";
+  EXPECT_GT(p.count(close_x + view + 20, top, p.width, top + 150, dark), 300) << "the legend";
+  const int row1 = 96 + 340 + 110 + 380;
+  EXPECT_GT(p.count(78, row1, 78 + 270, row1 + 270, near_colour(111, 164, 210, 25)), 200)
+      << "stop 1's boxes on (r0, r1)";
+}
+
+TEST(Figures, TheLocatePictureIsSvgUnlessItsNameSaysPngOrPdf) {
+  const std::string svg = scratch_path("run.svg"), plain = scratch_path("run"),
+                    pdf = scratch_path("run.pdf");
+  for (const std::string& path : {svg, plain, pdf}) {
+    ASSERT_EQ(run_setloc("locate --json --picture " + path + " " + kScene).exit_code, 0) << path;
+  }
+  const auto page = read_svg_page(read_file(svg));
+  ASSERT_TRUE(page.has_value());
+  EXPECT_EQ(page->height, 96 + 340 + 110 + 2 * 380);
+  EXPECT_GT(page->glyphs_used, 300) << "titles, tick labels, legend, stop numbers";
+  EXPECT_TRUE(read_svg_page(read_file(plain)).has_value()) << "no known ending: SVG";
+  EXPECT_EQ(read_file(pdf).substr(0, 5), "%PDF-");
+}
+
+TEST(Figures, TheLocateCaptionsCountWithPlurals) {
+  StopResult one, two;
+  one.boxes = 1;
+  one.candidates.resize(1);
+  two.boxes = 7;
+  two.candidates.resize(2);
+  EXPECT_EQ(cli::picture_stop_heading(one, 1).substr(0, 30), "Stop 1: 1 candidate from 1 box");
+  EXPECT_EQ(cli::picture_stop_heading(two, 0).substr(0, 33), "Stop 0: 2 candidates from 7 boxes");
+  EXPECT_EQ(cli::picture_stop_legend(one, 1), "stop 1: 1 candidate, position box");
+  EXPECT_EQ(cli::picture_stop_legend(two, 0), "stop 0: 2 candidates, position boxes");
+  LocateResult r;
+  r.status = LocateStatus::kUnique;
+  r.pose_stop = 0;
+  r.stops = {one};
+  EXPECT_EQ(cli::picture_status(r), "unique: one candidate left at stop 0 (1 stop, 0 moves)");
+  r.pose_stop = 1;
+  r.stops = {two, one};
+  EXPECT_EQ(cli::picture_status(r), "unique: one candidate left at stop 1 (2 stops, 1 move)");
+  r.status = LocateStatus::kAmbiguous;
+  r.stops = {two, two};
+  EXPECT_EQ(cli::picture_status(r), "ambiguous: 2 candidates left after 2 stops");
 }
 
 }  // namespace

@@ -29,18 +29,6 @@ std::string components(const char* const names[3], const Eigen::Vector3d& value,
   return out;
 }
 
-// The candidate the pose came from: the one left at its stop, else the one
-// with the pose's association.
-const Candidate* pose_candidate(const LocateResult& r) {
-  if (r.pose_stop < 0 || static_cast<std::size_t>(r.pose_stop) >= r.stops.size()) return nullptr;
-  const StopResult& s = r.stops[static_cast<std::size_t>(r.pose_stop)];
-  if (s.candidates.size() == 1) return &s.candidates[0];
-  for (const Candidate& c : s.candidates) {
-    if (c.association == r.pose->association) return &c;
-  }
-  return nullptr;
-}
-
 std::string candidate_line(const Candidate& c) {
   static const char* const kXyz[3] = {"x", "y", "z"};
   std::string out = association_in_words(c.association) + "\n      position box";
@@ -52,6 +40,17 @@ std::string candidate_line(const Candidate& c) {
 }
 
 }  // namespace
+
+const Candidate* pose_candidate(const LocateResult& r) {
+  if (!r.pose) return nullptr;
+  if (r.pose_stop < 0 || static_cast<std::size_t>(r.pose_stop) >= r.stops.size()) return nullptr;
+  const StopResult& s = r.stops[static_cast<std::size_t>(r.pose_stop)];
+  if (s.candidates.size() == 1) return &s.candidates[0];
+  for (const Candidate& c : s.candidates) {
+    if (c.association == r.pose->association) return &c;
+  }
+  return nullptr;
+}
 
 std::string count_of(std::size_t n, const std::string& singular, const std::string& plural) {
   return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);

@@ -1,23 +1,29 @@
 #include "cli/picture.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <numbers>
+#include <vector>
 
-#include "cli/exit_codes.hpp"
+#include "cli/locate_summary.hpp"
 
 namespace setloc::cli {
 namespace {
 
-constexpr double kPanel = 260.0;  // panel size in SVG units
-constexpr double kMargin = 40.0;
+constexpr double kMargin = 78.0;     // left of every panel column: tick labels, axis title
+constexpr double kView = 340.0;      // the two top panels
+constexpr double kPanel = 270.0;     // the subpaving panels
+constexpr double kColumnGap = 92.0;  // between panels
+constexpr double kTopY = 96.0;       // the top panels' upper edge
+constexpr Colour kFinal = Colour::rgb8(20, 20, 20);
+constexpr Colour kPath = Colour::rgb8(90, 90, 90);
 
-const char* colour(std::size_t i) {
-  static const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b",
-                                   "#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#393b79", "#637939"};
-  return kColours[i % (sizeof kColours / sizeof kColours[0])];
+std::string fixed(double v, int decimals) {
+  char text[48];
+  std::snprintf(text, sizeof text, "%.*f", decimals, v);
+  return text;
 }
 
 struct Range {
@@ -25,129 +31,248 @@ struct Range {
   void add(double v) {
     if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
   }
-  void pad(double fraction, double minimum) {
-    if (!(hi >= lo)) lo = 0, hi = 1;
-    const double w = std::max(hi - lo, minimum);
-    const double c = 0.5 * (lo + hi);
-    lo = c - 0.5 * w * (1 + fraction);
-    hi = c + 0.5 * w * (1 + fraction);
-  }
+  void add(const Interval& x) { add(x.lo()), add(x.hi()); }
 };
 
-// A square panel mapping data (u, v) to SVG coordinates with equal scales.
-struct Panel {
-  double x0, y0;  // top-left corner
-  Range u, v;
-  void square() {
-    const double w = std::max(u.hi - u.lo, v.hi - v.lo);
-    const double cu = 0.5 * (u.lo + u.hi), cv = 0.5 * (v.lo + v.hi);
-    u = {cu - w / 2, cu + w / 2};
-    v = {cv - w / 2, cv + w / 2};
-  }
-  double X(double a) const { return x0 + (a - u.lo) / (u.hi - u.lo) * kPanel; }
-  double Y(double b) const { return y0 + kPanel - (b - v.lo) / (v.hi - v.lo) * kPanel; }
-};
-
-void frame(std::ostringstream& o, const Panel& p, const std::string& title, const std::string& ulabel,
-           const std::string& vlabel) {
-  o << "<rect x='" << p.x0 << "' y='" << p.y0 << "' width='" << kPanel << "' height='" << kPanel
-    << "' fill='white' stroke='black'/>\n";
-  o << "<text x='" << p.x0 + kPanel / 2 << "' y='" << p.y0 - 8 << "' text-anchor='middle' font-size='12'>"
-    << title << "</text>\n";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f", p.u.lo);
-  o << "<text x='" << p.x0 << "' y='" << p.y0 + kPanel + 14 << "' font-size='9'>" << buf << "</text>\n";
-  std::snprintf(buf, sizeof buf, "%.2f", p.u.hi);
-  o << "<text x='" << p.x0 + kPanel << "' y='" << p.y0 + kPanel + 14 << "' font-size='9' text-anchor='end'>"
-    << buf << "</text>\n";
-  o << "<text x='" << p.x0 + kPanel / 2 << "' y='" << p.y0 + kPanel + 26 << "' font-size='10' text-anchor='middle'>"
-    << ulabel << "</text>\n";
-  std::snprintf(buf, sizeof buf, "%.2f", p.v.lo);
-  o << "<text x='" << p.x0 - 4 << "' y='" << p.y0 + kPanel << "' font-size='9' text-anchor='end'>" << buf
-    << "</text>\n";
-  std::snprintf(buf, sizeof buf, "%.2f", p.v.hi);
-  o << "<text x='" << p.x0 - 4 << "' y='" << p.y0 + 9 << "' font-size='9' text-anchor='end'>" << buf << "</text>\n";
-  o << "<text x='" << p.x0 - 28 << "' y='" << p.y0 + kPanel / 2 << "' font-size='10' text-anchor='middle' "
-    << "transform='rotate(-90 " << p.x0 - 28 << " " << p.y0 + kPanel / 2 << ")'>" << vlabel << "</text>\n";
+// Equal scales on both axes: the wider range sets the span of both, padded.
+std::pair<Range, Range> square(Range u, Range v, double pad, double minimum) {
+  if (!(u.hi >= u.lo)) u = {0.0, 1.0};
+  if (!(v.hi >= v.lo)) v = {0.0, 1.0};
+  const double w = std::max({u.hi - u.lo, v.hi - v.lo, minimum}) * (1.0 + pad);
+  const double cu = 0.5 * (u.lo + u.hi), cv = 0.5 * (v.lo + v.hi);
+  return {{cu - 0.5 * w, cu + 0.5 * w}, {cv - 0.5 * w, cv + 0.5 * w}};
 }
 
-void rect(std::ostringstream& o, const Panel& p, const Interval& a, const Interval& b, const char* fill,
-          double opacity) {
-  const double x = p.X(a.lo()), y = p.Y(b.hi());
-  const double w = std::max(0.3, p.X(a.hi()) - x), h = std::max(0.3, p.Y(b.lo()) - y);
-  o << "<rect x='" << x << "' y='" << y << "' width='" << w << "' height='" << h << "' fill='" << fill
-    << "' fill-opacity='" << opacity << "' stroke='" << fill << "' stroke-width='0.2'/>\n";
+// Where the vehicle was at a stop according to one candidate: its pose, else
+// the centre of its position box.
+std::array<double, 2> position_of(const Candidate& c) {
+  if (c.pose) return {c.pose->position.x(), c.pose->position.y()};
+  return {c.enclosure.position[0].mid(), c.enclosure.position[1].mid()};
+}
+
+// Each candidate left at the last stop traced back to stop 0 through its
+// parents: path[s] is the candidate of that lineage at stop s.
+std::vector<std::vector<const Candidate*>> lineages(const LocateResult& r) {
+  std::vector<std::vector<const Candidate*>> out;
+  if (r.stops.empty()) return out;
+  for (const Candidate& last : r.stops.back().candidates) {
+    std::vector<const Candidate*> path(r.stops.size(), nullptr);
+    const Candidate* c = &last;
+    for (std::size_t s = r.stops.size(); s-- > 0 && c;) {
+      path[s] = c;
+      const auto parent = static_cast<std::size_t>(c->parent);
+      c = s > 0 && c->parent >= 0 && parent < r.stops[s - 1].candidates.size()
+              ? &r.stops[s - 1].candidates[parent]
+              : nullptr;
+    }
+    out.push_back(std::move(path));
+  }
+  return out;
+}
+
+void draw_beacons(const Plot& p, const Scene& scene) {
+  for (std::size_t k = 0; k < scene.beacons.size(); ++k) {
+    const auto& b = scene.beacons[k];
+    p.square(b.x(), b.y(), 5.0, kBlack, {kNone, 0.0});
+    p.text(b.x(), b.y(), 8.0, -7.0, "B" + std::to_string(k), {12.0, kBlack, Anchor::kStart,
+                                                              Baseline::kAlphabetic, true});
+  }
+}
+
+void draw_final_pose(Figure& f, const Plot& p, const LocateResult& r) {
+  if (!r.pose) return;
+  if (const Candidate* c = pose_candidate(r)) {
+    const auto& box = c->enclosure.position;
+    p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), kNone, {kFinal, 1.6});
+  }
+  const double yaw = r.pose->rpy_deg[2] * std::numbers::pi / 180.0;
+  const double x = p.X(r.pose->position.x()), y = p.Y(r.pose->position.y());
+  f.arrow(x, y, x + 34.0 * std::cos(yaw), y - 34.0 * std::sin(yaw), {kFinal, 2.2}, 10.0);
+  f.disc(x, y, 3.2, kFinal, {kWhite, 0.8});
+}
+
+// The path of every lineage, with a disc at each stop and, when `numbers`, the stop's number.
+void draw_paths(const Plot& p, const std::vector<std::vector<const Candidate*>>& paths, bool numbers) {
+  for (const auto& path : paths) {
+    std::vector<std::array<double, 2>> points;
+    for (const Candidate* c : path) {
+      if (c) points.push_back(position_of(*c));
+    }
+    p.polyline(points, {kPath, 1.6, true});
+    for (std::size_t s = 0; s < path.size(); ++s) {
+      if (!path[s]) continue;
+      const auto [u, v] = position_of(*path[s]);
+      p.disc(u, v, 2.6, palette(s), {kBlack, 0.6});
+      if (numbers) {
+        p.text(u, v, -7.0, 4.0, std::to_string(s),
+               {11.0, kBlack, Anchor::kEnd, Baseline::kHanging, true, false, kWhite.alpha(0.85)});
+      }
+    }
+  }
+}
+
+void draw_position_boxes(const Plot& p, const LocateResult& r, double opacity) {
+  for (std::size_t s = 0; s < r.stops.size(); ++s) {
+    for (const Candidate& c : r.stops[s].candidates) {
+      const auto& box = c.enclosure.position;
+      p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), palette(s).alpha(opacity),
+            {palette(s), 1.0});
+      const auto [u, v] = position_of(c);
+      p.disc(u, v, 2.0, palette(s), {kNone, 0.0});
+    }
+  }
+}
+
+// One row of a stop: the subpaving on each pair of distances, coloured by candidate.
+void draw_stop_row(Figure& f, const StopResult& stop, std::size_t index, double y0) {
+  f.text(kMargin - 60.0, y0 - 30.0, picture_stop_heading(stop, index),
+         {13.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
+  static constexpr int kPairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  for (int q = 0; q < 3; ++q) {
+    const int a = kPairs[q][0], b = kPairs[q][1];
+    Range u, v;
+    for (const Candidate& c : stop.candidates) u.add(c.r_hull[a]), v.add(c.r_hull[b]);
+    const auto [su, sv] = square(u, v, 0.12, 1.0);
+    const Rect area{kMargin + q * (kPanel + kColumnGap), y0, kPanel, kPanel};
+    const Plot p = f.plot(area, {su.lo, su.hi, "r" + std::to_string(a) + " (m)"},
+                          {sv.lo, sv.hi, "r" + std::to_string(b) + " (m)"});
+    for (std::size_t ci = 0; ci < stop.candidates.size(); ++ci) {
+      const Candidate& c = stop.candidates[ci];
+      for (const RBox& box : c.box_list) {
+        p.box(box[a].lo(), box[a].hi(), box[b].lo(), box[b].hi(), palette(ci).alpha(0.6),
+              {palette(ci), 0.3});
+      }
+      // A ring and the candidate's number, so that millimetre-sized components show.
+      const double cu = c.r_hull[a].mid(), cv = c.r_hull[b].mid();
+      p.disc(cu, cv, 6.5, kNone, {palette(ci), 1.3});
+      p.text(cu, cv, 9.0, 0.0, std::to_string(ci),
+             {10.0, palette(ci), Anchor::kStart, Baseline::kCentral, true, false, kWhite.alpha(0.85)});
+    }
+    p.frame();
+  }
 }
 
 }  // namespace
 
-void write_locate_svg(const std::string& path, const Scene& scene, const LocateResult& result) {
-  const std::size_t rows = result.stops.size();
-  const double width = kMargin + 4 * (kPanel + kMargin + 20);
-  const double height = kMargin + rows * (kPanel + kMargin + 30);
-  std::ostringstream o;
-  o << "<svg xmlns='http://www.w3.org/2000/svg' width='" << width << "' height='" << height
-    << "' font-family='sans-serif'>\n<rect width='100%' height='100%' fill='#f8f8f8'/>\n";
-  const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
-  for (std::size_t s = 0; s < rows; ++s) {
-    const StopResult& stop = result.stops[s];
-    const double y0 = kMargin + s * (kPanel + kMargin + 30);
-    for (int q = 0; q < 3; ++q) {
-      Panel p{kMargin + 20 + q * (kPanel + kMargin + 20), y0, {}, {}};
-      for (const auto& c : stop.candidates) {
-        p.u.add(c.r_hull[pairs[q][0]].lo()), p.u.add(c.r_hull[pairs[q][0]].hi());
-        p.v.add(c.r_hull[pairs[q][1]].lo()), p.v.add(c.r_hull[pairs[q][1]].hi());
-      }
-      p.u.pad(0.1, 1.0);
-      p.v.pad(0.1, 1.0);
-      p.square();
-      const std::string ul = "r" + std::to_string(pairs[q][0] + 1) + " (m)",
-                        vl = "r" + std::to_string(pairs[q][1] + 1) + " (m)";
-      frame(o, p, "stop " + std::to_string(s) + ": " + std::to_string(stop.boxes) + " boxes, " +
-                      std::to_string(stop.candidates.size()) + " candidates",
-            ul, vl);
-      for (std::size_t ci = 0; ci < stop.candidates.size(); ++ci) {
-        const Candidate& c = stop.candidates[ci];
-        for (const RBox& b : c.box_list) rect(o, p, b[pairs[q][0]], b[pairs[q][1]], colour(ci), 0.6);
-        // A ring and the candidate's number, so that millimetre-sized components show.
-        const double cx = p.X(c.r_hull[pairs[q][0]].mid()), cy = p.Y(c.r_hull[pairs[q][1]].mid());
-        o << "<circle cx='" << cx << "' cy='" << cy << "' r='6' fill='none' stroke='" << colour(ci)
-          << "' stroke-width='1.2'/>\n<text x='" << cx + 8 << "' y='" << cy + 3 << "' font-size='9' fill='"
-          << colour(ci) << "'>" << ci << "</text>\n";
-      }
-    }
-    // Top view: beacons and candidate positions.
-    Panel t{kMargin + 20 + 3 * (kPanel + kMargin + 20), y0, {}, {}};
-    for (const auto& b : scene.beacons) t.u.add(b.x()), t.v.add(b.y());
-    for (const auto& c : stop.candidates) {
-      t.u.add(c.enclosure.position[0].mid()), t.v.add(c.enclosure.position[1].mid());
-    }
-    t.u.pad(0.15, 1.0);
-    t.v.pad(0.15, 1.0);
-    t.square();
-    frame(o, t, "positions (top view)", "x (m)", "y (m)");
-    for (std::size_t k = 0; k < 3; ++k) {
-      const auto& b = scene.beacons[k];
-      o << "<rect x='" << t.X(b.x()) - 4 << "' y='" << t.Y(b.y()) - 4
-        << "' width='8' height='8' fill='black'/>\n<text x='" << t.X(b.x()) + 6 << "' y='" << t.Y(b.y()) - 5
-        << "' font-size='10'>B" << k + 1 << "</text>\n";
-    }
-    for (std::size_t ci = 0; ci < stop.candidates.size(); ++ci) {
-      const Candidate& c = stop.candidates[ci];
-      rect(o, t, c.enclosure.position[0], c.enclosure.position[1], colour(ci), 0.35);
-      if (c.pose) {
-        const double cx = t.X(c.pose->position.x()), cy = t.Y(c.pose->position.y());
-        o << "<circle cx='" << cx << "' cy='" << cy << "' r='3' fill='" << colour(ci)
-          << "' stroke='black' stroke-width='0.5'/>\n<text x='" << cx + 6 << "' y='" << cy + 3
-          << "' font-size='9' fill='" << colour(ci) << "'>" << ci << "</text>\n";
-      }
+std::string picture_status(const LocateResult& r) {
+  const std::size_t stops = r.stops.size();
+  const std::string moves = count_of(stops > 0 ? stops - 1 : 0, "move");
+  switch (r.status) {
+    case LocateStatus::kUnique:
+      return "unique: one candidate left at stop " + std::to_string(r.pose_stop) + " (" +
+             count_of(stops, "stop") + ", " + moves + ")";
+    case LocateStatus::kAmbiguous:
+      return "ambiguous: " + count_of(r.stops.back().candidates.size(), "candidate") +
+             " left after " + count_of(stops, "stop");
+    case LocateStatus::kEmpty:
+      return "empty: no pose is consistent with the measurements within their bounds";
+    case LocateStatus::kIncomplete:
+      return "incomplete: a limit was hit after " + count_of(stops, "stop");
+  }
+  return "";
+}
+
+std::string picture_stop_heading(const StopResult& stop, std::size_t index) {
+  return "Stop " + std::to_string(index) + ": " + count_of(stop.candidates.size(), "candidate") +
+         " from " + count_of(stop.boxes, "box", "boxes") +
+         " (the subpaving on each pair of distances; colours are this stop's candidates)";
+}
+
+std::string picture_stop_legend(const StopResult& stop, std::size_t index) {
+  const std::size_t n = stop.candidates.size();
+  return "stop " + std::to_string(index) + ": " + count_of(n, "candidate") + ", position " +
+         (n == 1 ? "box" : "boxes");
+}
+
+void write_locate_picture(const std::string& path, FigureFormat format, const Scene& scene,
+                          const LocateResult& r) {
+  const auto paths = lineages(r);
+
+  std::vector<LegendEntry> legend = {{Swatch::kMarker, kBlack, "beacon B0, B1, B2 (world x, y)"}};
+  for (std::size_t s = 0; s < r.stops.size(); ++s) {
+    legend.push_back({Swatch::kBox, palette(s), picture_stop_legend(r.stops[s], s)});
+  }
+  if (!paths.empty()) {
+    legend.push_back({Swatch::kLine, kPath,
+                      paths.size() == 1 ? "path over the stops (odometry moves)"
+                                        : "paths of the " + count_of(paths.size(), "candidate") + " left"});
+  }
+  if (r.pose) {
+    legend.push_back({Swatch::kArrow, kFinal, "final pose at stop " + std::to_string(r.pose_stop) + ", heading"});
+    legend.push_back({Swatch::kBox, kFinal, "its guaranteed position box"});
+  }
+
+  const double rows_top = kTopY + kView + 110.0;
+  const double row_height = kPanel + 110.0;
+  Figure probe(1.0, 1.0);
+  const double legend_x = kMargin + 2 * kView + kColumnGap + 28.0;
+  const double width = std::max({legend_x + probe.legend_width(legend) + 16.0,
+                                 kMargin + 3 * kPanel + 2 * kColumnGap + 16.0});
+  Figure f(std::ceil(width), std::ceil(rows_top + r.stops.size() * row_height));
+
+  f.title("setloc locate: " + picture_status(r), 0.5 * f.width(), 14.0);
+  std::string second;
+  if (r.pose) {
+    const Pose& p = *r.pose;
+    second = "pose at stop " + std::to_string(r.pose_stop) + ": x " + fixed(p.position.x(), 3) +
+             " m, y " + fixed(p.position.y(), 3) + " m, z " + fixed(p.position.z(), 3) +
+             " m, yaw " + fixed(p.rpy_deg[2], 2) + "\u00b0";
+  } else {
+    second = r.message.empty() ? "no pose" : r.message;
+  }
+  f.text(0.5 * f.width(), 48.0, second, {13.0, kBlack, Anchor::kMiddle, Baseline::kHanging});
+
+  // Top view: the beacons, every candidate's position box, the path and the final pose.
+  Range u, v;
+  for (const auto& b : scene.beacons) u.add(b.x()), v.add(b.y());
+  for (const StopResult& s : r.stops) {
+    for (const Candidate& c : s.candidates) u.add(c.enclosure.position[0]), v.add(c.enclosure.position[1]);
+  }
+  {
+    const auto [su, sv] = square(u, v, 0.15, 1.0);
+    const Plot p = f.plot({kMargin, kTopY, kView, kView}, {su.lo, su.hi, "x (m)"}, {sv.lo, sv.hi, "y (m)"});
+    f.text(kMargin, kTopY - 10.0, "Top view", {13.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
+    draw_position_boxes(p, r, 0.25);
+    draw_paths(p, paths, false);
+    draw_beacons(p, scene);
+    draw_final_pose(f, p, r);
+    p.frame();
+  }
+
+  // Close-up: the lineages' boxes, path with stop numbers, the final pose.
+  Range cu, cv;
+  for (const auto& path : paths) {
+    for (const Candidate* c : path) {
+      if (c) cu.add(c->enclosure.position[0]), cv.add(c->enclosure.position[1]);
     }
   }
-  o << "<text x='" << kMargin << "' y='" << height - 8 << "' font-size='10'>setloc locate: status "
-    << to_string(result.status) << "; colours are candidates (connected components)</text>\n</svg>\n";
-  std::ofstream f(path, std::ios::binary);
-  f << o.str();
-  if (!f) throw InputError(path + ": cannot write the picture");
+  const double close_x = kMargin + kView + kColumnGap;
+  f.text(close_x, kTopY - 10.0, "Close-up of the path, stop numbers",
+         {13.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
+  if (paths.empty()) {
+    f.rect({close_x, kTopY, kView, kView}, kNone, {});
+    f.text(close_x + 0.5 * kView, kTopY + 0.5 * kView, "no candidate left",
+           {13.0, kBlack, Anchor::kMiddle, Baseline::kCentral});
+  } else {
+    const auto [su, sv] = square(cu, cv, 0.3, 1.0);
+    const Plot p = f.plot({close_x, kTopY, kView, kView}, {su.lo, su.hi, "x (m)"}, {sv.lo, sv.hi, "y (m)"});
+    for (const auto& path : paths) {
+      for (std::size_t s = 0; s < path.size(); ++s) {
+        if (!path[s]) continue;
+        const auto& box = path[s]->enclosure.position;
+        p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), palette(s).alpha(0.2), {palette(s), 1.0});
+      }
+    }
+    draw_paths(p, paths, true);
+    draw_final_pose(f, p, r);
+    p.frame();
+  }
+  f.legend(legend_x, kTopY, legend);
+
+  for (std::size_t s = 0; s < r.stops.size(); ++s) {
+    draw_stop_row(f, r.stops[s], s, rows_top + s * row_height);
+  }
+  f.write(path, format);
 }
 
 }  // namespace setloc::cli

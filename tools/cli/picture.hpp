@@ -1,17 +1,28 @@
-// Pictures of a localization run (SVG): per stop, the subpaving projected on
-// (r1, r2), (r1, r3), (r2, r3) coloured by candidate (Bouvet & Garcia 2001, Figs. 2, 5),
-// and a top view of the beacons with every candidate's position box and pose
-// (Figs. 3, 6).
+// The picture of a localization run (`setloc locate --picture`): a top view of
+// the beacons, every candidate's position box stop by stop, the vehicle's path
+// over the stops (each surviving candidate traced back through its parents),
+// the final pose with a heading arrow and its box, a close-up of the path with
+// the stop numbers and a legend (Bouvet & Garcia 2001, Figs. 3, 6); then per
+// stop the subpaving projected on (r0, r1), (r0, r2), (r1, r2), coloured by
+// candidate (Figs. 2, 5).
 #pragma once
 
 #include <string>
 
+#include "cli/figure.hpp"
 #include "setloc/locate/locate.hpp"
 
 namespace setloc::cli {
 
 // Needs the boxes: run locate with LocateOptions::keep_boxes. Throws
 // InputError when the file cannot be written.
-void write_locate_svg(const std::string& path, const Scene& scene, const LocateResult& result);
+// The picture's captions, with plurals by count ("1 candidate", "2 candidates"):
+// the title's status, each stop row's heading, each stop's legend entry.
+std::string picture_status(const LocateResult& result);
+std::string picture_stop_heading(const StopResult& stop, std::size_t index);
+std::string picture_stop_legend(const StopResult& stop, std::size_t index);
+
+void write_locate_picture(const std::string& path, FigureFormat format, const Scene& scene,
+                          const LocateResult& result);
 
 }  // namespace setloc::cli
