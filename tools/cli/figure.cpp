@@ -449,8 +449,11 @@ double Figure::legend(double x, double y, const std::vector<LegendEntry>& entrie
       case Swatch::kLine:
         line(sx, cy, sx + kSwatch, cy, {e.colour, 2.0});
         break;
-      case Swatch::kMarker:
-        disc(sx + 0.5 * kSwatch, cy, 0.35 * size, e.colour, {kBlack, 0.6});
+      case Swatch::kFrame:
+        rect({sx, cy - 0.4 * size, kSwatch, 0.8 * size}, kNone, {e.colour, 1.6});
+        break;
+      case Swatch::kSquare:
+        rect({sx + 0.5 * kSwatch - 0.4 * size, cy - 0.4 * size, 0.8 * size, 0.8 * size}, e.colour, {kNone, 0.0});
         break;
       case Swatch::kArrow:
         arrow(sx, cy, sx + kSwatch, cy, {e.colour, 2.0}, 0.6 * size);

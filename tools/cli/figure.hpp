@@ -73,7 +73,9 @@ struct Raster {
   }
 };
 
-enum class Swatch { kBox, kLine, kMarker, kArrow };
+// How a legend entry is drawn: a filled box with its outline, an outline only,
+// a line, a filled square marker, an arrow.
+enum class Swatch { kBox, kFrame, kLine, kSquare, kArrow };
 
 struct LegendEntry {
   Swatch swatch = Swatch::kBox;

@@ -188,7 +188,7 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
                           const LocateResult& r) {
   const auto paths = lineages(r);
 
-  std::vector<LegendEntry> legend = {{Swatch::kMarker, kBlack, "beacon B0, B1, B2 (world x, y)"}};
+  std::vector<LegendEntry> legend = {{Swatch::kSquare, kBlack, "beacons B0, B1, B2 (world x, y)"}};
   for (std::size_t s = 0; s < r.stops.size(); ++s) {
     legend.push_back({Swatch::kBox, palette(s), picture_stop_legend(r.stops[s], s)});
   }
@@ -199,7 +199,7 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
   }
   if (r.pose) {
     legend.push_back({Swatch::kArrow, kFinal, "final pose at stop " + std::to_string(r.pose_stop) + ", heading"});
-    legend.push_back({Swatch::kBox, kFinal, "its guaranteed position box"});
+    legend.push_back({Swatch::kFrame, kFinal, "its guaranteed position box"});
   }
 
   const double rows_top = kTopY + kView + 110.0;
