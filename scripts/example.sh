@@ -9,4 +9,4 @@ cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build --target setloc_tool
 echo "+ setloc locate --picture build/example.svg examples/paper001_scene.json" >&2
 build/tools/setloc locate --picture build/example.svg examples/paper001_scene.json
-echo "picture of the subpavings and candidate positions: build/example.svg" >&2
+echo "picture of the run (top view, path, final pose, subpavings stop by stop): build/example.svg" >&2
