@@ -20,7 +20,9 @@ if [ "${SETLOC_SKIP_SANITIZE:-0}" != 1 ]; then
   cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSETLOC_SANITIZE=ON \
         -DSETLOC_BUILD_BENCHMARKS=OFF >/dev/null
   cmake --build build-asan -j "$jobs"
+  # fontconfig keeps its caches until exit (tests/lsan_suppressions.txt says which).
   SETLOC_TEST_SCALE=0.1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+    LSAN_OPTIONS=suppressions="$PWD/tests/lsan_suppressions.txt":print_suppressions=0 \
     UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$jobs"
 fi

@@ -5,9 +5,11 @@
 
 #include <png.h>
 
+#include <algorithm>
+#include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <optional>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -15,7 +17,7 @@ namespace setloc::testing {
 
 struct Pixels {
   int width = 0, height = 0;
-  int channels = 0;             // as stored in the file: 1 grey, 3 RGB
+  int channels = 0;               // as stored in the file: 1 grey, 3 RGB
   std::vector<std::uint8_t> rgb;  // 3 a pixel, row 0 at the top
 
   std::array<int, 3> at(int x, int y) const {
@@ -62,29 +64,45 @@ inline auto near_colour(int r, int g, int b, int tolerance = 12) {
   };
 }
 inline bool dark(const std::array<int, 3>& p) { return p[0] < 90 && p[1] < 90 && p[2] < 90; }
-inline bool not_white(const std::array<int, 3>& p) { return p[0] < 245 || p[1] < 245 || p[2] < 245; }
+inline bool not_white(const std::array<int, 3>& p) {
+  return p[0] < 245 || p[1] < 245 || p[2] < 245;
+}
 
 struct SvgPage {
   double width = 0, height = 0;  // the width and height attributes, in points
   std::string view_box;
-  int glyphs_used = 0;     // <use xlink:href="#glyph..."/>: Cairo draws text as glyph symbols
-  int glyph_symbols = 0;   // <symbol id="glyph...">
+  int glyphs_used = 0;    // <use xlink:href="#glyph..."/>: Cairo draws text as glyph symbols
+  int glyph_symbols = 0;  // <symbol id="glyph...">
 };
 
+// The value of attribute `name` in the first tag that starts with `open`.
+inline std::optional<std::string> attribute(const std::string& text, const std::string& open,
+                                            const std::string& name) {
+  const std::size_t tag = text.find(open);
+  if (tag == std::string::npos) return std::nullopt;
+  const std::size_t end = text.find('>', tag);
+  const std::size_t at = text.find(" " + name + "=\"", tag);
+  if (at == std::string::npos || at > end) return std::nullopt;
+  const std::size_t from = at + name.size() + 3;
+  return text.substr(from, text.find('"', from) - from);
+}
+
 inline std::optional<SvgPage> read_svg_page(const std::string& text) {
-  std::smatch m;
-  static const std::regex kRoot(
-      R"re(<svg[^>]*\swidth="([0-9.]+)pt"\s+height="([0-9.]+)pt"\s+viewBox="([^"]*)")re");
-  if (!std::regex_search(text, m, kRoot)) return std::nullopt;
+  const auto width = attribute(text, "<svg", "width"), height = attribute(text, "<svg", "height"),
+             view_box = attribute(text, "<svg", "viewBox");
+  if (!width || !height || !view_box) return std::nullopt;
+  if (width->find("pt") == std::string::npos || height->find("pt") == std::string::npos) {
+    return std::nullopt;
+  }
   SvgPage page;
-  page.width = std::stod(m[1]);
-  page.height = std::stod(m[2]);
-  page.view_box = m[3];
+  page.width = std::stod(*width);
+  page.height = std::stod(*height);
+  page.view_box = *view_box;
   for (std::size_t at = 0; (at = text.find("xlink:href=\"#glyph", at)) != std::string::npos; ++at) {
     ++page.glyphs_used;
   }
-  for (std::size_t at = 0; (at = text.find("<symbol overflow=\"visible\" id=\"glyph", at)) != std::string::npos;
-       ++at) {
+  for (std::size_t at = 0;
+       (at = text.find("<symbol overflow=\"visible\" id=\"glyph", at)) != std::string::npos; ++at) {
     ++page.glyph_symbols;
   }
   return page;
