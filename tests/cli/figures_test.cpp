@@ -46,7 +46,10 @@ TEST(Figures, AGdopMapHasItsSizeATitleAndTheSingularLineWhereTheBeaconsAre) {
   const int x0 = 78, y0 = 58, side = 480;
   EXPECT_GT(p.count(x0, y0, x0 + side, y0 + side, not_white), side * side * 95 / 100)
       << "the colour map fills its area";
-  const auto page = [&](double x, double y) { return p.at(x0 + static_cast<int>(x / 100 * side), y0 + static_cast<int>((100 - y) / 100 * side)); };
+  const auto page = [&](double x, double y) {
+    return p.at(x0 + static_cast<int>(x / 100 * side),
+                y0 + static_cast<int>((100 - y) / 100 * side));
+  };
   EXPECT_TRUE(dark(page(50, 50))) << "singular between the beacons";
   EXPECT_FALSE(dark(page(50, 70))) << "good geometry off the baseline";
   const auto bar_top = p.at(600, y0 + 3), bar_bottom = p.at(600, y0 + side - 3);
@@ -88,7 +91,8 @@ TEST(Figures, AnErrorMapIsGreyWithItsSizeATitleAndDarkPixelsNearTheBeaconCircle)
   EXPECT_GT(p.count(x0, y0, x0 + side, y0 + side, near_colour(255, 255, 255, 8)), area / 3)
       << "small errors";
   // The centre of the beacons' circle, (50, 40.6), is far from it: small errors.
-  const auto centre = p.at(x0 + static_cast<int>(51.0 / 102 * side), y0 + static_cast<int>((102 - 41.6) / 102 * side));
+  const auto centre = p.at(x0 + static_cast<int>(51.0 / 102 * side),
+                           y0 + static_cast<int>((102 - 41.6) / 102 * side));
   EXPECT_GT(centre[0], 200) << "pale inside the circle";
 }
 
@@ -103,9 +107,12 @@ TEST(Figures, TheStudyChartsHaveTheirSizeATitleBarsAndPoints) {
     EXPECT_GT(p.count(0, 360, 640, 420, dark), 60) << name << ": tick labels and the axis title";
   }
   const int ax0 = 78, ay0 = 46, ax1 = 618, ay1 = 352;
-  EXPECT_GT(png_of(dir + "/candidates.png").count(ax0, ay0, ax1, ay1, near_colour(31, 119, 180)), 2000)
+  EXPECT_GT(png_of(dir + "/candidates.png").count(ax0, ay0, ax1, ay1, near_colour(31, 119, 180)),
+            2000)
       << "bars";
-  EXPECT_GT(png_of(dir + "/error_vs_gdop.png").count(ax0, ay0, ax1, ay1, near_colour(225, 104, 104, 30)), 20)
+  EXPECT_GT(
+      png_of(dir + "/error_vs_gdop.png").count(ax0, ay0, ax1, ay1, near_colour(225, 104, 104, 30)),
+      20)
       << "points";
 }
 

@@ -117,7 +117,8 @@ void write_png(cairo_surface_t* recording, int width, int height, const std::str
   std::vector<std::uint8_t> pixels(static_cast<std::size_t>(width) * height * channels);
   std::vector<png_bytep> rows(static_cast<std::size_t>(height));
   for (int y = 0; y < height; ++y) {
-    const auto* src = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    const auto* src =
+        reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
     std::uint8_t* dst = pixels.data() + static_cast<std::size_t>(y) * width * channels;
     rows[static_cast<std::size_t>(y)] = dst;
     for (int x = 0; x < width; ++x) {
@@ -153,7 +154,7 @@ bool ends_with(const std::string& s, const char* tail) {
 
 Colour palette(std::size_t i) {
   static constexpr Colour kColours[] = {
-      Colour::rgb8(31, 119, 180), Colour::rgb8(214, 39, 40),   Colour::rgb8(44, 160, 44),
+      Colour::rgb8(31, 119, 180),  Colour::rgb8(214, 39, 40),  Colour::rgb8(44, 160, 44),
       Colour::rgb8(148, 103, 189), Colour::rgb8(255, 127, 14), Colour::rgb8(140, 86, 75),
       Colour::rgb8(227, 119, 194), Colour::rgb8(23, 190, 207), Colour::rgb8(188, 189, 34),
       Colour::rgb8(127, 127, 127), Colour::rgb8(57, 59, 121),  Colour::rgb8(99, 121, 57)};
@@ -326,7 +327,8 @@ void Figure::arrow(double x0, double y0, double x1, double y1, const Stroke& s, 
 
 void Figure::raster(const Raster& image, const Rect& where) {
   if (image.width <= 0 || image.height <= 0) return;
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height);
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height);
   cairo_surface_flush(surface);
   unsigned char* data = cairo_image_surface_get_data(surface);
   const int stride = cairo_image_surface_get_stride(surface);
@@ -389,8 +391,8 @@ Plot Figure::plot(const Rect& area, Axis x, Axis y, double label_size) {
   }
   const TextStyle axis_title{label_size + 1.0, kBlack, Anchor::kMiddle, Baseline::kAlphabetic};
   if (!p.x_.title.empty()) {
-    text(area.x + 0.5 * area.w, area.y + area.h + kTickLength + 3.0 + 2.2 * label_size,
-         p.x_.title, axis_title);
+    text(area.x + 0.5 * area.w, area.y + area.h + kTickLength + 3.0 + 2.2 * label_size, p.x_.title,
+         axis_title);
   }
   if (!p.y_.title.empty()) {
     TextStyle vertical = axis_title;
@@ -402,7 +404,8 @@ Plot Figure::plot(const Rect& area, Axis x, Axis y, double label_size) {
 }
 
 void Figure::colour_bar(const Rect& bar, const std::function<Colour(double)>& colour,
-                        const std::vector<Tick>& ticks, const std::string& title, double label_size) {
+                        const std::vector<Tick>& ticks, const std::string& title,
+                        double label_size) {
   cairo_t* cr = state_->cr;
   cairo_pattern_t* gradient = cairo_pattern_create_linear(0.0, bar.y + bar.h, 0.0, bar.y);
   constexpr int kStops = 64;
@@ -422,7 +425,8 @@ void Figure::colour_bar(const Rect& bar, const std::function<Colour(double)>& co
     text(bar.x + bar.w + kTickLength + 3.0, py, t.label,
          {label_size, kBlack, Anchor::kStart, Baseline::kCentral});
   }
-  text(bar.x, bar.y - 8.0, title, {label_size + 1.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
+  text(bar.x, bar.y - 8.0, title,
+       {label_size + 1.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
 }
 
 namespace {
@@ -453,13 +457,15 @@ double Figure::legend(double x, double y, const std::vector<LegendEntry>& entrie
         rect({sx, cy - 0.4 * size, kSwatch, 0.8 * size}, kNone, {e.colour, 1.6});
         break;
       case Swatch::kSquare:
-        rect({sx + 0.5 * kSwatch - 0.4 * size, cy - 0.4 * size, 0.8 * size, 0.8 * size}, e.colour, {kNone, 0.0});
+        rect({sx + 0.5 * kSwatch - 0.4 * size, cy - 0.4 * size, 0.8 * size, 0.8 * size}, e.colour,
+             {kNone, 0.0});
         break;
       case Swatch::kArrow:
         arrow(sx, cy, sx + kSwatch, cy, {e.colour, 2.0}, 0.6 * size);
         break;
     }
-    text(sx + kSwatch + 0.5 * size, cy, e.label, {size, kBlack, Anchor::kStart, Baseline::kCentral});
+    text(sx + kSwatch + 0.5 * size, cy, e.label,
+         {size, kBlack, Anchor::kStart, Baseline::kCentral});
   }
   return h;
 }

@@ -1,7 +1,7 @@
 // Figures drawn with Cairo: a page of width x height units (pixels in a PNG,
 // points in an SVG or a PDF) with plots (axes, ticks with numeric labels, axis
 // titles), colour bars, legends, text in DejaVu Sans and anti-aliased shapes,
-// written in the format that the file name's extension names (.png, .svg, .pdf).
+// written as PNG, SVG or PDF (format_of reads the file name's ending).
 // Page coordinates have y downwards; a Plot maps data (u, v) with v upwards.
 // Cairo's types stay in figure.cpp.
 #pragma once
@@ -59,7 +59,7 @@ struct Tick {
 struct Axis {
   double lo = 0.0, hi = 1.0;
   std::string title = {};
-  bool log = false;         // log10 scale, lo > 0
+  bool log = false;              // log10 scale, lo > 0
   std::vector<Tick> ticks = {};  // empty: nice_ticks (powers of ten on a log axis)
 };
 
@@ -119,7 +119,8 @@ class Plot {
 
  private:
   friend class Figure;
-  Plot(Figure* f, Rect area, Axis x, Axis y) : figure_(f), area_(area), x_(std::move(x)), y_(std::move(y)) {}
+  Plot(Figure* f, Rect area, Axis x, Axis y)
+      : figure_(f), area_(area), x_(std::move(x)), y_(std::move(y)) {}
   double fraction(const Axis& a, double value) const;
   Figure* figure_;
   Rect area_;
@@ -153,7 +154,8 @@ class Figure {
   // A vertical colour bar: colour(t) for t in [0, 1] from the bottom up, ticks
   // (value = t) with labels on the right, a title above it.
   void colour_bar(const Rect& bar, const std::function<Colour(double)>& colour,
-                  const std::vector<Tick>& ticks, const std::string& title, double label_size = 11.0);
+                  const std::vector<Tick>& ticks, const std::string& title,
+                  double label_size = 11.0);
   // A framed legend with its top-left corner at (x, y); returns its height.
   double legend(double x, double y, const std::vector<LegendEntry>& entries, double size = 11.0);
   double legend_width(const std::vector<LegendEntry>& entries, double size = 11.0);

@@ -41,7 +41,9 @@ Colour colour_scale(double t) {
   const Stop& a = kStops[k - 1];
   const Stop& b = kStops[k];
   const double u = (t - a.t) / (b.t - a.t);
-  const auto mix = [u](double p, double q) { return static_cast<int>(std::lround(p + (q - p) * u)); };
+  const auto mix = [u](double p, double q) {
+    return static_cast<int>(std::lround(p + (q - p) * u));
+  };
   return Colour::rgb8(mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b));
 }
 
@@ -258,7 +260,9 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
              "bearings, unknown heading")
       ->required()
       ->default_str("");
-  cmd->add_option("--out", options->out, "Output file: PNG, or SVG or PDF when its name ends in .svg or .pdf")->required();
+  cmd->add_option("--out", options->out,
+                  "Output file: PNG, or SVG or PDF when its name ends in .svg or .pdf")
+      ->required();
   auto* region = cmd->add_option(
       "--region", *region_text, "X0,Y0,X1,Y1 (default: the beacons' bounding box enlarged by 50%)");
   auto* size = cmd->add_option("--size", *size_text,
@@ -359,7 +363,8 @@ int run_gdop(const GdopOptions& o) {
   for (std::size_t j = 0; j < h; ++j) {
     for (std::size_t i = 0; i < w; ++i) {
       const Colour c = colour_scale(t_of(values[j * w + i]));
-      map.raster.set(static_cast<int>(i), static_cast<int>(j), static_cast<std::uint8_t>(std::lround(255 * c.r)),
+      map.raster.set(static_cast<int>(i), static_cast<int>(j),
+                     static_cast<std::uint8_t>(std::lround(255 * c.r)),
                      static_cast<std::uint8_t>(std::lround(255 * c.g)),
                      static_cast<std::uint8_t>(std::lround(255 * c.b)));
     }
@@ -374,18 +379,20 @@ int run_gdop(const GdopOptions& o) {
     for (double e = std::floor(log_lo); e <= std::ceil(log_lo + log_span); e += 1.0) {
       const double v = mult * std::pow(10.0, e);
       const double t = (std::log10(v) - log_lo) / log_span;
-      if (t >= -1e-9 && t <= 1.0 + 1e-9) map.bar.ticks.push_back({std::clamp(t, 0.0, 1.0), short_number(v)});
+      if (t >= -1e-9 && t <= 1.0 + 1e-9)
+        map.bar.ticks.push_back({std::clamp(t, 0.0, 1.0), short_number(v)});
     }
     if (log_span > 2.0) break;
   }
   if (map.bar.ticks.size() < 2) map.bar.ticks = {{0.0, short_number(lo)}, {1.0, short_number(hi)}};
-  map.notes = {"Log scale clipped to [" + short_number(lo) + ", " + short_number(hi) + "] " +
-                   (o.scale_min || o.scale_max ? "(set by --scale-min, --scale-max)" : "(P1 to P99)") +
-                   "; darkest also singular",
-               "Median " + short_number(st.median) +
-                   (static_cast<int>(o.beacons.size()) > gdop::beacons_used(o.model)
-                        ? "; beacons in brackets are drawn, not used"
-                        : "")};
+  map.notes = {
+      "Log scale clipped to [" + short_number(lo) + ", " + short_number(hi) + "] " +
+          (o.scale_min || o.scale_max ? "(set by --scale-min, --scale-max)" : "(P1 to P99)") +
+          "; darkest also singular",
+      "Median " + short_number(st.median) +
+          (static_cast<int>(o.beacons.size()) > gdop::beacons_used(o.model)
+               ? "; beacons in brackets are drawn, not used"
+               : "")};
   for (std::size_t i = 0; i < o.beacons.size(); ++i) {
     const bool used = static_cast<int>(i) < gdop::beacons_used(o.model);
     const std::string name = "B" + std::to_string(i + 1);

@@ -84,7 +84,8 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options, c
     out.result = result_to_json(r);
     out.located = r;
     if (!options.picture.empty()) {
-      write_locate_picture(options.picture, format_of(options.picture, FigureFormat::kSvg), in.scene, r);
+      write_locate_picture(options.picture, format_of(options.picture, FigureFormat::kSvg),
+                           in.scene, r);
     }
     if (r.status == LocateStatus::kIncomplete) {
       out.exit_code = kExitIncomplete;
@@ -340,11 +341,12 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   cmd->add_option("--deadline", o->engine.deadline_seconds,
                   "Stop with status incomplete (exit 3) after this many seconds per scene")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--picture", o->picture,
-                  "Also draw the run to this file (SVG; PNG or PDF when its name ends in .png or .pdf): "
-                  "a top view of the beacons, the candidates' position boxes stop by stop, the path "
-                  "and the final pose with its heading and box; per stop, the subpaving on (r0,r1), "
-                  "(r0,r2), (r1,r2) coloured by candidate (not with --jsonl)");
+  cmd->add_option(
+      "--picture", o->picture,
+      "Also draw the run to this file (SVG; PNG or PDF when its name ends in .png or .pdf): "
+      "a top view of the beacons, the candidates' position boxes stop by stop, the path "
+      "and the final pose with its heading and box; per stop, the subpaving on (r0,r1), "
+      "(r0,r2), (r1,r2) coloured by candidate (not with --jsonl)");
   cmd->add_option("input", o->input, "Scene file (JSON, or JSON lines with --jsonl), or - for standard input");
   return cmd;
 }

@@ -17,9 +17,9 @@ struct MapMarker {
 };
 
 struct ColourBar {
-  std::string title;                    // above the bar, e.g. "error (m)"
+  std::string title;                     // above the bar, e.g. "error (m)"
   std::function<Colour(double)> colour;  // t in [0, 1], bottom (0) to top (1)
-  std::vector<Tick> ticks;              // value = t
+  std::vector<Tick> ticks;               // value = t
 };
 
 struct MapFigure {
@@ -35,7 +35,7 @@ struct MapFigure {
 // Rasters smaller than min_map_pixels on their long side are enlarged by an
 // integer factor so that the labels keep their size against the map. Throws
 // InputError naming the path when it cannot be written.
-void write_map(const MapFigure& map, const std::string& path, FigureFormat format, const PngOptions& png,
-               int min_map_pixels = 480);
+void write_map(const MapFigure& map, const std::string& path, FigureFormat format,
+               const PngOptions& png, int min_map_pixels = 480);
 
 }  // namespace setloc::cli

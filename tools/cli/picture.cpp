@@ -74,8 +74,8 @@ void draw_beacons(const Plot& p, const Scene& scene) {
   for (std::size_t k = 0; k < scene.beacons.size(); ++k) {
     const auto& b = scene.beacons[k];
     p.square(b.x(), b.y(), 5.0, kBlack, {kNone, 0.0});
-    p.text(b.x(), b.y(), 8.0, -7.0, "B" + std::to_string(k), {12.0, kBlack, Anchor::kStart,
-                                                              Baseline::kAlphabetic, true});
+    p.text(b.x(), b.y(), 8.0, -7.0, "B" + std::to_string(k),
+           {12.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
   }
 }
 
@@ -92,7 +92,8 @@ void draw_final_pose(Figure& f, const Plot& p, const LocateResult& r) {
 }
 
 // The path of every lineage, with a disc at each stop and, when `numbers`, the stop's number.
-void draw_paths(const Plot& p, const std::vector<std::vector<const Candidate*>>& paths, bool numbers) {
+void draw_paths(const Plot& p, const std::vector<std::vector<const Candidate*>>& paths,
+                bool numbers) {
   for (const auto& path : paths) {
     std::vector<std::array<double, 2>> points;
     for (const Candidate* c : path) {
@@ -145,8 +146,9 @@ void draw_stop_row(Figure& f, const StopResult& stop, std::size_t index, double 
       // A ring and the candidate's number, so that millimetre-sized components show.
       const double cu = c.r_hull[a].mid(), cv = c.r_hull[b].mid();
       p.disc(cu, cv, 6.5, kNone, {palette(ci), 1.3});
-      p.text(cu, cv, 9.0, 0.0, std::to_string(ci),
-             {10.0, palette(ci), Anchor::kStart, Baseline::kCentral, true, false, kWhite.alpha(0.85)});
+      p.text(
+          cu, cv, 9.0, 0.0, std::to_string(ci),
+          {10.0, palette(ci), Anchor::kStart, Baseline::kCentral, true, false, kWhite.alpha(0.85)});
     }
     p.frame();
   }
@@ -194,11 +196,13 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
   }
   if (!paths.empty()) {
     legend.push_back({Swatch::kLine, kPath,
-                      paths.size() == 1 ? "path over the stops (odometry moves)"
-                                        : "paths of the " + count_of(paths.size(), "candidate") + " left"});
+                      paths.size() == 1
+                          ? "path over the stops (odometry moves)"
+                          : "paths of the " + count_of(paths.size(), "candidate") + " left"});
   }
   if (r.pose) {
-    legend.push_back({Swatch::kArrow, kFinal, "final pose at stop " + std::to_string(r.pose_stop) + ", heading"});
+    legend.push_back({Swatch::kArrow, kFinal,
+                      "final pose at stop " + std::to_string(r.pose_stop) + ", heading"});
     legend.push_back({Swatch::kFrame, kFinal, "its guaranteed position box"});
   }
 
@@ -206,8 +210,8 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
   const double row_height = kPanel + 110.0;
   Figure probe(1.0, 1.0);
   const double legend_x = kMargin + 2 * kView + kColumnGap + 28.0;
-  const double width = std::max({legend_x + probe.legend_width(legend) + 16.0,
-                                 kMargin + 3 * kPanel + 2 * kColumnGap + 16.0});
+  const double width = std::max(
+      {legend_x + probe.legend_width(legend) + 16.0, kMargin + 3 * kPanel + 2 * kColumnGap + 16.0});
   Figure f(std::ceil(width), std::ceil(rows_top + r.stops.size() * row_height));
 
   f.title("setloc locate: " + picture_status(r), 0.5 * f.width(), 14.0);
@@ -226,12 +230,15 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
   Range u, v;
   for (const auto& b : scene.beacons) u.add(b.x()), v.add(b.y());
   for (const StopResult& s : r.stops) {
-    for (const Candidate& c : s.candidates) u.add(c.enclosure.position[0]), v.add(c.enclosure.position[1]);
+    for (const Candidate& c : s.candidates)
+      u.add(c.enclosure.position[0]), v.add(c.enclosure.position[1]);
   }
   {
     const auto [su, sv] = square(u, v, 0.15, 1.0);
-    const Plot p = f.plot({kMargin, kTopY, kView, kView}, {su.lo, su.hi, "x (m)"}, {sv.lo, sv.hi, "y (m)"});
-    f.text(kMargin, kTopY - 10.0, "Top view", {13.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
+    const Plot p =
+        f.plot({kMargin, kTopY, kView, kView}, {su.lo, su.hi, "x (m)"}, {sv.lo, sv.hi, "y (m)"});
+    f.text(kMargin, kTopY - 10.0, "Top view",
+           {13.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
     draw_position_boxes(p, r, 0.25);
     draw_paths(p, paths, false);
     draw_beacons(p, scene);
@@ -255,12 +262,14 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
            {13.0, kBlack, Anchor::kMiddle, Baseline::kCentral});
   } else {
     const auto [su, sv] = square(cu, cv, 0.3, 1.0);
-    const Plot p = f.plot({close_x, kTopY, kView, kView}, {su.lo, su.hi, "x (m)"}, {sv.lo, sv.hi, "y (m)"});
+    const Plot p =
+        f.plot({close_x, kTopY, kView, kView}, {su.lo, su.hi, "x (m)"}, {sv.lo, sv.hi, "y (m)"});
     for (const auto& path : paths) {
       for (std::size_t s = 0; s < path.size(); ++s) {
         if (!path[s]) continue;
         const auto& box = path[s]->enclosure.position;
-        p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), palette(s).alpha(0.2), {palette(s), 1.0});
+        p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), palette(s).alpha(0.2),
+              {palette(s), 1.0});
       }
     }
     draw_paths(p, paths, true);

@@ -372,8 +372,9 @@ std::string percentile_name(double p) {
 }
 
 // Grey map, darker = larger: white at 0, black from the clip up and where there is no fix.
-MapFigure error_figure(const StudyConfiguration& c, const ErrorMaps& maps, const std::vector<float>& e,
-                       const Stats& s, const Simulate2dOptions& o, const char* what, const char* unit) {
+MapFigure error_figure(const StudyConfiguration& c, const ErrorMaps& maps,
+                       const std::vector<float>& e, const Stats& s, const Simulate2dOptions& o,
+                       const char* what, const char* unit) {
   const int n = maps.n;
   MapFigure map;
   map.raster = Raster(n, n);
@@ -383,7 +384,8 @@ MapFigure error_figure(const StudyConfiguration& c, const ErrorMaps& maps, const
     for (int i = 0; i < n; ++i) {
       // NaN (no fix) fails the comparison and is black too.
       const double darkness = src[i] * per_unit;
-      const auto v = darkness < 255.0 ? static_cast<std::uint8_t>(255.5 - darkness) : std::uint8_t{0};
+      const auto v =
+          darkness < 255.0 ? static_cast<std::uint8_t>(255.5 - darkness) : std::uint8_t{0};
       map.raster.set(i, n - 1 - j, v, v, v);
     }
   }

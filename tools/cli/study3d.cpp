@@ -223,7 +223,8 @@ int run_study3d(const Study3dOptions& o) {
       << quantile(ms, 0.95) << ',' << *std::max_element(ms.begin(), ms.end()) << '\n';
   if (!sum) throw InputError(summary_path + ": cannot write");
   bar_chart(cand, "Candidates at the first stop", "candidates", o.out_dir + "/candidates.png");
-  bar_chart(stops_hist, "Moves until one candidate remains", "one-metre moves", o.out_dir + "/stops.png");
+  bar_chart(stops_hist, "Moves until one candidate remains", "one-metre moves",
+            o.out_dir + "/stops.png");
   scatter(gdop, err, "Pose error against GDOP", "GDOP = 1 / smallest singular value of dg/dr",
           "position error (m)", o.out_dir + "/error_vs_gdop.png");
   std::printf("scenes %zu, truth contained in %d (%.1f%%), unique %d, median candidates at stop 0 %.0f, "
