@@ -192,6 +192,8 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
 
   std::vector<LegendEntry> legend = {{Swatch::kSquare, kBlack, "beacons B0, B1, B2 (world x, y)"}};
   for (std::size_t s = 0; s < r.stops.size(); ++s) {
+    // A stop without candidates has no box to show: its row says so.
+    if (r.stops[s].candidates.empty()) continue;
     legend.push_back({Swatch::kBox, palette(s), picture_stop_legend(r.stops[s], s)});
   }
   if (!paths.empty()) {
