@@ -46,7 +46,11 @@ StopContext stop_context(const Scene& scene, int stop) {
   return c;
 }
 
-// The paving budget shared by every set inversion of a run.
+// The paving budget shared by every set inversion of a run, and the thread
+// count of each paving. With threads = 0 (all cores), a run paves on one
+// thread until one of them has needed more than kParallelFrom evaluations:
+// below that, starting workers costs more than they save (docs/benchmarks.md),
+// and the pavings are the same for any thread count.
 class Budget {
  public:
   Budget(const LocateOptions& o, Clock::time_point start)
@@ -57,7 +61,7 @@ class Budget {
     sivia::PaverOptions p;
     p.mode = o.method == PavingMethod::kContract ? sivia::Mode::kContract : sivia::Mode::kBisect;
     p.epsilon = o.epsilon;
-    p.threads = o.threads;
+    p.threads = o.threads != 0 ? o.threads : parallel_ ? 0 : 1;
     p.max_evaluations = std::max<std::uint64_t>(remaining_, 1);
     p.max_boxes = std::max<std::size_t>(remaining_, 1);
     p.deadline = deadline_;
@@ -65,12 +69,15 @@ class Budget {
   }
   void spend(std::uint64_t evaluations) {
     remaining_ = evaluations >= remaining_ ? 0 : remaining_ - evaluations;
+    if (evaluations > kParallelFrom) parallel_ = true;
   }
   bool exhausted() const { return remaining_ == 0 || Clock::now() >= deadline_; }
 
  private:
+  static constexpr std::uint64_t kParallelFrom = 20'000;
   std::uint64_t remaining_;
   Clock::time_point deadline_;
+  bool parallel_ = false;
 };
 
 struct PavedSet {
@@ -92,8 +99,8 @@ sivia::Paving<3> pave_set(const Sep& set, const Box3& x0, const std::vector<Box3
     return sivia::pave_separated(sivia::intersection<3>(prediction, set), x0, po);
   }
   // bisect contracts nothing, the prediction included
-  return sivia::pave_separated(
-      sivia::intersection<3>(sivia::test_only<3>(prediction), set), x0, po);
+  return sivia::pave_separated(sivia::intersection<3>(sivia::test_only<3>(prediction), set), x0,
+                               po);
 }
 
 // Set inversion of one association's distance set over x0, optionally
@@ -147,8 +154,9 @@ bool holds_point(const sivia::Paving<3>& paving, const sivia::Component<3>& c,
   return false;
 }
 
-Candidate make_candidate(const StopContext& ctx, const Association& m, const sivia::Paving<3>& paving,
-                         const sivia::Component<3>& comp, const std::vector<Eigen::Vector3d>& roots) {
+Candidate make_candidate(const StopContext& ctx, const Association& m,
+                         const sivia::Paving<3>& paving, const sivia::Component<3>& comp,
+                         const std::vector<Eigen::Vector3d>& roots) {
   Candidate c;
   c.association = m;
   c.r_hull = rbox(comp.hull);
@@ -170,7 +178,8 @@ Candidate make_candidate(const StopContext& ctx, const Association& m, const siv
     a[p] = 2.0 * ctx.directions[m[kBeaconPairs[p][0]]].dot(ctx.directions[m[kBeaconPairs[p][1]]]);
   }
   const Eigen::Vector3d start =
-      seed_root ? *seed_root : Eigen::Vector3d(comp.hull[0].mid(), comp.hull[1].mid(), comp.hull[2].mid());
+      seed_root ? *seed_root
+                : Eigen::Vector3d(comp.hull[0].mid(), comp.hull[1].mid(), comp.hull[2].mid());
   Eigen::Vector3d r = start;
   if (const auto polished = newton_distances(a, ctx.d2_mid, start)) {
     bool inside = true;
@@ -243,10 +252,12 @@ std::vector<PlanarFix> planar_fixes(const StopContext& ctx) {
       // Height of the beacons' plane at (x, y); their mean height if the plane is vertical.
       double z = (s.beacons[0].z() + s.beacons[1].z() + s.beacons[2].z()) / 3.0;
       if (std::fabs(n.z()) > 1e-12 * n.norm()) {
-        z = s.beacons[0].z() - (n.x() * (fix.x - s.beacons[0].x()) + n.y() * (fix.y - s.beacons[0].y())) / n.z();
+        z = s.beacons[0].z() -
+            (n.x() * (fix.x - s.beacons[0].x()) + n.y() * (fix.y - s.beacons[0].y())) / n.z();
       }
       Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
-      world_T_sensor.linear() = Eigen::AngleAxisd(fix.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      world_T_sensor.linear() =
+          Eigen::AngleAxisd(fix.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       world_T_sensor.translation() = Eigen::Vector3d(fix.x, fix.y, z);
       Eigen::Vector3d r;
       for (int k = 0; k < 3; ++k) r[k] = (s.beacons[k] - world_T_sensor.translation()).norm();
@@ -256,7 +267,6 @@ std::vector<PlanarFix> planar_fixes(const StopContext& ctx) {
   }
   return out;
 }
-
 
 // A candidate of the current stop moved to the next one: its boxes predicted
 // one by one, their hull, and the associations it may have there.
@@ -288,7 +298,8 @@ struct SetObserver::Impl {
   // One stop's candidates with a method: at stop 0 (first) the six
   // associations over the range box; later each prediction paved again with
   // the associations it may have at this stop, inside its predicted boxes.
-  StopResult pave_stop(const StopContext& c, bool first, PavingMethod method, bool* cut, std::string* cut_why) {
+  StopResult pave_stop(const StopContext& c, bool first, PavingMethod method, bool* cut,
+                       std::string* cut_why) {
     LocateOptions o = options;
     o.method = method;
     StopResult out;
@@ -317,7 +328,8 @@ struct SetObserver::Impl {
           for (int k = 0; k < 3; ++k) in_range = in_range && range[k].interior_contains(root[k]);
           if (!in_range) continue;
           bool covered = false;
-          for (const auto& comp : set.components) covered = covered || holds_point(set.paving, comp, root);
+          for (const auto& comp : set.components)
+            covered = covered || holds_point(set.paving, comp, root);
           if (!covered && !set.incomplete) ++stats.uncovered_roots;
         }
       }

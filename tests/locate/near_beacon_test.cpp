@@ -111,11 +111,11 @@ void tally(const SimulatedScene& sim, const LocateResult& r, Tally* t, bool coun
 // epsilon (both counted in the same tally); then bisect and contract at a
 // coarser epsilon, stop by stop: every stop where a bisect candidate holds
 // the truth has a contract candidate holding it too.
-// The bisect comparison runs on every compare_every-th scene: untracked,
-// bisect pairs every candidate with six associations at every stop, and its
-// natural inclusion function keeps many more boxes (a run may end incomplete
-// at the box limit; the stops it completed are compared).
-Tally run_near_passes(std::uint64_t seed, int scenes, bool tracked, int compare_every) {
+// The bisect comparison runs on every scene (untracked, bisect pairs every
+// candidate with six associations at every stop, and its natural inclusion
+// function keeps many more boxes: a run may end incomplete at the box limit;
+// the stops it completed are compared).
+Tally run_near_passes(std::uint64_t seed, int scenes, bool tracked) {
   std::mt19937_64 rng(seed);
   Tally t;
   for (int i = 0; i < scenes; ++i) {
@@ -129,7 +129,6 @@ Tally run_near_passes(std::uint64_t seed, int scenes, bool tracked, int compare_
     lo.method = PavingMethod::kHc4;
     tally(sim, locate(sim.scene, lo), &t, true);
     lo.method = PavingMethod::kContract;
-    if (i % compare_every != 0) continue;
     lo.epsilon = 0.4;
     const LocateResult fast = locate(sim.scene, lo);
     tally(sim, fast, &t, false);
@@ -163,15 +162,15 @@ void expect_guaranteed(const Tally& t) {
 }
 
 TEST(NearBeacon, TrackedPassesKeepTheTruthAtEveryStopAndAgreeWithBisect) {
-  const Tally t = run_near_passes(1301, scaled(1500), true, 1);
+  const Tally t = run_near_passes(1301, scaled(1500), true);
   expect_guaranteed(t);
   EXPECT_LT(t.bisect_incomplete, t.scenes / 5) << "bisect runs hitting the box limit";
 }
 
 TEST(NearBeacon, UntrackedPassesKeepTheTruthAtEveryStopAndAgreeWithBisect) {
-  const Tally t = run_near_passes(1302, scaled(1500), false, 10);
+  const Tally t = run_near_passes(1302, scaled(1500), false);
   expect_guaranteed(t);
-  EXPECT_GT(t.compared, t.scenes / 10) << t.bisect_incomplete << " bisect runs incomplete";
+  EXPECT_GT(t.compared, 2 * t.scenes) << t.bisect_incomplete << " bisect runs incomplete";
 }
 
 TEST(NearBeacon, AnEmptyStopIsRecheckedWithBisectBeforeItIsReported) {

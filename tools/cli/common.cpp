@@ -1,6 +1,7 @@
 #include "cli/common.hpp"
 
 #include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include <cerrno>
 #include <cmath>
@@ -48,9 +49,11 @@ struct ThreadLimit::Impl {
   tbb::global_control control;
 };
 
-ThreadLimit::ThreadLimit(int threads) {
-  if (threads > 0) impl_ = std::make_unique<Impl>(threads);
-}
+// With 0 the limit is every core TBB offers: made anyway, so that TBB's one-time
+// start (it loads its allocator, about 2 ms) happens here, not inside the first
+// paving, whose time the results report.
+ThreadLimit::ThreadLimit(int threads)
+    : impl_(std::make_unique<Impl>(threads > 0 ? threads : tbb::info::default_concurrency())) {}
 ThreadLimit::~ThreadLimit() = default;
 
 }  // namespace setloc::cli

@@ -37,7 +37,7 @@ struct LocateOptions {
   PavingMethod method = PavingMethod::kContract;
   Prediction prediction = Prediction::kBoxes;
   double epsilon = 0.1;               // boxes narrower than this are not bisected (metres)
-  int threads = 0;                    // 0: all cores
+  int threads = 0;                    // 0: all cores once a paving needs them (set_observer.cpp)
   std::size_t max_boxes = 1'000'000;  // boxes evaluated, whole run; beyond: incomplete
   double deadline_seconds = 120.0;    // whole run; beyond: incomplete
   bool all_stops = false;             // go on after a unique candidate
@@ -53,17 +53,17 @@ const char* to_string(LocateStatus s);
 using RBox = std::array<Interval, 3>;  // a box of distances (r1, r2, r3)
 
 struct Candidate {
-  Association association{};          // at this stop: m_k of beacon k
-  std::array<Interval, 3> r_hull;     // hull of the component
+  Association association{};       // at this stop: m_k of beacon k
+  std::array<Interval, 3> r_hull;  // hull of the component
   std::size_t boxes = 0;
-  double volume = 0.0;                // total volume of its boxes (m^3)
-  int parent = -1;                    // index of the candidate it came from at the previous stop
-  bool holds_root = false;            // a P3P root of the measured angles lies in it
+  double volume = 0.0;      // total volume of its boxes (m^3)
+  int parent = -1;          // index of the candidate it came from at the previous stop
+  bool holds_root = false;  // a P3P root of the measured angles lies in it
   Uniqueness uniqueness = Uniqueness::kNotChecked;  // checked at the first and last stop
-  PoseEnclosure enclosure;            // every pose of the component is inside
-  std::optional<Pose> pose;           // Newton-Raphson from inside the component
-  bool newton_converged = false;      // false: pose is that of the hull's centre
-  std::vector<RBox> box_list;         // only with LocateOptions::keep_boxes
+  PoseEnclosure enclosure;                          // every pose of the component is inside
+  std::optional<Pose> pose;                         // Newton-Raphson from inside the component
+  bool newton_converged = false;                    // false: pose is that of the hull's centre
+  std::vector<RBox> box_list;                       // only with LocateOptions::keep_boxes
 
   // Whether the distances r lie in one of its (closed) boxes; without box_list, in its hull.
   bool contains(const Eigen::Vector3d& r) const;
@@ -74,8 +74,8 @@ struct Candidate {
 // sensor level with the plane of the beacons. A point estimate, not an enclosure.
 struct PlanarFix {
   Association association{};
-  bool ok = false;        // false: singular geometry for this association
-  Pose pose;              // vehicle pose, sensor height from the beacons' plane
+  bool ok = false;           // false: singular geometry for this association
+  Pose pose;                 // vehicle pose, sensor height from the beacons' plane
   double reliability = 0.0;  // ToTal's 1/|D| of the fix
 };
 
@@ -109,9 +109,9 @@ struct LocateResult {
   LocateStatus status = LocateStatus::kEmpty;
   std::vector<StopResult> stops;  // every processed stop
   LocateStats stats;
-  std::optional<Pose> pose;       // with kUnique: the pose at stop pose_stop
+  std::optional<Pose> pose;  // with kUnique: the pose at stop pose_stop
   int pose_stop = -1;
-  std::string message;            // why empty / incomplete, in words
+  std::string message;  // why empty / incomplete, in words
 };
 
 // Throws InvalidInput for a scene validate() rejects or invalid options.
