@@ -2,7 +2,8 @@
 // each scene (median, p95, max), boxes evaluated by contract against bisect on
 // the same scenes, and the rate at which the truth was covered (always 1).
 //
-//   build/bench/bench_locate [--scenes N] [--stops S] [--threads T] [--epsilon E] [--bisect] [--hull]
+//   build/bench/bench_locate [--scenes N] [--stops S] [--threads T] [--epsilon E] [--bisect]
+//   [--hull]
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -31,7 +32,8 @@ bool covered(const LocateResult& r, const SimulatedScene& sim) {
   for (const auto& c : r.stops[s].candidates) {
     if (c.association != sim.association[s]) continue;
     for (const auto& b : c.box_list)
-      if (b[0].contains(sim.r[s][0]) && b[1].contains(sim.r[s][1]) && b[2].contains(sim.r[s][2])) return true;
+      if (b[0].contains(sim.r[s][0]) && b[1].contains(sim.r[s][1]) && b[2].contains(sim.r[s][2]))
+        return true;
   }
   return false;
 }
@@ -51,7 +53,8 @@ Row run(const std::vector<SimulatedScene>& scenes, const LocateOptions& lo) {
   for (const auto& sim : scenes) {
     const auto t0 = std::chrono::steady_clock::now();
     const LocateResult r = locate(sim.scene, lo);
-    row.ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    row.ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     row.evaluations += static_cast<double>(r.stats.boxes_evaluated);
     row.paving_ms.push_back(r.stats.paving_ms);
     row.covered += covered(r, sim) ? 1 : 0;
@@ -71,15 +74,17 @@ void print(const char* name, const Row& r) {
   double mean_stops = 0;
   for (double v : r.stops_used) mean_stops += v;
   mean_stops /= static_cast<double>(r.stops_used.size());
-  std::printf("%-8s scenes %4d | total median %7.3f ms p95 %7.3f max %8.3f | paving median %7.3f ms "
-              "p95 %7.3f max %8.3f | mean evals %8.0f | truth covered %d/%d | unique %d | median "
-              "candidates(stop 0) %.0f | median stops %.0f | mean stops %.3f | mean candidates(stop 1) %.3f\n",
-              name, r.n, percentile(r.ms, 0.5), percentile(r.ms, 0.95),
-              *std::max_element(r.ms.begin(), r.ms.end()), percentile(r.paving_ms, 0.5),
-              percentile(r.paving_ms, 0.95), *std::max_element(r.paving_ms.begin(), r.paving_ms.end()),
-              r.evaluations / r.n, r.covered, r.n, r.unique, percentile(r.candidates, 0.5),
-              percentile(r.stops_used, 0.5), mean_stops,
-              r.reached_stop1 ? r.candidates_stop1 / r.reached_stop1 : 0.0);
+  std::printf(
+      "%-8s scenes %4d | total median %7.3f ms p95 %7.3f max %8.3f | paving median %7.3f ms "
+      "p95 %7.3f max %8.3f | mean evals %8.0f | truth covered %d/%d | unique %d | median "
+      "candidates(stop 0) %.0f | median stops %.0f | mean stops %.3f | mean candidates(stop 1) "
+      "%.3f\n",
+      name, r.n, percentile(r.ms, 0.5), percentile(r.ms, 0.95),
+      *std::max_element(r.ms.begin(), r.ms.end()), percentile(r.paving_ms, 0.5),
+      percentile(r.paving_ms, 0.95), *std::max_element(r.paving_ms.begin(), r.paving_ms.end()),
+      r.evaluations / r.n, r.covered, r.n, r.unique, percentile(r.candidates, 0.5),
+      percentile(r.stops_used, 0.5), mean_stops,
+      r.reached_stop1 ? r.candidates_stop1 / r.reached_stop1 : 0.0);
 }
 
 }  // namespace
@@ -89,14 +94,22 @@ int main(int argc, char** argv) {
   double epsilon = 0.1;
   bool bisect = false, hull = false;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc) scenes = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--stops") && i + 1 < argc) stops = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--epsilon") && i + 1 < argc) epsilon = std::atof(argv[++i]);
-    else if (!std::strcmp(argv[i], "--bisect")) bisect = true;
-    else if (!std::strcmp(argv[i], "--hull")) hull = true;
+    if (!std::strcmp(argv[i], "--scenes") && i + 1 < argc)
+      scenes = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--stops") && i + 1 < argc)
+      stops = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--epsilon") && i + 1 < argc)
+      epsilon = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--bisect"))
+      bisect = true;
+    else if (!std::strcmp(argv[i], "--hull"))
+      hull = true;
     else {
-      std::fprintf(stderr, "usage: bench_locate [--scenes N] [--stops S] [--threads T] [--epsilon E] [--bisect] [--hull]\n");
+      std::fprintf(stderr,
+                   "usage: bench_locate [--scenes N] [--stops S] [--threads T] [--epsilon E] "
+                   "[--bisect] [--hull]\n");
       return 2;
     }
   }
@@ -110,8 +123,9 @@ int main(int argc, char** argv) {
   lo.threads = threads;
   lo.keep_boxes = true;
   lo.epsilon = epsilon;
-  std::printf("bench_locate: %d seeded scenes, %d stop(s), errors +-100 arcsec, eps %g m, %d thread(s)\n",
-              scenes, stops, epsilon, threads);
+  std::printf(
+      "bench_locate: %d seeded scenes, %d stop(s), errors +-100 arcsec, eps %g m, %d thread(s)\n",
+      scenes, stops, epsilon, threads);
   const Row contract = run(sims, lo);
   print("contract", contract);
   if (hull) {

@@ -2,12 +2,13 @@
 // scenes whose true pose (within 1e-6 m and rad) is among the solutions.
 #include <benchmark/benchmark.h>
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "setloc/p3p.hpp"
 

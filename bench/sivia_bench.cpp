@@ -45,8 +45,8 @@ const Problem& problem() {
                                                     Eigen::Vector3d(46.0, -14.0, -9.0)};
     std::mt19937_64 rng(20240601);
     Problem q;
-    q.scene = simulate_stop(beacons, Eigen::Isometry3d::Identity(), 100.0, ErrorDraw::kUniform,
-                            &rng);
+    q.scene =
+        simulate_stop(beacons, Eigen::Isometry3d::Identity(), 100.0, ErrorDraw::kUniform, &rng);
     for (int k = 0; k < 3; ++k) q.truth[k] = beacons[k].norm();
     return q;
   }();
@@ -56,7 +56,8 @@ const Problem& problem() {
 Paving<3> pave_cosine_law(int variant, double epsilon, int threads) {
   const Problem& p = problem();
   static const DistanceSet set = distance_set(p.scene, 0, {0, 1, 2});
-  static const DistanceSet ring = distance_set(p.scene, 0, {0, 1, 2}, DistanceSet::Projection::kRing);
+  static const DistanceSet ring =
+      distance_set(p.scene, 0, {0, 1, 2}, DistanceSet::Projection::kRing);
   static const Hc4<3> hc4 = distance_hc4(set);
   PaverOptions o;
   o.epsilon = epsilon;

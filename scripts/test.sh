@@ -4,11 +4,16 @@
 #   2. an AddressSanitizer + UndefinedBehaviorSanitizer build, the whole suite
 #      with the seeded trial counts scaled down (SETLOC_TEST_SCALE=0.1);
 #   3. a smoke run of each libFuzzer target on its seed corpus (clang).
+# First, every C++ file must be formatted as .clang-format says (scripts/format.sh
+# fixes them).
 # SETLOC_SKIP_SANITIZE=1 or SETLOC_SKIP_FUZZ=1 skip the later stages locally.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/bootstrap.sh
 jobs=$(nproc)
+
+echo "== Formatting (clang-format, .clang-format)" >&2
+scripts/format.sh --check
 
 echo "== Release build and tests" >&2
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -118,11 +118,13 @@ Interval decimal_mod(double v, double period) {
 }
 
 Interval sin(const Interval& x) {
-  return periodic(x, [](double v) { return std::sin(v); }, 1);
+  return periodic(
+      x, [](double v) { return std::sin(v); }, 1);
 }
 
 Interval cos(const Interval& x) {
-  return periodic(x, [](double v) { return std::cos(v); }, 0);
+  return periodic(
+      x, [](double v) { return std::cos(v); }, 0);
 }
 
 Interval atan(const Interval& x) {
@@ -146,8 +148,7 @@ Interval acos(const Interval& x) {
   const Interval d = intersect(x, Interval(-1.0, 1.0));
   if (d.is_empty()) return Interval::empty();
   const NearestRounding rn;
-  return clamp(Interval(widen_down(std::acos(d.hi())), widen_up(std::acos(d.lo()))), 0.0,
-               kPiHi);
+  return clamp(Interval(widen_down(std::acos(d.hi())), widen_up(std::acos(d.lo()))), 0.0, kPiHi);
 }
 
 Interval atan2(const Interval& y, const Interval& x) {

@@ -1,7 +1,8 @@
 // The setloc command: parses arguments, calls the library, prints.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+
+#include <CLI/CLI.hpp>
 
 #include "cli/exit_codes.hpp"
 #include "cli/gdop_map.hpp"

@@ -27,8 +27,9 @@ int main() {
   options.epsilon = 0.1;
   const setloc::LocateResult result = setloc::locate(scene, options);
 
-  std::printf("status %s after %zu stop(s), %zu candidate(s) at stop 0\n", setloc::to_string(result.status),
-              result.stops.size(), result.stops.front().candidates.size());
+  std::printf("status %s after %zu stop(s), %zu candidate(s) at stop 0\n",
+              setloc::to_string(result.status), result.stops.size(),
+              result.stops.front().candidates.size());
   if (!result.pose) return 1;
   const auto& p = *result.pose;
   std::printf("vehicle at (%.3f, %.3f, %.3f), yaw %.3f deg, association %d %d %d\n", p.position.x(),

@@ -7,8 +7,9 @@
 // the oriented angle from line of sight i to j (0 on the circle through the beacons).
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
+
+#include <Eigen/Core>
 
 #include "setloc/planar/fix.hpp"
 

@@ -54,9 +54,13 @@ inline double next_down(double x) noexcept {
 // operation has to know which mode the thread is in.
 struct OutwardRounding {
   template <class U>
-  double conv_down(U const& v) { return next_down(static_cast<double>(v)); }
+  double conv_down(U const& v) {
+    return next_down(static_cast<double>(v));
+  }
   template <class U>
-  double conv_up(U const& v) { return next_up(static_cast<double>(v)); }
+  double conv_up(U const& v) {
+    return next_up(static_cast<double>(v));
+  }
   double add_down(double x, double y) { return next_down(x + y); }
   double add_up(double x, double y) { return next_up(x + y); }
   double sub_down(double x, double y) { return next_down(x - y); }

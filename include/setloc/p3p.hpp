@@ -5,9 +5,10 @@
 // sphere. Preconditions: non-collinear world points, distinct bearings; otherwise no solution.
 #pragma once
 
-#include <Eigen/Core>
 #include <array>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace setloc {
 

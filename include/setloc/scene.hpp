@@ -33,12 +33,12 @@ struct Mounting {  // vehicle_T_sensor (M_T_S): x_vehicle = R x_sensor + t
 
 struct Scene {
   std::array<Eigen::Vector3d, 3> beacons{};  // world frame F0
-  double range_min = 1.0;                     // initial box [range_min, range_max] for every r_k
+  double range_min = 1.0;                    // initial box [range_min, range_max] for every r_k
   double range_max = 200.0;
-  double azimuth_error_arcsec = 100.0;        // bound on |error| of each azimuth
-  double elevation_error_arcsec = 100.0;      // bound on |error| of each elevation
-  double odometry_error = 0.01;               // bound on |error| of each travelled distance
-  double model_noise = 0.0;                   // bound on the prediction model noise (alpha)
+  double azimuth_error_arcsec = 100.0;    // bound on |error| of each azimuth
+  double elevation_error_arcsec = 100.0;  // bound on |error| of each elevation
+  double odometry_error = 0.01;           // bound on |error| of each travelled distance
+  double model_noise = 0.0;               // bound on the prediction model noise (alpha)
   Mounting sensor_in_vehicle;
   bool tracked = true;  // measurement m is of the same beacon at every stop
   std::vector<Stop> stops;

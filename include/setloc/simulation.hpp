@@ -23,21 +23,21 @@ enum class ErrorDraw {
 };
 
 struct SimulationOptions {
-  double beacon_min_separation = 15.0;   // metres between any two beacons
+  double beacon_min_separation = 15.0;  // metres between any two beacons
   double beacon_max_separation = 60.0;
-  double beacon_max_height = 6.0;        // beacons at heights in [0, this]
-  double sensor_min_height = 1.0;        // above the ground plane z = 0
+  double beacon_max_height = 6.0;  // beacons at heights in [0, this]
+  double sensor_min_height = 1.0;  // above the ground plane z = 0
   double sensor_max_height = 3.0;
-  double sensor_max_distance = 60.0;     // from the beacons' centroid (horizontal)
-  double max_tilt_deg = 3.0;             // of the rolling plane
+  double sensor_max_distance = 60.0;  // from the beacons' centroid (horizontal)
+  double max_tilt_deg = 3.0;          // of the rolling plane
   double azimuth_error_arcsec = 100.0;
   double elevation_error_arcsec = 100.0;
   ErrorDraw angle_errors = ErrorDraw::kUniform;
   int stops = 1;
-  double step = 1.0;                     // true distance of each move
+  double step = 1.0;  // true distance of each move
   double odometry_error = 0.01;
   ErrorDraw odometry_errors = ErrorDraw::kUniform;
-  double max_turn_deg = 0.0;             // heading change at each stop, uniform +-
+  double max_turn_deg = 0.0;  // heading change at each stop, uniform +-
   // Each move also drifts by up to this distance in the rolling plane (the
   // model noise alpha of eq. 14: it changes every r_k by at most as much).
   double model_noise = 0.0;

@@ -3,10 +3,11 @@
 // determinant of the analytic Jacobian rather than the same cofactor sum.
 #include "setloc/gdop.hpp"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include <Eigen/LU>
 
 #include "setloc/planar/covariance.hpp"
 

@@ -34,7 +34,9 @@ Interval edge_range(double c, const Interval& r, const Interval& D) {
   const Interval c2 = sqr(ci);
   // At a point t > 0: (t^2 + c^2 - D) / (c t), one division (t is a point, so
   // no dependency is lost by the rewriting).
-  auto h = [&](double t, double dd) { return (sqr(Interval(t)) + c2 - Interval(dd)) / (ci * Interval(t)); };
+  auto h = [&](double t, double dd) {
+    return (sqr(Interval(t)) + c2 - Interval(dd)) / (ci * Interval(t));
+  };
   // g decreases in D: the minimum takes D's upper end, the maximum its lower end.
   const Interval kmin = c2 - Interval(D.hi()), kmax = c2 - Interval(D.lo());
   double lo = detail::kInf, hi = -detail::kInf;
@@ -46,10 +48,14 @@ Interval edge_range(double c, const Interval& r, const Interval& D) {
     }
     // The limit t -> 0: +inf, -inf or 0 by the sign of c^2 - D. Where the
     // sign is not settled, the bound takes the safe side.
-    if (kmin.lo() < 0.0) lo = -detail::kInf;
-    else if (!(kmin.lo() > 0.0)) lo = std::fmin(lo, 0.0);
-    if (kmax.hi() > 0.0) hi = detail::kInf;
-    else if (!(kmax.hi() < 0.0)) hi = std::fmax(hi, 0.0);
+    if (kmin.lo() < 0.0)
+      lo = -detail::kInf;
+    else if (!(kmin.lo() > 0.0))
+      lo = std::fmin(lo, 0.0);
+    if (kmax.hi() > 0.0)
+      hi = detail::kInf;
+    else if (!(kmax.hi() < 0.0))
+      hi = std::fmax(hi, 0.0);
   }
   if (kmin.hi() > 0.0) {
     const Interval root = sqrt(kmin);
@@ -98,7 +104,6 @@ void add_tangent(double A, const Interval& D, const Interval& x, const Interval&
   const Interval in = intersect(xs, x);
   if (!in.is_empty()) *hull = hull->is_empty() ? in : setloc::hull(*hull, in);
 }
-
 
 // The same projection in branch-free outward steps (sivia/fast_interval.hpp) on
 // plain doubles, for boxes where every bound lies in [2^-200, 2^200] and d^2 in
@@ -244,7 +249,8 @@ Interval project_distance(const Interval& ri, const Interval& rj, const Distance
   return out;
 }
 
-Interval project_distance_fast(const Interval& ri, const Interval& rj, const DistanceConstraint& c) {
+Interval project_distance_fast(const Interval& ri, const Interval& rj,
+                               const DistanceConstraint& c) {
   if (ri.is_empty() || rj.is_empty()) return Interval::empty();
   if (!fast::applies(ri, rj, c)) return project_distance(ri, rj, c);
   const bool lo_ok = fast::edge_feasible(ri.lo(), rj, c);

@@ -83,7 +83,7 @@ Verdict core_verdict(const std::array<Ring, 3>& rings, const DistanceBox& r) {
 
 // The ring test in fast steps (fast_box holds) on the pairs not already known to hold the box.
 SETLOC_HOT Verdict fast_verdict(const std::array<Ring, 3>& rings, const DistanceBox& r,
-                     const std::array<bool, 3>& held) {
+                                const std::array<bool, 3>& held) {
   bool inside = true;
   for (int n = 0; n < 3; ++n) {
     if (held[n]) continue;
@@ -97,7 +97,8 @@ SETLOC_HOT Verdict fast_verdict(const std::array<Ring, 3>& rings, const Distance
 
 // [lo, hi] narrowed to |w| <= sqrt(max2) and, when min2 > 0, |w| >= sqrt(min2); false if nothing
 // is left (max2 < 0: no w at all).
-SETLOC_HOT bool narrow_to_ring(double* lo, double* hi, double w2_lo, double w2_hi, double min2, double max2) {
+SETLOC_HOT bool narrow_to_ring(double* lo, double* hi, double w2_lo, double w2_hi, double min2,
+                               double max2) {
   if (max2 < 0.0) return false;
   if (w2_hi > max2) {
     const double s = up_nonneg(std::sqrt(max2));

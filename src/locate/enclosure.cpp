@@ -40,9 +40,7 @@ IMat3 transpose(const IMat3& a) {
     for (int j = 0; j < 3; ++j) t[i][j] = a[j][i];
   return t;
 }
-IVec3 times(const IMat3& a, const IVec3& v) {
-  return {dot(a[0], v), dot(a[1], v), dot(a[2], v)};
-}
+IVec3 times(const IMat3& a, const IVec3& v) { return {dot(a[0], v), dot(a[1], v), dot(a[2], v)}; }
 
 // Rz(yaw) Ry(pitch) Rx(roll), rigorous.
 IMat3 rotation_rpy(const Eigen::Vector3d& rpy_deg) {

@@ -71,10 +71,12 @@ void certify(const Scene& scene, int stop, const Box3& domain, std::vector<Candi
     if (!wide.subset_of(domain)) continue;
     bool alone = true;
     for (const auto& o : *candidates) {
-      if (&o != &c && o.association == c.association && wide.intersects(Box3(o.r_hull))) alone = false;
+      if (&o != &c && o.association == c.association && wide.intersects(Box3(o.r_hull)))
+        alone = false;
     }
     if (!alone) continue;
-    if (krawczyk_distances(wide.intervals(), a, d2) == Uniqueness::kProven) c.uniqueness = Uniqueness::kProven;
+    if (krawczyk_distances(wide.intervals(), a, d2) == Uniqueness::kProven)
+      c.uniqueness = Uniqueness::kProven;
   }
 }
 
@@ -107,8 +109,9 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
     const StopResult& prev = result.stops.back();
     if (prev.candidates.empty()) break;
     if (prev.candidates.size() == 1 && !options.all_stops) break;
-    observer.predict(locate_detail::odometry_interval(*scene.stops[stop].odometry, scene.odometry_error),
-                     decimal_bound(scene.model_noise));
+    observer.predict(
+        locate_detail::odometry_interval(*scene.stops[stop].odometry, scene.odometry_error),
+        decimal_bound(scene.model_noise));
     if (!observer.update(stop)) {
       // A limit cut this stop short: its candidates would not be a superset.
       // Report the stops before it, which are complete.
@@ -135,8 +138,8 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   const StopResult& last = result.stops.back();
   if (incomplete) {
     result.status = LocateStatus::kIncomplete;
-    result.message = why + "; the candidates of the stops listed (0 to " + std::to_string(last_stop) +
-                     ") are guaranteed supersets";
+    result.message = why + "; the candidates of the stops listed (0 to " +
+                     std::to_string(last_stop) + ") are guaranteed supersets";
   } else if (last.candidates.empty()) {
     result.status = LocateStatus::kEmpty;
     result.message = "no pose is consistent with the data at stop " + std::to_string(last_stop) +
@@ -147,7 +150,8 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
     result.pose = last.candidates[0].pose;
     result.pose_stop = last_stop;
     if (!last.candidates[0].newton_converged) {
-      result.message = "Newton-Raphson did not converge inside the candidate; the pose is that of its centre";
+      result.message =
+          "Newton-Raphson did not converge inside the candidate; the pose is that of its centre";
     }
   } else {
     result.status = LocateStatus::kAmbiguous;

@@ -26,7 +26,8 @@ void require_length(double v, const std::string& where) {
 
 void require_non_negative(double v, const std::string& where) {
   require_finite(v, where);
-  if (v < 0.0) throw InvalidInput(where, "must be >= 0 (a bound on |error|), got " + std::to_string(v));
+  if (v < 0.0)
+    throw InvalidInput(where, "must be >= 0 (a bound on |error|), got " + std::to_string(v));
 }
 
 }  // namespace
@@ -35,17 +36,19 @@ void validate(const Scene& scene) {
   double scale = 0.0;
   for (int k = 0; k < 3; ++k) {
     for (int c = 0; c < 3; ++c) {
-      require_length(scene.beacons[k][c], "beacons[" + std::to_string(k) + "][" + std::to_string(c) + "]");
+      require_length(scene.beacons[k][c],
+                     "beacons[" + std::to_string(k) + "][" + std::to_string(c) + "]");
     }
   }
   for (int i = 0; i < 3; ++i) {
-    for (int j = i + 1; j < 3; ++j) scale = std::fmax(scale, (scene.beacons[i] - scene.beacons[j]).norm());
+    for (int j = i + 1; j < 3; ++j)
+      scale = std::fmax(scale, (scene.beacons[i] - scene.beacons[j]).norm());
   }
   for (int i = 0; i < 3; ++i) {
     for (int j = i + 1; j < 3; ++j) {
       if ((scene.beacons[i] - scene.beacons[j]).norm() <= 1e-9 * scale || scale == 0.0) {
-        throw InvalidInput("beacons", "beacons " + std::to_string(i) + " and " + std::to_string(j) +
-                                          " coincide");
+        throw InvalidInput(
+            "beacons", "beacons " + std::to_string(i) + " and " + std::to_string(j) + " coincide");
       }
     }
   }
@@ -54,7 +57,8 @@ void validate(const Scene& scene) {
   for (int i = 0; i < 3; ++i) {
     for (int j = i + 1; j < 3; ++j) {
       Interval d2(0.0);
-      for (int c = 0; c < 3; ++c) d2 += sqr(decimal(scene.beacons[i][c]) - decimal(scene.beacons[j][c]));
+      for (int c = 0; c < 3; ++c)
+        d2 += sqr(decimal(scene.beacons[i][c]) - decimal(scene.beacons[j][c]));
       if (!(d2.lo() > 0.0)) {
         throw InvalidInput("beacons", "beacons " + std::to_string(i) + " and " + std::to_string(j) +
                                           " are closer than double precision resolves");
@@ -64,8 +68,9 @@ void validate(const Scene& scene) {
   const Eigen::Vector3d n =
       (scene.beacons[1] - scene.beacons[0]).cross(scene.beacons[2] - scene.beacons[0]);
   if (n.norm() <= 1e-9 * scale * scale) {
-    throw InvalidInput("beacons", "the three beacons are collinear; the beacon frame needs three "
-                                  "non-aligned beacons");
+    throw InvalidInput("beacons",
+                       "the three beacons are collinear; the beacon frame needs three "
+                       "non-aligned beacons");
   }
   require_length(scene.range_min, "range[0]");
   require_length(scene.range_max, "range[1]");
@@ -75,7 +80,8 @@ void validate(const Scene& scene) {
   }
   require_non_negative(scene.azimuth_error_arcsec, "angle_error_arcsec.azimuth");
   require_non_negative(scene.elevation_error_arcsec, "angle_error_arcsec.elevation");
-  if (scene.azimuth_error_arcsec >= 180.0 * 3600.0 || scene.elevation_error_arcsec >= 90.0 * 3600.0) {
+  if (scene.azimuth_error_arcsec >= 180.0 * 3600.0 ||
+      scene.elevation_error_arcsec >= 90.0 * 3600.0) {
     throw InvalidInput("angle_error_arcsec", "bounds of half a turn or more carry no information");
   }
   require_non_negative(scene.odometry_error, "odometry_error");
@@ -85,7 +91,8 @@ void validate(const Scene& scene) {
   for (int c = 0; c < 3; ++c) {
     require_length(scene.sensor_in_vehicle.translation[c],
                    "sensor_in_vehicle.translation[" + std::to_string(c) + "]");
-    require_finite(scene.sensor_in_vehicle.rpy_deg[c], "sensor_in_vehicle.rpy_deg[" + std::to_string(c) + "]");
+    require_finite(scene.sensor_in_vehicle.rpy_deg[c],
+                   "sensor_in_vehicle.rpy_deg[" + std::to_string(c) + "]");
   }
   if (scene.stops.empty()) throw InvalidInput("stops", "at least one stop is needed");
   for (std::size_t s = 0; s < scene.stops.size(); ++s) {
@@ -95,11 +102,13 @@ void validate(const Scene& scene) {
       throw InvalidInput(where + ".odometry", "the first stop has no travelled distance");
     }
     if (s > 0) {
-      if (!stop.odometry) throw InvalidInput(where + ".odometry", "missing (distance from the previous stop)");
+      if (!stop.odometry)
+        throw InvalidInput(where + ".odometry", "missing (distance from the previous stop)");
       require_length(*stop.odometry, where + ".odometry");
       if (*stop.odometry < 0.0) {
-        throw InvalidInput(where + ".odometry",
-                           "must be >= 0: the distance travelled along the previous sensor axis xS");
+        throw InvalidInput(
+            where + ".odometry",
+            "must be >= 0: the distance travelled along the previous sensor axis xS");
       }
     }
     for (int m = 0; m < 3; ++m) {

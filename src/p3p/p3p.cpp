@@ -1,12 +1,13 @@
 #include "setloc/p3p.hpp"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+
+#include <Eigen/Geometry>
 
 namespace setloc {
 namespace {

@@ -2,8 +2,9 @@
 // sigma^2 H^-1 H^-T, which avoids squaring the condition number of H.
 #include "setloc/planar/covariance.hpp"
 
-#include <Eigen/LU>
 #include <cmath>
+
+#include <Eigen/LU>
 
 #include "scene.hpp"
 

@@ -50,7 +50,8 @@ std::array<Eigen::Vector3d, 3> draw_beacons(const SimulationOptions& o, std::mt1
       }
     // not nearly collinear: the smallest angle of the triangle above 15 degrees
     for (int i = 0; ok && i < 3; ++i) {
-      const Eigen::Vector3d e1 = (b[(i + 1) % 3] - b[i]).normalized(), e2 = (b[(i + 2) % 3] - b[i]).normalized();
+      const Eigen::Vector3d e1 = (b[(i + 1) % 3] - b[i]).normalized(),
+                            e2 = (b[(i + 2) % 3] - b[i]).normalized();
       ok = std::acos(std::clamp(e1.dot(e2), -1.0, 1.0)) > 15.0 * kDeg;
     }
     if (ok) return b;
@@ -83,7 +84,8 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
   for (; o.pass_distance > 0.0;) {
     const Eigen::Vector3d& near = s.beacons[(*rng)() % 3];
     const double heading = 2 * std::numbers::pi * u(*rng);
-    const Eigen::Vector3d along(std::cos(heading), std::sin(heading), 0.0), side(-along.y(), along.x(), 0.0);
+    const Eigen::Vector3d along(std::cos(heading), std::sin(heading), 0.0),
+        side(-along.y(), along.x(), 0.0);
     // closest approach between the middle stops, on either side of the beacon
     const double before = o.step * (0.5 * (o.stops - 1) + (u(*rng) - 0.5));
     const double offset = ((*rng)() & 1 ? 1.0 : -1.0) * o.pass_distance;
@@ -94,14 +96,17 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
       ok = ok && d > o.range_min && d < o.range_max;
     }
     if (!ok) continue;
-    world_T_sensor.linear() = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    world_T_sensor.linear() =
+        Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     world_T_sensor.translation() = pos;
     break;
   }
   for (; o.pass_distance <= 0.0;) {
-    const double ang = 2 * std::numbers::pi * u(*rng), rad = o.sensor_max_distance * std::sqrt(u(*rng));
+    const double ang = 2 * std::numbers::pi * u(*rng),
+                 rad = o.sensor_max_distance * std::sqrt(u(*rng));
     const double h = o.sensor_min_height + (o.sensor_max_height - o.sensor_min_height) * u(*rng);
-    const Eigen::Vector3d pos(centroid.x() + rad * std::cos(ang), centroid.y() + rad * std::sin(ang), h);
+    const Eigen::Vector3d pos(centroid.x() + rad * std::cos(ang),
+                              centroid.y() + rad * std::sin(ang), h);
     // Every stop's distances inside the range, with a margin: the moves are
     // straight (turns only change the direction of later moves, so test the
     // reach of o.stops steps in any direction).
@@ -112,10 +117,11 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
       ok = ok && d - reach > o.range_min + 1.0 && d + reach < o.range_max - 1.0;
     }
     if (!ok) continue;
-    const Eigen::Matrix3d tilt =
-        rotation_from_rpy_deg({o.max_tilt_deg * (2 * u(*rng) - 1), o.max_tilt_deg * (2 * u(*rng) - 1), 0.0});
-    world_T_sensor.linear() = tilt * Eigen::AngleAxisd(2 * std::numbers::pi * u(*rng), Eigen::Vector3d::UnitZ())
-                                         .toRotationMatrix();
+    const Eigen::Matrix3d tilt = rotation_from_rpy_deg(
+        {o.max_tilt_deg * (2 * u(*rng) - 1), o.max_tilt_deg * (2 * u(*rng) - 1), 0.0});
+    world_T_sensor.linear() =
+        tilt * Eigen::AngleAxisd(2 * std::numbers::pi * u(*rng), Eigen::Vector3d::UnitZ())
+                   .toRotationMatrix();
     world_T_sensor.translation() = pos;
     break;
   }
@@ -136,7 +142,9 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
       }
       st.odometry = std::max(0.0, o.step + draw(o.odometry_errors, o.odometry_error, rng));
       const double turn = o.max_turn_deg * (2 * u(*rng) - 1) * kDeg;
-      world_T_sensor.linear() = world_T_sensor.linear() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      world_T_sensor.linear() =
+          world_T_sensor.linear() *
+          Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       if (!o.tracked) std::shuffle(beacon_of.begin(), beacon_of.end(), *rng);
     }
     const Eigen::Isometry3d sensor_T_world = world_T_sensor.inverse();
@@ -145,8 +153,8 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
     for (int m = 0; m < 3; ++m) {
       const int k = beacon_of[m];
       const Eigen::Vector3d p = sensor_T_world * s.beacons[k];
-      st.measurements[m] = measure(p, o.angle_errors, o.azimuth_error_arcsec,
-                                   o.elevation_error_arcsec, rng);
+      st.measurements[m] =
+          measure(p, o.angle_errors, o.azimuth_error_arcsec, o.elevation_error_arcsec, rng);
       assoc[k] = m;
       r[k] = p.norm();
     }

@@ -1,9 +1,9 @@
+#include "cli/csv.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "cli/csv.hpp"
 
 namespace setloc::cli {
 namespace {

@@ -2,9 +2,10 @@
 // and a message naming where the problem is; nothing crashes, hangs or eats
 // memory.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
 
@@ -15,7 +16,9 @@ using nlohmann::json;
 
 const std::string kBeacons = "--beacons 0,0,10,0,5,8";
 
-json example() { return json::parse(read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/paper001_stop0.json")); }
+json example() {
+  return json::parse(read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/paper001_stop0.json"));
+}
 
 TEST(HostileCsv, AnEmptyFileIsUnusable) {
   const std::string path = scratch_path("empty.csv");
@@ -26,7 +29,8 @@ TEST(HostileCsv, AnEmptyFileIsUnusable) {
 }
 
 TEST(HostileCsv, AVeryLongLineIsAnInvalidRowAndTheRestIsKept) {
-  std::string csv = "id,lambda1,lambda2,lambda3\n1,10,130,250\n2," + std::string(3 << 20, '7') + ",1,2\n3,10,130,250\n";
+  std::string csv = "id,lambda1,lambda2,lambda3\n1,10,130,250\n2," + std::string(3 << 20, '7') +
+                    ",1,2\n3,10,130,250\n";
   const auto r = run_setloc("triangulate " + kBeacons, csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(r.out);
@@ -37,8 +41,9 @@ TEST(HostileCsv, AVeryLongLineIsAnInvalidRowAndTheRestIsKept) {
 }
 
 TEST(HostileCsv, NanInfAndHugeValuesAreHandledRowByRow) {
-  const auto r = run_setloc("triangulate " + kBeacons,
-                            "lambda1,lambda2,lambda3\nnan,1,2\ninf,1,2\n-inf,1,2\n1e308,1e308,-1e308\n1e400,1,2\n");
+  const auto r = run_setloc(
+      "triangulate " + kBeacons,
+      "lambda1,lambda2,lambda3\nnan,1,2\ninf,1,2\n-inf,1,2\n1e308,1e308,-1e308\n1e400,1,2\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(r.out);
   ASSERT_EQ(lines.size(), 6u);
@@ -51,7 +56,8 @@ TEST(HostileCsv, NanInfAndHugeValuesAreHandledRowByRow) {
 
 TEST(HostileCsv, InvalidUtf8IsCopiedInPassthroughAndRejectedInNumbers) {
   const std::string bad = "\xff\xfe\xc3";
-  const auto r = run_setloc("triangulate " + kBeacons, "id,lambda1,lambda2,lambda3\n" + bad + ",10,130,250\n1," + bad + ",2,3\n");
+  const auto r = run_setloc("triangulate " + kBeacons, "id,lambda1,lambda2,lambda3\n" + bad +
+                                                           ",10,130,250\n1," + bad + ",2,3\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(r.out);
   ASSERT_EQ(lines.size(), 3u);
@@ -121,7 +127,8 @@ TEST(HostileJson, AnEpsilonSoSmallItReachesTheBoxLimitExitsThreeWithThePartialRe
 
 TEST(HostileJson, HugeAzimuthsAreReducedExactly) {
   json j = example();
-  for (auto& m : j["stops"][0]["measurements"]) m["azimuth_deg"] = m["azimuth_deg"].get<double>() + 360.0 * 1e12;
+  for (auto& m : j["stops"][0]["measurements"])
+    m["azimuth_deg"] = m["azimuth_deg"].get<double>() + 360.0 * 1e12;
   const auto r = run_setloc("locate -", j.dump());
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["status"], "ambiguous");

@@ -1,11 +1,12 @@
 // `setloc locate` through the real command: the JSON contract, errors named
 // by their JSON path, exit codes, --jsonl order.
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <functional>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "run_command.hpp"
 
@@ -29,15 +30,18 @@ TEST(LocateCli, TheBundledSceneEndsWithOneCandidateAndItsPose) {
   EXPECT_EQ(out["status"], "unique");
   ASSERT_GE(out["stops"].size(), 2u);
   EXPECT_GT(out["stops"][0]["candidates"].size(), 1u);
-  for (const char* key : {"boxes_evaluated", "paving_ms", "total_ms"}) EXPECT_TRUE(out["stats"].contains(key)) << key;
+  for (const char* key : {"boxes_evaluated", "paving_ms", "total_ms"})
+    EXPECT_TRUE(out["stats"].contains(key)) << key;
   const json& pose = out["pose"];
-  for (const char* key : {"stop", "position", "rotation", "rpy_deg", "quaternion", "r", "association"}) {
+  for (const char* key :
+       {"stop", "position", "rotation", "rpy_deg", "quaternion", "r", "association"}) {
     EXPECT_TRUE(pose.contains(key)) << key;
   }
   // Truth of the example: the vehicle starts at (14, -18, 0) heading 35 degrees
   // and moves 1 m per stop; beacon k is measurement (1, 2, 0)[k].
   const int stop = pose["stop"];
-  const double x = 14.0 + stop * std::cos(35.0 * M_PI / 180), y = -18.0 + stop * std::sin(35.0 * M_PI / 180);
+  const double x = 14.0 + stop * std::cos(35.0 * M_PI / 180),
+               y = -18.0 + stop * std::sin(35.0 * M_PI / 180);
   EXPECT_NEAR(pose["position"][0].get<double>(), x, 0.05);
   EXPECT_NEAR(pose["position"][1].get<double>(), y, 0.05);
   EXPECT_NEAR(pose["rpy_deg"][2].get<double>(), 35.0, 0.1);
@@ -67,10 +71,12 @@ TEST(LocateCli, BisectAndContractAgreeOnTheCandidates) {
   // evaluates far more boxes.
   for (const auto& cand : jc["stops"][0]["candidates"]) {
     bool found = false;
-    for (const auto& other : jb["stops"][0]["candidates"]) found = found || other["association"] == cand["association"];
+    for (const auto& other : jb["stops"][0]["candidates"])
+      found = found || other["association"] == cand["association"];
     EXPECT_TRUE(found);
   }
-  EXPECT_GT(jb["stats"]["boxes_evaluated"].get<double>(), 10 * jc["stats"]["boxes_evaluated"].get<double>());
+  EXPECT_GT(jb["stats"]["boxes_evaluated"].get<double>(),
+            10 * jc["stats"]["boxes_evaluated"].get<double>());
 }
 
 struct BadCase {
@@ -83,20 +89,44 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
   const std::vector<BadCase> cases = {
       {"missing beacons", [](json& j) { j.erase("beacons"); }, "beacons: missing"},
       {"two beacons", [](json& j) { j["beacons"].erase(2); }, "beacons: expected 3 beacons, got 2"},
-      {"non-number", [](json& j) { j["beacons"][1][2] = "high"; }, "beacons[1][2]: expected a number, got a string"},
-      {"reversed range", [](json& j) { j["range"] = json::array({200.0, 1.0}); }, "range: must be [min, max] with min < max"},
-      {"negative range", [](json& j) { j["range"] = json::array({-1.0, 10.0}); }, "range[0]: must be > 0"},
-      {"negative bound", [](json& j) { j["angle_error_arcsec"]["azimuth"] = -5; }, "angle_error_arcsec.azimuth: must be >= 0"},
+      {"non-number", [](json& j) { j["beacons"][1][2] = "high"; },
+       "beacons[1][2]: expected a number, got a string"},
+      {"reversed range",
+       [](json& j) {
+         j["range"] = json::array({200.0, 1.0});
+       },
+       "range: must be [min, max] with min < max"},
+      {"negative range",
+       [](json& j) {
+         j["range"] = json::array({-1.0, 10.0});
+       },
+       "range[0]: must be > 0"},
+      {"negative bound", [](json& j) { j["angle_error_arcsec"]["azimuth"] = -5; },
+       "angle_error_arcsec.azimuth: must be >= 0"},
       {"epsilon zero", [](json& j) { j["epsilon"] = 0; }, "epsilon: must be > 0"},
-      {"two measurements", [](json& j) { j["stops"][1]["measurements"].erase(0); }, "stops[1].measurements: expected 3 measurements, got 2"},
-      {"four measurements", [](json& j) { j["stops"][0]["measurements"].push_back(j["stops"][0]["measurements"][0]); }, "stops[0].measurements: expected 3 measurements, got 4"},
-      {"missing azimuth", [](json& j) { j["stops"][2]["measurements"][1].erase("azimuth_deg"); }, "stops[2].measurements[1].azimuth_deg: missing"},
-      {"negative odometry", [](json& j) { j["stops"][1]["odometry"] = -1.0; }, "stops[1].odometry: must be >= 0"},
-      {"missing odometry", [](json& j) { j["stops"][1].erase("odometry"); }, "stops[1].odometry: missing"},
-      {"no stops", [](json& j) { j["stops"] = json::array(); }, "stops: at least one stop is needed"},
-      {"collinear", [](json& j) { j["beacons"] = json::array({json::array({0, 0, 0}), json::array({1, 1, 1}), json::array({3, 3, 3})}); }, "beacons: the three beacons are collinear"},
-      {"duplicate beacons", [](json& j) { j["beacons"][2] = j["beacons"][0]; }, "beacons: beacons 0 and 2 coincide"},
-      {"elevation", [](json& j) { j["stops"][0]["measurements"][0]["elevation_deg"] = 95; }, "stops[0].measurements[0].elevation_deg: must be within [-90, 90]"},
+      {"two measurements", [](json& j) { j["stops"][1]["measurements"].erase(0); },
+       "stops[1].measurements: expected 3 measurements, got 2"},
+      {"four measurements",
+       [](json& j) { j["stops"][0]["measurements"].push_back(j["stops"][0]["measurements"][0]); },
+       "stops[0].measurements: expected 3 measurements, got 4"},
+      {"missing azimuth", [](json& j) { j["stops"][2]["measurements"][1].erase("azimuth_deg"); },
+       "stops[2].measurements[1].azimuth_deg: missing"},
+      {"negative odometry", [](json& j) { j["stops"][1]["odometry"] = -1.0; },
+       "stops[1].odometry: must be >= 0"},
+      {"missing odometry", [](json& j) { j["stops"][1].erase("odometry"); },
+       "stops[1].odometry: missing"},
+      {"no stops", [](json& j) { j["stops"] = json::array(); },
+       "stops: at least one stop is needed"},
+      {"collinear",
+       [](json& j) {
+         j["beacons"] =
+             json::array({json::array({0, 0, 0}), json::array({1, 1, 1}), json::array({3, 3, 3})});
+       },
+       "beacons: the three beacons are collinear"},
+      {"duplicate beacons", [](json& j) { j["beacons"][2] = j["beacons"][0]; },
+       "beacons: beacons 0 and 2 coincide"},
+      {"elevation", [](json& j) { j["stops"][0]["measurements"][0]["elevation_deg"] = 95; },
+       "stops[0].measurements[0].elevation_deg: must be within [-90, 90]"},
       {"tracked type", [](json& j) { j["tracked"] = "yes"; }, "tracked: expected true or false"},
   };
   for (const auto& c : cases) {
@@ -128,7 +158,8 @@ TEST(LocateCli, JsonLinesGiveOneResultPerLineInOrderAndFlagBadLines) {
   b["stops"] = json::array({b["stops"][0]});
   json bad = example();
   bad["range"] = json::array({5, 1});
-  const std::string input = a.dump() + "\n" + b.dump() + "\n" + bad.dump() + "\n" + "\n" + a.dump() + "\n";
+  const std::string input =
+      a.dump() + "\n" + b.dump() + "\n" + bad.dump() + "\n" + "\n" + a.dump() + "\n";
   const auto r = run_setloc("locate --jsonl -", input);
   EXPECT_EQ(r.exit_code, 2) << "a bad line makes the run's exit code 2";
   const auto lines = lines_of(r.out);

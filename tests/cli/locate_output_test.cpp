@@ -3,8 +3,9 @@
 // --json, --summary, --compact, --output.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/locate.hpp"
 #include "cli/locate_summary.hpp"

@@ -42,8 +42,8 @@ inline CommandResult run_setloc(const std::string& args, const std::string& stdi
   const std::string in = scratch_path("stdin"), out = scratch_path("stdout"),
                     err = scratch_path("stderr");
   write_file(in, stdin_text);
-  const std::string cmd = std::string(SETLOC_BINARY) + " " + args + " <" + in + " >" + out +
-                          " 2>" + err;
+  const std::string cmd =
+      std::string(SETLOC_BINARY) + " " + args + " <" + in + " >" + out + " 2>" + err;
   const int status = std::system(cmd.c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);

@@ -13,13 +13,15 @@ TEST(Study3dCli, WritesTheCsvsAndPlotsAndTheTruthIsAlwaysContained) {
   const std::string dir = scratch_path("study");
   const auto r = run_setloc("study3d --out " + dir + " --scenes 24 --stops 3 --seed 9");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"scenes.csv", "summary.csv", "candidates.png", "stops.png", "error_vs_gdop.png"}) {
+  for (const char* f :
+       {"scenes.csv", "summary.csv", "candidates.png", "stops.png", "error_vs_gdop.png"}) {
     EXPECT_FALSE(read_file(dir + "/" + f).empty()) << f;
   }
   const auto scenes = lines_of(read_file(dir + "/scenes.csv"));
   ASSERT_EQ(scenes.size(), 25u);
   EXPECT_EQ(scenes[0], "scene,status,covered,candidates_stop0,stops_used,pose_error_m,gdop,ms");
-  for (std::size_t i = 1; i < scenes.size(); ++i) EXPECT_NE(scenes[i].find(",1,"), std::string::npos) << scenes[i];
+  for (std::size_t i = 1; i < scenes.size(); ++i)
+    EXPECT_NE(scenes[i].find(",1,"), std::string::npos) << scenes[i];
   const auto summary = lines_of(read_file(dir + "/summary.csv"));
   ASSERT_EQ(summary.size(), 2u);
   EXPECT_EQ(summary[1].substr(0, 5), "24,1,") << "containment rate 1";
@@ -40,7 +42,7 @@ TEST(Study3dCli, TheSameSeedGivesTheSameScenes) {
 }
 
 TEST(Study3dCli, BadArgumentsExitTwo) {
-  EXPECT_EQ(run_setloc("study3d --scenes 5").exit_code, 2);                       // no --out
+  EXPECT_EQ(run_setloc("study3d --scenes 5").exit_code, 2);  // no --out
   EXPECT_EQ(run_setloc("study3d --out /tmp/x --scenes 0").exit_code, 2);
   EXPECT_EQ(run_setloc("study3d --out /dev/null/sub --scenes 1").exit_code, 2);  // cannot create
 }

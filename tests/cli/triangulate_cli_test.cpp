@@ -73,15 +73,19 @@ TEST(TriangulateCli, FixesEveryRowAndCopiesPassthroughColumnsInOrder) {
 
 TEST(TriangulateCli, BadRowsAreInvalidInTheirPlaceWithALineMessage) {
   const std::string good = bearing_row({3.0, 2.0, 10.0});
-  const std::string csv = "id,lambda1,lambda2,lambda3\n"
-                          "a," + good + "\n"
-                          "b,12,abc,40\n"           // non-numeric
-                          "c,12,,40\n"              // empty value
-                          "d,12,30\n"               // short row
-                          "e,1,2,3,4\n"             // long row
-                          "f,nan,2,3\n"             // not finite
-                          "\n"                      // empty row
-                          "g," + good + "\n";
+  const std::string csv =
+      "id,lambda1,lambda2,lambda3\n"
+      "a," +
+      good +
+      "\n"
+      "b,12,abc,40\n"  // non-numeric
+      "c,12,,40\n"     // empty value
+      "d,12,30\n"      // short row
+      "e,1,2,3,4\n"    // long row
+      "f,nan,2,3\n"    // not finite
+      "\n"             // empty row
+      "g," +
+      good + "\n";
   const auto r = run_setloc("triangulate " + kBeacons, csv);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(r.out);
@@ -141,8 +145,8 @@ TEST(TriangulateCli, HeaderOnlyGivesHeaderOnly) {
 
 TEST(TriangulateCli, ByteOrderMarkAndCrlfLineEndsAreAccepted) {
   const std::string good = bearing_row({3.0, 2.0, 10.0});
-  const auto r =
-      run_setloc("triangulate " + kBeacons, "\xEF\xBB\xBFlambda1,lambda2,lambda3\r\n" + good + "\r\n");
+  const auto r = run_setloc("triangulate " + kBeacons,
+                            "\xEF\xBB\xBFlambda1,lambda2,lambda3\r\n" + good + "\r\n");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(r.out);
   ASSERT_EQ(lines.size(), 2u);
@@ -151,7 +155,8 @@ TEST(TriangulateCli, ByteOrderMarkAndCrlfLineEndsAreAccepted) {
 }
 
 TEST(TriangulateCli, BadBeaconArgumentsAreUnusableArguments) {
-  for (const std::string beacons : {"--beacons 1,2,3", "--beacons 0,0,0,0,5,8", "--beacons a,b,c,d,e,f"}) {
+  for (const std::string beacons :
+       {"--beacons 1,2,3", "--beacons 0,0,0,0,5,8", "--beacons a,b,c,d,e,f"}) {
     const auto r = run_setloc("triangulate " + beacons, "lambda1,lambda2,lambda3\n");
     EXPECT_EQ(r.exit_code, 2) << beacons;
     EXPECT_NE(r.err.find("--beacons"), std::string::npos) << r.err;

@@ -15,7 +15,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
-    const setloc::cli::SceneInput in = setloc::cli::scene_from_json(setloc::cli::parse_json_text(text));
+    const setloc::cli::SceneInput in =
+        setloc::cli::scene_from_json(setloc::cli::parse_json_text(text));
     setloc::LocateOptions o;
     o.threads = 1;
     o.max_boxes = 2000;

@@ -17,9 +17,7 @@ TEST(IntervalBuild, SelfCheckPassesOnTheTestThread) {
   EXPECT_TRUE(interval_self_check(&why)) << why;
 }
 
-TEST(IntervalBuild, DoublesAreEvaluatedWithoutExcessPrecision) {
-  EXPECT_EQ(FLT_EVAL_METHOD, 0);
-}
+TEST(IntervalBuild, DoublesAreEvaluatedWithoutExcessPrecision) { EXPECT_EQ(FLT_EVAL_METHOD, 0); }
 
 TEST(IntervalBuild, MultiplyAddIsNotContractedIntoFma) {
   // a * b is inexact; an FMA would keep its low bits and change the sum.

@@ -90,8 +90,10 @@ TEST(IntervalTrig, Atan2EnclosesAMillionRandomBoxesAtCornersAndInside) {
   DoubleSampler s(9);
   int failures = 0;
   for (int i = 0; i < kTrials / 4; ++i) {
-    double a = s.uniform(-10.0, 10.0), b = a + std::ldexp(s.uniform(0, 1), -static_cast<int>(s.bits() % 30));
-    double c = s.uniform(-10.0, 10.0), d = c + std::ldexp(s.uniform(0, 1), -static_cast<int>(s.bits() % 30));
+    double a = s.uniform(-10.0, 10.0),
+           b = a + std::ldexp(s.uniform(0, 1), -static_cast<int>(s.bits() % 30));
+    double c = s.uniform(-10.0, 10.0),
+           d = c + std::ldexp(s.uniform(0, 1), -static_cast<int>(s.bits() % 30));
     const Interval y(a, b), x(c, d);
     const Interval t = atan2(y, x);
     for (int k = 0; k < 4; ++k) {

@@ -1,9 +1,9 @@
+#include "setloc/locate/distance_constraint.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
-
-#include "setloc/locate/distance_constraint.hpp"
 
 namespace setloc {
 namespace {
@@ -48,7 +48,8 @@ TEST(DistanceConstraint, GRangeHoldsEverySampledValueAndIsTight) {
       smin = std::fmin(smin, v);
       smax = std::fmax(smax, v);
       // a double evaluation of g is within a few ulps; allow 1e-12 relative
-      if (v < range.lo() - 1e-12 * std::fabs(v) || v > range.hi() + 1e-12 * std::fabs(v)) ++failures;
+      if (v < range.lo() - 1e-12 * std::fabs(v) || v > range.hi() + 1e-12 * std::fabs(v))
+        ++failures;
     }
     worst_gap = std::fmax(worst_gap, (smin - range.lo()) / (range.width() + 1e-300));
   }
@@ -111,7 +112,8 @@ TEST(DistanceConstraint, FastProjectionAgreesWithTheCoreWithinUlps) {
   double worst = 0.0;
   for (int trial = 0; trial < 200000; ++trial) {
     RandomCase c = random_case(rng);
-    if (trial % 3 == 1) c.c.d2 = Interval(c.c.d2.lo() * (1.0 - 1e-3 * u(rng)), c.c.d2.hi() * (1.0 + 1e-3 * u(rng)));
+    if (trial % 3 == 1)
+      c.c.d2 = Interval(c.c.d2.lo() * (1.0 - 1e-3 * u(rng)), c.c.d2.hi() * (1.0 + 1e-3 * u(rng)));
     if (trial % 1000 == 7) c.ri = Interval(0x1p-210, c.ri.hi());  // outside the fast domain
     for (const bool swap : {false, true}) {
       const Interval& x = swap ? c.rj : c.ri;
@@ -127,7 +129,8 @@ TEST(DistanceConstraint, FastProjectionAgreesWithTheCoreWithinUlps) {
         continue;
       }
       if (core.is_empty()) continue;
-      const double gap = std::fmax(std::fabs(core.lo() - fast.lo()), std::fabs(core.hi() - fast.hi()));
+      const double gap =
+          std::fmax(std::fabs(core.lo() - fast.lo()), std::fabs(core.hi() - fast.hi()));
       worst = std::fmax(worst, gap / x.mag());
       if (gap > tol) ++differ;
     }

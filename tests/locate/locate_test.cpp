@@ -1,5 +1,7 @@
 // The guarantee of `locate` on seeded random scenes: the truth is always in a
 // candidate of its association, with errors anywhere in the bounds.
+#include "setloc/locate/locate.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,9 +9,8 @@
 #include <cstdlib>
 #include <random>
 
-#include "setloc/error.hpp"
-#include "setloc/locate/locate.hpp"
 #include "locate_testing.hpp"
+#include "setloc/error.hpp"
 #include "setloc/simulation.hpp"
 
 namespace setloc {
@@ -20,7 +21,8 @@ using testing::scaled;
 // Index of a candidate of the true association holding the true r, or -1.
 int covering_candidate(const StopResult& stop, const Association& m, const Eigen::Vector3d& r) {
   for (std::size_t i = 0; i < stop.candidates.size(); ++i) {
-    if (stop.candidates[i].association == m && stop.candidates[i].contains(r)) return static_cast<int>(i);
+    if (stop.candidates[i].association == m && stop.candidates[i].contains(r))
+      return static_cast<int>(i);
   }
   return -1;
 }
@@ -76,7 +78,8 @@ TEST(Locate, EverySignPatternOfErrorsAtTheBoundsIsCovered) {
     for (int pattern = 0; pattern < 64; ++pattern) {
       Scene s = exact.scene;
       for (int m = 0; m < 3; ++m) {
-        s.stops[0].measurements[m].azimuth_deg += ((pattern >> (2 * m)) & 1 ? 1 : -1) * s.azimuth_error_arcsec / 3600.0;
+        s.stops[0].measurements[m].azimuth_deg +=
+            ((pattern >> (2 * m)) & 1 ? 1 : -1) * s.azimuth_error_arcsec / 3600.0;
         s.stops[0].measurements[m].elevation_deg +=
             ((pattern >> (2 * m + 1)) & 1 ? 1 : -1) * s.elevation_error_arcsec / 3600.0;
       }
@@ -208,7 +211,8 @@ TEST(Locate, ResultsAreIdenticalForOneAndTwoThreads) {
       const auto& y = b.stops[0].candidates[c];
       EXPECT_EQ(x.association, y.association);
       ASSERT_EQ(x.box_list.size(), y.box_list.size());
-      for (std::size_t k = 0; k < x.box_list.size(); ++k) EXPECT_TRUE(x.box_list[k] == y.box_list[k]);
+      for (std::size_t k = 0; k < x.box_list.size(); ++k)
+        EXPECT_TRUE(x.box_list[k] == y.box_list[k]);
     }
   }
 }
@@ -252,7 +256,8 @@ TEST(Locate, ASensorOnTheDangerCylinderGivesAStatusNotNaN) {
   s.beacons = {Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(30, 0, 2), Eigen::Vector3d(0, 30, 2)};
   const Eigen::Vector3d centre(15, 15, 0);
   const double radius = std::sqrt(2.0) * 15.0;
-  const Eigen::Vector3d sensor = centre + radius * Eigen::Vector3d(std::cos(2.0), std::sin(2.0), 0.0) +
+  const Eigen::Vector3d sensor = centre +
+                                 radius * Eigen::Vector3d(std::cos(2.0), std::sin(2.0), 0.0) +
                                  Eigen::Vector3d(0, 0, 1.0);
   Stop st;
   for (int k = 0; k < 3; ++k) {

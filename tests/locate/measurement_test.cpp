@@ -1,10 +1,10 @@
+#include "setloc/measurement.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include "setloc/measurement.hpp"
 
 namespace setloc {
 namespace {
@@ -29,8 +29,10 @@ TEST(Measurement, PairCosinesHoldEveryDirectionWithinTheBounds) {
       // true directions anywhere within the bounds, the bounds themselves included
       const double f = s < 4 ? ((s & 1) ? 1.0 : -1.0) : u(rng);
       const double g = s < 4 ? ((s & 2) ? 1.0 : -1.0) : u(rng);
-      const auto d1 = direction(m1.azimuth_deg + f * ea / 3600.0, m1.elevation_deg + g * ee / 3600.0);
-      const auto d2 = direction(m2.azimuth_deg - g * ea / 3600.0, m2.elevation_deg + f * ee / 3600.0);
+      const auto d1 =
+          direction(m1.azimuth_deg + f * ea / 3600.0, m1.elevation_deg + g * ee / 3600.0);
+      const auto d2 =
+          direction(m2.azimuth_deg - g * ea / 3600.0, m2.elevation_deg + f * ee / 3600.0);
       const double v = 2.0 * d1.dot(d2);
       if (v < a.lo() - 1e-14 || v > a.hi() + 1e-14) ++failures;
     }

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <random>
 
-#include "setloc/locate/locate.hpp"
 #include "locate_testing.hpp"
+#include "setloc/locate/locate.hpp"
 #include "setloc/simulation.hpp"
 
 namespace setloc {

@@ -1,3 +1,5 @@
+#include "setloc/locate/pose.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 
 #include "setloc/locate/certificate.hpp"
 #include "setloc/locate/enclosure.hpp"
-#include "setloc/locate/pose.hpp"
 #include "setloc/simulation.hpp"
 
 namespace setloc {
@@ -19,7 +20,8 @@ std::array<Eigen::Vector3d, 3> unit_directions(const Stop& stop) {
 
 Eigen::Vector3d squared_distances(const Scene& s) {
   Eigen::Vector3d d2;
-  for (int p = 0; p < 3; ++p) d2[p] = (s.beacons[kBeaconPairs[p][0]] - s.beacons[kBeaconPairs[p][1]]).squaredNorm();
+  for (int p = 0; p < 3; ++p)
+    d2[p] = (s.beacons[kBeaconPairs[p][0]] - s.beacons[kBeaconPairs[p][1]]).squaredNorm();
   return d2;
 }
 
@@ -70,15 +72,18 @@ TEST(Pose, ExactAnglesGiveTheTruePoseWithin1e6) {
     const Association m = sim.association[0];
     // a = 2 cos(angle) of the measured directions under the true association
     Eigen::Vector3d a;
-    for (int p = 0; p < 3; ++p) a[p] = 2.0 * dirs[m[kBeaconPairs[p][0]]].dot(dirs[m[kBeaconPairs[p][1]]]);
+    for (int p = 0; p < 3; ++p)
+      a[p] = 2.0 * dirs[m[kBeaconPairs[p][0]]].dot(dirs[m[kBeaconPairs[p][1]]]);
     // Newton from a start 5% off the truth
     const auto r = newton_distances(a, squared_distances(s), sim.r[0] * 1.05);
     ASSERT_TRUE(r.has_value());
     const Pose pose = vehicle_pose(world_T_sensor_from_distances(s.beacons, dirs, m, *r),
                                    s.sensor_in_vehicle, *r, m);
     worst_pos = std::fmax(worst_pos, (pose.position - sim.world_T_vehicle[0].translation()).norm());
-    worst_rot = std::fmax(worst_rot, rotation_angle(pose.rotation, sim.world_T_vehicle[0].linear()));
-    ASSERT_LT((pose.rotation * pose.rotation.transpose() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    worst_rot =
+        std::fmax(worst_rot, rotation_angle(pose.rotation, sim.world_T_vehicle[0].linear()));
+    ASSERT_LT((pose.rotation * pose.rotation.transpose() - Eigen::Matrix3d::Identity()).norm(),
+              1e-12);
   }
   EXPECT_LT(worst_pos, 1e-6);
   EXPECT_LT(worst_rot, 1e-6);
@@ -113,7 +118,8 @@ TEST(PoseEnclosure, HoldsTheTruePoseForErrorsAnywhereInTheBounds) {
       const StopIntervals si = stop_intervals(s.stops[0], s);
       IVec3 r;
       for (int k = 0; k < 3; ++k) r[k] = Interval(sim.r[0][k] - 0.05, sim.r[0][k] + 0.05);
-      const PoseEnclosure e = enclose_pose(s.beacons, si.directions, sim.association[0], r, s.sensor_in_vehicle);
+      const PoseEnclosure e =
+          enclose_pose(s.beacons, si.directions, sim.association[0], r, s.sensor_in_vehicle);
       const Eigen::Isometry3d& truth = sim.world_T_vehicle[0];
       for (int i = 0; i < 3; ++i) {
         if (!e.position[i].contains(truth.translation()[i])) ++failures;
@@ -130,11 +136,13 @@ TEST(PoseEnclosure, HoldsTheTruePoseForErrorsAnywhereInTheBounds) {
       std::uniform_real_distribution<double> u(-0.05, 0.05);
       for (int smp = 0; smp < 64; ++smp) {
         const Eigen::Vector3d rs = sim.r[0] + Eigen::Vector3d(u(rng), u(rng), u(rng));
-        const Eigen::Vector3d c = trilaterate_point(s.beacons, rs, sim.world_T_sensor[0].translation());
+        const Eigen::Vector3d c =
+            trilaterate_point(s.beacons, rs, sim.world_T_sensor[0].translation());
         if (!c.allFinite()) continue;
         for (int i = 0; i < 3; ++i) lo[i] = std::fmin(lo[i], c[i]), hi[i] = std::fmax(hi[i], c[i]);
       }
-      const Eigen::Vector3d offset = sim.world_T_vehicle[0].translation() - sim.world_T_sensor[0].translation();
+      const Eigen::Vector3d offset =
+          sim.world_T_vehicle[0].translation() - sim.world_T_sensor[0].translation();
       for (int i = 0; i < 3; ++i) {
         if (!(hi[i] >= lo[i])) continue;
         const double ratio = e.position[i].width() / ((hi[i] - lo[i]) + 0.1 + 0.1 * offset.norm());
@@ -175,7 +183,8 @@ TEST(Certificate, ReportsNoSolutionForABoxFarFromEveryRoot) {
   const StopIntervals si = stop_intervals(sim.scene.stops[0], sim.scene);
   std::array<Interval, 3> x;
   for (int k = 0; k < 3; ++k) x[k] = Interval(sim.r[0][k] + 20.0, sim.r[0][k] + 20.5);
-  EXPECT_NE(krawczyk_distances(x, si.for_association(sim.association[0]), squared_beacon_distances(sim.scene)),
+  EXPECT_NE(krawczyk_distances(x, si.for_association(sim.association[0]),
+                               squared_beacon_distances(sim.scene)),
             Uniqueness::kProven);
 }
 

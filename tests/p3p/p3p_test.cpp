@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +9,8 @@
 #include <numbers>
 #include <random>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 namespace setloc {
 namespace {

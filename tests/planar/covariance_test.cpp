@@ -2,9 +2,10 @@
 // Monte-Carlo covariance of the solvers under small seeded Gaussian noise.
 #include <gtest/gtest.h>
 
-#include <Eigen/Cholesky>
 #include <limits>
 #include <random>
+
+#include <Eigen/Cholesky>
 
 #include "planar_testing.hpp"
 

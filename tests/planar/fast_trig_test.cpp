@@ -25,10 +25,14 @@ double ulps(double value, double reference) {
 // the reduction cancels), and tiny.
 class TrialArguments {
  public:
-  TrialArguments(std::uint64_t seed, double span) : rng_(seed), wide_(-span, span),
+  TrialArguments(std::uint64_t seed, double span)
+      : rng_(seed),
+        wide_(-span, span),
         quarter_(-static_cast<int>(span / (kPi / 2)), static_cast<int>(span / (kPi / 2))) {}
   double operator()(int n) {
-    return n % 3 == 0 ? wide_(rng_) : n % 3 == 1 ? quarter_(rng_) * (kPi / 2) + tiny_(rng_) : tiny_(rng_);
+    return n % 3 == 0   ? wide_(rng_)
+           : n % 3 == 1 ? quarter_(rng_) * (kPi / 2) + tiny_(rng_)
+                        : tiny_(rng_);
   }
 
  private:
@@ -100,9 +104,12 @@ TEST(FastCot3, GivesTheBitsOfThreeScalarCalls) {
     const double a2 = wide(rng);
     double t0, t1, t2;
     fast_cot3(a0, a1, a2, 1e16, &t0, &t1, &t2);
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(t0), std::bit_cast<std::uint64_t>(fast_cot(a0, 1e16))) << a0;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(t1), std::bit_cast<std::uint64_t>(fast_cot(a1, 1e16))) << a1;
-    ASSERT_EQ(std::bit_cast<std::uint64_t>(t2), std::bit_cast<std::uint64_t>(fast_cot(a2, 1e16))) << a2;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(t0), std::bit_cast<std::uint64_t>(fast_cot(a0, 1e16)))
+        << a0;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(t1), std::bit_cast<std::uint64_t>(fast_cot(a1, 1e16)))
+        << a1;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(t2), std::bit_cast<std::uint64_t>(fast_cot(a2, 1e16)))
+        << a2;
   }
 }
 

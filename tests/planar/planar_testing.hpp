@@ -1,7 +1,6 @@
 // Scenes, exact bearings and error measures shared by the planar tests.
 #pragma once
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +9,8 @@
 #include <random>
 #include <string>
 #include <vector>
+
+#include <Eigen/Eigenvalues>
 
 #include "setloc/planar/covariance.hpp"
 #include "setloc/planar/fix.hpp"

@@ -142,13 +142,18 @@ TEST(BoxUnion, AnswersAsAScanOfEveryBox) {
         h = hull(h, intersect(x, b));
       }
       bool holds_h = false;
-      for (const Box<3>& b : boxes) holds_h = holds_h || (!b.is_empty() && !h.is_empty() && h.subset_of(b));
-      const Verdict want_test = holds_x ? Verdict::kInside : meets ? Verdict::kUnknown : Verdict::kOutside;
+      for (const Box<3>& b : boxes)
+        holds_h = holds_h || (!b.is_empty() && !h.is_empty() && h.subset_of(b));
+      const Verdict want_test = holds_x ? Verdict::kInside
+                                : meets ? Verdict::kUnknown
+                                        : Verdict::kOutside;
       ASSERT_EQ(u.test(x), want_test) << count << " " << n;
       Box<3> y = x;
       const Verdict v = u.separate(y);
       ASSERT_EQ(y, h) << count << " " << n;
-      ASSERT_EQ(v, h.is_empty() ? Verdict::kOutside : holds_h ? Verdict::kInside : Verdict::kUnknown);
+      ASSERT_EQ(v, h.is_empty() ? Verdict::kOutside
+                   : holds_h    ? Verdict::kInside
+                                : Verdict::kUnknown);
     }
   }
 }
@@ -164,8 +169,8 @@ TEST(SeparatorIntersection, PavesTheSameSetAsTheIntersectionOfTests) {
   const Paving<3> composed =
       pave_separated(intersection<3>(u, separator<3>(shell, shell)), kCube, options(0.05));
   const Paving<3> tested = pave(intersection_test<3>(u, shell), kCube, options(0.05));
-  const Paving<3> plain = pave_separated(
-      intersection<3>(test_only<3>(u), test_only<3>(shell)), kCube, options(0.05));
+  const Paving<3> plain =
+      pave_separated(intersection<3>(test_only<3>(u), test_only<3>(shell)), kCube, options(0.05));
   std::mt19937_64 rng(53);
   const auto pts = testing::sample_inside(intersection_test<3>(u, shell), kCube, 2000, rng);
   ASSERT_EQ(pts.size(), 2000u);

@@ -3,11 +3,12 @@
 // parser with "--method: 'foo' is not one of {contract,bisect}" (exit 2).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 namespace setloc::cli {
 

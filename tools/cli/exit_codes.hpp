@@ -9,8 +9,8 @@ namespace setloc::cli {
 enum ExitCode : int {
   kExitOk = 0,
   kExitInternal = 1,
-  kExitBadInput = 2,      // unusable input or arguments
-  kExitIncomplete = 3,    // a resource limit was hit; partial results printed
+  kExitBadInput = 2,    // unusable input or arguments
+  kExitIncomplete = 3,  // a resource limit was hit; partial results printed
 };
 
 // Unusable input: the message names the file, line or JSON path and what is wrong.

@@ -1,7 +1,5 @@
 #include "cli/figure.hpp"
 
-#include <cairo-pdf.h>
-#include <cairo-svg.h>
 #include <cairo.h>
 #include <png.h>
 #include <zlib.h>
@@ -14,6 +12,9 @@
 #include <cstdio>
 #include <cstring>
 #include <numbers>
+
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
 
 #include "cli/exit_codes.hpp"
 

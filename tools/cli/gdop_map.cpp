@@ -3,7 +3,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -11,6 +10,8 @@
 #include <limits>
 #include <memory>
 #include <utility>
+
+#include <CLI/CLI.hpp>
 
 #include "cli/choice.hpp"
 #include "cli/common.hpp"

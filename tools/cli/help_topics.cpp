@@ -1,8 +1,9 @@
 #include "cli/help_topics.hpp"
 
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "cli/choice.hpp"
 #include "cli/exit_codes.hpp"

@@ -13,9 +13,9 @@ inline constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 inline constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
 
 struct LineChunk {
-  std::string text;           // whole lines, each ending in '\n' (added to a last unterminated one)
-  std::size_t first_line = 0; // 1-based number of the first line of text
-  bool overlong = false;      // text is empty; line first_line exceeded kMaxLineBytes
+  std::string text;  // whole lines, each ending in '\n' (added to a last unterminated one)
+  std::size_t first_line = 0;  // 1-based number of the first line of text
+  bool overlong = false;       // text is empty; line first_line exceeded kMaxLineBytes
 };
 
 class LineReader {
@@ -34,7 +34,7 @@ class LineReader {
  private:
   bool fill();
   std::FILE* in_;
-  std::string buf_;          // bytes read but not yet handed out
+  std::string buf_;  // bytes read but not yet handed out
   std::size_t next_line_ = 1;
   bool eof_ = false;
 };

@@ -3,18 +3,19 @@
 #include <tbb/parallel_pipeline.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "cli/choice.hpp"
 #include "cli/common.hpp"
@@ -40,11 +41,13 @@ json vec_json(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]})
 
 json pose_json(const Pose& p) {
   json rot = json::array();
-  for (int i = 0; i < 3; ++i) rot.push_back(json::array({p.rotation(i, 0), p.rotation(i, 1), p.rotation(i, 2)}));
+  for (int i = 0; i < 3; ++i)
+    rot.push_back(json::array({p.rotation(i, 0), p.rotation(i, 1), p.rotation(i, 2)}));
   return {{"position", vec_json(p.position)},
           {"rotation", rot},
           {"rpy_deg", vec_json(p.rpy_deg)},
-          {"quaternion", json::array({p.quaternion.w(), p.quaternion.x(), p.quaternion.y(), p.quaternion.z()})},
+          {"quaternion",
+           json::array({p.quaternion.w(), p.quaternion.x(), p.quaternion.y(), p.quaternion.z()})},
           {"r", vec_json(p.r)},
           {"association", json::array({p.association[0], p.association[1], p.association[2]})}};
 }
@@ -71,7 +74,8 @@ struct Outcome {
   std::vector<std::string> messages;  // for standard error
 };
 
-Outcome solve_text(std::string_view text, const LocateCommandOptions& options, const std::string& where) {
+Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
+                   const std::string& where) {
   Outcome out;
   try {
     const SceneInput in = scene_from_json(parse_json_text(text));
@@ -107,7 +111,9 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options, c
 
 int worst(int a, int b) {
   // bad input outranks a resource limit, which outranks success
-  auto rank = [](int c) { return c == kExitBadInput ? 3 : c == kExitIncomplete ? 2 : c == kExitOk ? 0 : 4; };
+  auto rank = [](int c) {
+    return c == kExitBadInput ? 3 : c == kExitIncomplete ? 2 : c == kExitOk ? 0 : 4;
+  };
   return rank(a) >= rank(b) ? a : b;
 }
 
@@ -152,9 +158,11 @@ int run_single(const LocateCommandOptions& options, std::FILE* in, const std::st
   std::size_t n;
   while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) {
     text.append(buf, n);
-    if (text.size() > (std::size_t{64} << 20)) throw InputError(name + ": scene larger than 64 MiB");
+    if (text.size() > (std::size_t{64} << 20))
+      throw InputError(name + ": scene larger than 64 MiB");
   }
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(name + ": empty input, expected a scene object");
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(name + ": empty input, expected a scene object");
   const LocateOutput where = choose_output(options, isatty(fileno(stdout)) != 0);
   JsonSink sink(options.output);
   Outcome o = solve_text(text, options, name + ": ");
@@ -190,61 +198,58 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
   inner.engine.threads = 1;  // parallel over scenes instead
   tbb::parallel_pipeline(
       16,
-      tbb::make_filter<void, Line*>(tbb::filter_mode::serial_in_order,
-                                    [&](tbb::flow_control& fc) -> Line* {
-                                      for (;;) {
-                                        if (!have_chunk || rest.empty()) {
-                                          if (!reader.next(&chunk)) {
-                                            fc.stop();
-                                            return nullptr;
-                                          }
-                                          have_chunk = true;
-                                          next = chunk.first_line;
-                                          rest = chunk.text;
-                                          if (chunk.overlong) {
-                                            auto l = std::make_unique<Line>();
-                                            l->number = next;
-                                            l->text = "\x01";  // marks an overlong line
-                                            rest = {};
-                                            return l.release();
-                                          }
-                                        }
-                                        const std::size_t nl = rest.find('\n');
-                                        auto l = std::make_unique<Line>();
-                                        l->text = std::string(rest.substr(0, nl));
-                                        l->number = next++;
-                                        rest.remove_prefix(nl + 1);
-                                        if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
-                                        return l.release();
-                                      }
-                                    }) &
-          tbb::make_filter<Line*, Line*>(tbb::filter_mode::parallel,
-                                         [&](Line* l) {
-                                           const std::string where = name + ": line " + std::to_string(l->number) + ": ";
-                                           if (l->text == "\x01") {
-                                             l->outcome.exit_code = kExitBadInput;
-                                             l->outcome.messages.push_back(where + "line longer than 1 MiB");
-                                             l->outcome.result = {{"status", "invalid"}, {"error", where + "line longer than 1 MiB"}};
-                                           } else if (l->text.find_first_not_of(" \t") == std::string::npos) {
-                                             l->outcome.exit_code = kExitBadInput;
-                                             l->outcome.messages.push_back(where + "empty line, expected a scene object");
-                                             l->outcome.result = {{"status", "invalid"}, {"error", where + "empty line"}};
-                                           } else {
-                                             l->outcome = solve_text(l->text, inner, where);
-                                           }
-                                           return l;
-                                         }) &
-          tbb::make_filter<Line*, void>(tbb::filter_mode::serial_in_order, [&](Line* l) {
-            std::unique_ptr<Line> owned(l);
-            print_messages(owned->outcome);
-            write_text(owned->outcome.result.dump() + "\n", out);
-            exit_code = worst(exit_code, owned->outcome.exit_code);
-            ++done;
-            if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
-              last = std::chrono::steady_clock::now();
-              std::fprintf(stderr, "\rsetloc locate: %zu scenes", done);
+      tbb::make_filter<
+          void, Line*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Line* {
+        for (;;) {
+          if (!have_chunk || rest.empty()) {
+            if (!reader.next(&chunk)) {
+              fc.stop();
+              return nullptr;
             }
-          }));
+            have_chunk = true;
+            next = chunk.first_line;
+            rest = chunk.text;
+            if (chunk.overlong) {
+              auto l = std::make_unique<Line>();
+              l->number = next;
+              l->text = "\x01";  // marks an overlong line
+              rest = {};
+              return l.release();
+            }
+          }
+          const std::size_t nl = rest.find('\n');
+          auto l = std::make_unique<Line>();
+          l->text = std::string(rest.substr(0, nl));
+          l->number = next++;
+          rest.remove_prefix(nl + 1);
+          if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
+          return l.release();
+        }
+      }) & tbb::make_filter<Line*, Line*>(tbb::filter_mode::parallel, [&](Line* l) {
+        const std::string where = name + ": line " + std::to_string(l->number) + ": ";
+        if (l->text == "\x01") {
+          l->outcome.exit_code = kExitBadInput;
+          l->outcome.messages.push_back(where + "line longer than 1 MiB");
+          l->outcome.result = {{"status", "invalid"}, {"error", where + "line longer than 1 MiB"}};
+        } else if (l->text.find_first_not_of(" \t") == std::string::npos) {
+          l->outcome.exit_code = kExitBadInput;
+          l->outcome.messages.push_back(where + "empty line, expected a scene object");
+          l->outcome.result = {{"status", "invalid"}, {"error", where + "empty line"}};
+        } else {
+          l->outcome = solve_text(l->text, inner, where);
+        }
+        return l;
+      }) & tbb::make_filter<Line*, void>(tbb::filter_mode::serial_in_order, [&](Line* l) {
+        std::unique_ptr<Line> owned(l);
+        print_messages(owned->outcome);
+        write_text(owned->outcome.result.dump() + "\n", out);
+        exit_code = worst(exit_code, owned->outcome.exit_code);
+        ++done;
+        if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
+          last = std::chrono::steady_clock::now();
+          std::fprintf(stderr, "\rsetloc locate: %zu scenes", done);
+        }
+      }));
   if (progress) std::fprintf(stderr, "\rsetloc locate: %zu scenes\n", done);
   std::fflush(out);
   sink.close();
@@ -263,8 +268,9 @@ json result_to_json(const LocateResult& r) {
       js["planar"] = true;
       json fixes = json::array();
       for (const PlanarFix& f : s.planar_fixes) {
-        json jf = {{"association", json::array({f.association[0], f.association[1], f.association[2]})},
-                   {"status", f.ok ? "ok" : "singular"}};
+        json jf = {
+            {"association", json::array({f.association[0], f.association[1], f.association[2]})},
+            {"status", f.ok ? "ok" : "singular"}};
         if (f.ok) {
           jf["pose"] = pose_json(f.pose);
           jf["reliability"] = f.reliability;
@@ -309,7 +315,8 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       "(setloc help scene). Output: on a terminal a short summary; piped, or with --json,\n"
       "the JSON result (with --jsonl: one line per scene; setloc help output).\n"
       "Full description: docs/cli.md; works cited: docs/references.md.");
-  cmd->add_option("--epsilon", o->epsilon, "Paving precision in metres (default: the scene's, else 0.1)")
+  cmd->add_option("--epsilon", o->epsilon,
+                  "Paving precision in metres (default: the scene's, else 0.1)")
       ->check(CLI::PositiveNumber);
   add_choice(cmd, "--method", &o->engine.method,
              {{"contract", PavingMethod::kContract},
@@ -334,7 +341,8 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   cmd->add_option("--output", o->output,
                   "Write the JSON result to this file; standard output then gets the summary on a "
                   "terminal or with --summary, else nothing");
-  cmd->add_flag("--all-stops", o->engine.all_stops, "Process every stop, even after a unique candidate");
+  cmd->add_flag("--all-stops", o->engine.all_stops,
+                "Process every stop, even after a unique candidate");
   cmd->add_option("--threads", o->engine.threads, "Worker threads (0: all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-boxes", o->engine.max_boxes,
@@ -349,7 +357,8 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       "a top view of the beacons, the candidates' position boxes stop by stop, the path "
       "and the final pose with its heading and box; per stop, the subpaving on (r0,r1), "
       "(r0,r2), (r1,r2) coloured by candidate (not with --jsonl)");
-  cmd->add_option("input", o->input, "Scene file (JSON, or JSON lines with --jsonl), or - for standard input");
+  cmd->add_option("input", o->input,
+                  "Scene file (JSON, or JSON lines with --jsonl), or - for standard input");
   return cmd;
 }
 

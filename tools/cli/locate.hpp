@@ -25,7 +25,7 @@ struct LocateCommandOptions {
   bool compact = false;  // --compact: the JSON on one line
   std::string output;    // --output FILE: the JSON goes there
   std::string input = "-";
-  std::string picture;            // --picture FILE.svg
+  std::string picture;  // --picture FILE.svg
 };
 
 // What goes to standard output: the summary for a person, the JSON, or

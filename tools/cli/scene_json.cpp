@@ -1,9 +1,9 @@
 #include "cli/scene_json.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <set>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.hpp"
 #include "setloc/error.hpp"
@@ -49,7 +49,8 @@ const json& member(const json& obj, const std::string& key, const std::string& p
 }
 
 const json& array_of(const json& v, std::size_t n, const std::string& path, const char* what) {
-  if (!v.is_array()) fail(path, std::string("expected an array of ") + what + ", got " + type_name(v));
+  if (!v.is_array())
+    fail(path, std::string("expected an array of ") + what + ", got " + type_name(v));
   if (v.size() != n) {
     fail(path, "expected " + std::to_string(n) + " " + what + ", got " + std::to_string(v.size()));
   }
@@ -66,7 +67,8 @@ void check_keys(const json& obj, const std::string& path, const std::set<std::st
 }
 
 const json& object(const json& v, const std::string& path) {
-  if (!v.is_object()) fail(path.empty() ? "(top level)" : path, "expected an object, got " + type_name(v));
+  if (!v.is_object())
+    fail(path.empty() ? "(top level)" : path, "expected an object, got " + type_name(v));
   return v;
 }
 
@@ -128,7 +130,8 @@ SceneInput scene_from_json(const json& root) {
 
   const json& err = object(member(root, "angle_error_arcsec", ""), "angle_error_arcsec");
   check_keys(err, "angle_error_arcsec", {"azimuth", "elevation"}, &in.warnings);
-  s.azimuth_error_arcsec = number(member(err, "azimuth", "angle_error_arcsec"), "angle_error_arcsec.azimuth");
+  s.azimuth_error_arcsec =
+      number(member(err, "azimuth", "angle_error_arcsec"), "angle_error_arcsec.azimuth");
   s.elevation_error_arcsec =
       number(member(err, "elevation", "angle_error_arcsec"), "angle_error_arcsec.elevation");
 
@@ -141,10 +144,12 @@ SceneInput scene_from_json(const json& root) {
     if (m.contains("translation")) {
       s.sensor_in_vehicle.translation = vector3(m["translation"], "sensor_in_vehicle.translation");
     }
-    if (m.contains("rpy_deg")) s.sensor_in_vehicle.rpy_deg = vector3(m["rpy_deg"], "sensor_in_vehicle.rpy_deg");
+    if (m.contains("rpy_deg"))
+      s.sensor_in_vehicle.rpy_deg = vector3(m["rpy_deg"], "sensor_in_vehicle.rpy_deg");
   }
   if (root.contains("tracked")) {
-    if (!root["tracked"].is_boolean()) fail("tracked", "expected true or false, got " + type_name(root["tracked"]));
+    if (!root["tracked"].is_boolean())
+      fail("tracked", "expected true or false, got " + type_name(root["tracked"]));
     s.tracked = root["tracked"].get<bool>();
   }
   if (root.contains("epsilon")) in.epsilon = number(root["epsilon"], "epsilon");
@@ -164,8 +169,10 @@ SceneInput scene_from_json(const json& root) {
       const std::string p = index(mpath, m);
       const json& mj = object(ms[m], p);
       check_keys(mj, p, {"azimuth_deg", "elevation_deg"}, &in.warnings);
-      stop.measurements[m].azimuth_deg = number(member(mj, "azimuth_deg", p), child(p, "azimuth_deg"));
-      stop.measurements[m].elevation_deg = number(member(mj, "elevation_deg", p), child(p, "elevation_deg"));
+      stop.measurements[m].azimuth_deg =
+          number(member(mj, "azimuth_deg", p), child(p, "azimuth_deg"));
+      stop.measurements[m].elevation_deg =
+          number(member(mj, "elevation_deg", p), child(p, "elevation_deg"));
     }
     s.stops.push_back(stop);
   }

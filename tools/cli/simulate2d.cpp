@@ -7,7 +7,6 @@
 #include <tbb/parallel_for.h>
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <bit>
 #include <cassert>
@@ -21,6 +20,8 @@
 #include <numbers>
 #include <system_error>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "cli/choice.hpp"
 #include "cli/common.hpp"

@@ -1,9 +1,8 @@
 #include "cli/study3d.hpp"
 
-#include <CLI/CLI.hpp>
 #include <tbb/parallel_for.h>
+#include <unistd.h>
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -16,7 +15,8 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
+#include <CLI/CLI.hpp>
+#include <Eigen/SVD>
 
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
@@ -31,9 +31,9 @@ struct SceneRow {
   int candidates0 = 0;
   int stops_used = 0;
   bool unique = false;
-  bool covered = true;     // truth in a candidate of its association at every stop
-  double pose_error = NAN; // metres, when unique
-  double gdop = NAN;       // ||J^-1||_2 of a = g(r) at the true r, stop 0
+  bool covered = true;      // truth in a candidate of its association at every stop
+  double pose_error = NAN;  // metres, when unique
+  double gdop = NAN;        // ||J^-1||_2 of a = g(r) at the true r, stop 0
   double ms = 0.0;
   const char* status = "";
 };
@@ -58,7 +58,8 @@ SceneRow run_scene(const Study3dOptions& o, int index) {
   row.stops_used = static_cast<int>(r.stops.size());
   for (std::size_t s = 0; s < r.stops.size(); ++s) {
     bool found = false;
-    for (const auto& c : r.stops[s].candidates) found = found || (c.association == sim.association[s] && c.contains(sim.r[s]));
+    for (const auto& c : r.stops[s].candidates)
+      found = found || (c.association == sim.association[s] && c.contains(sim.r[s]));
     row.covered = row.covered && found;
   }
   if (r.status == LocateStatus::kUnique && r.pose) {
@@ -67,9 +68,11 @@ SceneRow run_scene(const Study3dOptions& o, int index) {
   }
   Eigen::Vector3d d2;
   for (int p = 0; p < 3; ++p) {
-    d2[p] = (sim.scene.beacons[kBeaconPairs[p][0]] - sim.scene.beacons[kBeaconPairs[p][1]]).squaredNorm();
+    d2[p] = (sim.scene.beacons[kBeaconPairs[p][0]] - sim.scene.beacons[kBeaconPairs[p][1]])
+                .squaredNorm();
   }
-  const auto sv = Eigen::JacobiSVD<Eigen::Matrix3d>(distance_jacobian(sim.r[0], d2)).singularValues();
+  const auto sv =
+      Eigen::JacobiSVD<Eigen::Matrix3d>(distance_jacobian(sim.r[0], d2)).singularValues();
   row.gdop = sv[2] > 0 ? 1.0 / sv[2] : INFINITY;
   return row;
 }
@@ -152,9 +155,11 @@ CLI::App* add_study3d_command(CLI::App& app, Study3dOptions* o) {
       "Exit 1 if the truth was ever missed.");
   cmd->add_option("--out", o->out_dir, "Output directory (created)")->required();
   cmd->add_option("--scenes", o->scenes, "Number of scenes")->check(CLI::Range(1, 10000000));
-  cmd->add_option("--stops", o->stops, "Stops per scene (one-metre moves between them)")->check(CLI::Range(1, 100));
+  cmd->add_option("--stops", o->stops, "Stops per scene (one-metre moves between them)")
+      ->check(CLI::Range(1, 100));
   cmd->add_option("--seed", o->seed, "Seed of the first scene (scene i uses seed * 1000003 + i)");
-  cmd->add_option("--angle-error-arcsec", o->angle_error_arcsec, "Bound on azimuth and elevation errors")
+  cmd->add_option("--angle-error-arcsec", o->angle_error_arcsec,
+                  "Bound on azimuth and elevation errors")
       ->check(CLI::Range(0.0, 36000.0));
   cmd->add_option("--epsilon", o->epsilon, "Paving precision (metres)")->check(CLI::PositiveNumber);
   cmd->add_flag("--untracked", o->untracked, "Measurements in arbitrary order at every stop");
@@ -196,7 +201,8 @@ int run_study3d(const Study3dOptions& o) {
   std::vector<int> cand, stops_hist;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const SceneRow& r = rows[i];
-    csv << i << ',' << r.status << ',' << (r.covered ? 1 : 0) << ',' << r.candidates0 << ',' << r.stops_used << ',';
+    csv << i << ',' << r.status << ',' << (r.covered ? 1 : 0) << ',' << r.candidates0 << ','
+        << r.stops_used << ',';
     if (std::isfinite(r.pose_error)) csv << r.pose_error;
     csv << ',' << r.gdop << ',' << r.ms << '\n';
     covered += r.covered ? 1 : 0;
@@ -227,12 +233,14 @@ int run_study3d(const Study3dOptions& o) {
             o.out_dir + "/stops.png");
   scatter(gdop, err, "Pose error against GDOP", "GDOP = 1 / smallest singular value of dg/dr",
           "position error (m)", o.out_dir + "/error_vs_gdop.png");
-  std::printf("scenes %zu, truth contained in %d (%.1f%%), unique %d, median candidates at stop 0 %.0f, "
-              "median moves to one %.0f, median pose error %.4f m, median %.2f ms\n",
-              rows.size(), covered, 100.0 * covered / rows.size(), unique, quantile(candd, 0.5),
-              quantile(stops_to_one, 0.5), quantile(err, 0.5), quantile(ms, 0.5));
+  std::printf(
+      "scenes %zu, truth contained in %d (%.1f%%), unique %d, median candidates at stop 0 %.0f, "
+      "median moves to one %.0f, median pose error %.4f m, median %.2f ms\n",
+      rows.size(), covered, 100.0 * covered / rows.size(), unique, quantile(candd, 0.5),
+      quantile(stops_to_one, 0.5), quantile(err, 0.5), quantile(ms, 0.5));
   if (covered != static_cast<int>(rows.size())) {
-    std::fprintf(stderr, "setloc study3d: internal error: the truth was missed in %zu scenes (see %s)\n",
+    std::fprintf(stderr,
+                 "setloc study3d: internal error: the truth was missed in %zu scenes (see %s)\n",
                  rows.size() - covered, scenes_path.c_str());
     return kExitInternal;
   }

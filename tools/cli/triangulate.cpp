@@ -3,7 +3,6 @@
 #include <tbb/info.h>
 #include <tbb/parallel_pipeline.h>
 
-#include <CLI/CLI.hpp>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -12,6 +11,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "cli/choice.hpp"
 #include "cli/common.hpp"

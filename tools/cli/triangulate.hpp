@@ -19,8 +19,8 @@ enum class PlanarMethod { kGgt, kTotal };
 struct TriangulateOptions {
   planar::Beacons beacons{};
   PlanarMethod method = PlanarMethod::kGgt;
-  int threads = 0;           // 0: all cores
-  std::string input = "-";   // file name, or "-" for standard input
+  int threads = 0;          // 0: all cores
+  std::string input = "-";  // file name, or "-" for standard input
 };
 
 // Adds the subcommand; the returned App is parsed into *options.
@@ -28,8 +28,8 @@ CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options);
 
 // Runs on open streams; input_name names the input in messages. Returns the
 // exit code. Throws InputError for unusable input (missing column, ...).
-int triangulate_stream(const TriangulateOptions& options, std::FILE* in, const std::string& input_name,
-                       std::FILE* out, std::FILE* err);
+int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
+                       const std::string& input_name, std::FILE* out, std::FILE* err);
 
 int run_triangulate(const TriangulateOptions& options);
 

@@ -12,9 +12,9 @@
 namespace setloc {
 
 enum class Uniqueness {
-  kProven,    // exactly one solution in the box for every admissible a
+  kProven,      // exactly one solution in the box for every admissible a
   kNoSolution,  // K and [x] are disjoint: no solution for any admissible a
-  kUnproven,  // the test could not decide (box too wide, Jacobian near singular)
+  kUnproven,    // the test could not decide (box too wide, Jacobian near singular)
   kNotChecked,  // not run (stops between the first and the last reported)
 };
 

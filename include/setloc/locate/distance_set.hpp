@@ -95,8 +95,9 @@ class NaturalDistanceTest {
 
 // The distance set of association m (beacon k seen as measurement m[k]) at stop `stop` of a
 // scene, from the measurement intervals locate() builds (measurement.hpp).
-DistanceSet distance_set(const Scene& scene, int stop, const Association& m,
-                         DistanceSet::Projection projection = DistanceSet::Projection::kRingThenExact);
+DistanceSet distance_set(
+    const Scene& scene, int stop, const Association& m,
+    DistanceSet::Projection projection = DistanceSet::Projection::kRingThenExact);
 
 // HC4Revise on the constraints as the paper writes them, r_i² + r_j² − [a] r_i r_j ∈ [d²].
 sivia::Hc4<3> distance_hc4(const DistanceSet& set);

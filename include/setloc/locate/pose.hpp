@@ -17,9 +17,9 @@
 namespace setloc {
 
 struct Pose {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // origin of F_M in F0
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();      // origin of F_M in F0
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // world_R_vehicle (0_R_M)
-  Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();  // R = Rz(yaw) Ry(pitch) Rx(roll)
+  Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();       // R = Rz(yaw) Ry(pitch) Rx(roll)
   Eigen::Quaterniond quaternion = Eigen::Quaterniond::Identity();
   Eigen::Vector3d r = Eigen::Vector3d::Zero();  // distances to beacons 1, 2, 3
   Association association{0, 1, 2};
@@ -50,7 +50,8 @@ struct NewtonOptions {
   int max_iterations = 60;
 };
 std::optional<Eigen::Vector3d> newton_distances(const Eigen::Vector3d& a, const Eigen::Vector3d& d2,
-                                                Eigen::Vector3d r0, const NewtonOptions& options = {});
+                                                Eigen::Vector3d r0,
+                                                const NewtonOptions& options = {});
 
 // g(r) and its Jacobian, in point arithmetic.
 Eigen::Vector3d distance_equations(const Eigen::Vector3d& r, const Eigen::Vector3d& d2);

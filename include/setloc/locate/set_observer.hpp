@@ -30,7 +30,8 @@ class SetObserver {
 
   // The scene must outlive the observer; it is validated by locate(), not here.
   // The options' limits count from `start`.
-  SetObserver(const Scene& scene, const LocateOptions& options, Clock::time_point start = Clock::now());
+  SetObserver(const Scene& scene, const LocateOptions& options,
+              Clock::time_point start = Clock::now());
   ~SetObserver();
   SetObserver(const SetObserver&) = delete;
   SetObserver& operator=(const SetObserver&) = delete;

@@ -4,8 +4,9 @@
 // C_z = sigma^2 I. H does not depend on theta.
 #pragma once
 
-#include <Eigen/Core>
 #include <optional>
+
+#include <Eigen/Core>
 
 #include "setloc/planar/fix.hpp"
 

@@ -173,8 +173,8 @@ class BoxUnion {
  private:
   struct Node {
     Box<N> hull;
-    std::uint32_t begin, end;      // order_[begin, end) below this node
-    std::int32_t left, right;      // children, -1 for a leaf
+    std::uint32_t begin, end;  // order_[begin, end) below this node
+    std::int32_t left, right;  // children, -1 for a leaf
   };
 
   // Calls f(b) for every box b meeting x (closed boxes), until f returns false.
