@@ -48,8 +48,8 @@ constexpr double kOctantSlack = 1e-9;
 
 // A plain 3-vector for the arithmetic. Eigen's SSE2 code treats a Vector3d as a packet of two
 // plus a scalar, and values stored as scalars then loaded as a packet stall store forwarding:
-// the solver ran 15% slower on Vector3d. (EIGEN_DONT_VECTORIZE would have to agree across all
-// translation units.) Eigen types stay at the interface.
+// the solver was measurably slower on Vector3d (docs/benchmarks.md). (EIGEN_DONT_VECTORIZE would
+// have to agree across all translation units.) Eigen types stay at the interface.
 struct V3 {
   std::array<double, 3> c;
 

@@ -50,7 +50,7 @@ struct ThreadLimit::Impl {
 };
 
 // With 0 the limit is every core TBB offers: made anyway, so that TBB's one-time
-// start (it loads its allocator, about 2 ms) happens here, not inside the first
+// start (it loads its allocator; docs/benchmarks.md) happens here, not inside the first
 // paving, whose time the results report.
 ThreadLimit::ThreadLimit(int threads)
     : impl_(std::make_unique<Impl>(threads > 0 ? threads : tbb::info::default_concurrency())) {}

@@ -1,6 +1,6 @@
 // Large box lists on transparent huge pages. Writing a page for the first time costs a page
-// fault; on some virtual machines (this project's CI among them) a 4 KiB fault costs about 11 µs,
-// so that filling 74 MB of fresh memory took 203 ms against 5.8 ms on 2 MiB pages (docs/sivia.md).
+// fault; on some virtual machines (this project's CI among them) 4 KiB faults are so dear that
+// filling a large fresh list is many times slower than on 2 MiB pages (figures: docs/sivia.md).
 // Linux backs a range with huge pages on its first write when the range is advised
 // MADV_HUGEPAGE (THP in "madvise" mode) or always (THP "always"); the advice changes neither
 // contents nor ownership, so it is safe on any memory the caller owns and a no-op elsewhere.

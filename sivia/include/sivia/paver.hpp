@@ -102,8 +102,8 @@ namespace detail {
 
 // The arena for a given thread count, made on first use and kept for the process (never
 // destroyed, so that no arena outlives TBB at exit): making an arena per call and waking its
-// workers cost about 0.1 ms, a quarter of a small paving. Concurrent pavings with the same thread
-// count share it, and with it the cap on their threads.
+// workers cost a good part of a small paving (docs/sivia.md). Concurrent pavings with the same
+// thread count share it, and with it the cap on their threads.
 inline tbb::task_arena& shared_arena(int threads) {
   static auto* mutex = new std::mutex();
   static auto* arenas = new std::map<int, std::unique_ptr<tbb::task_arena>>();
