@@ -10,8 +10,26 @@ target_link_libraries(setloc_interval PUBLIC Boost::headers)
 setloc_target_defaults(setloc_interval)
 
 # The engine.
-file(GLOB_RECURSE SETLOC_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/*.cpp)
-add_library(setloc ${SETLOC_SOURCES})
+add_library(setloc
+  core/version.cpp
+  gdop/gdop.cpp
+  locate/certificate.cpp
+  locate/distance_constraint.cpp
+  locate/distance_problem.cpp
+  locate/distance_set.cpp
+  locate/enclosure.cpp
+  locate/locate.cpp
+  locate/measurement.cpp
+  locate/pose.cpp
+  locate/scene.cpp
+  locate/set_observer.cpp
+  p3p/p3p.cpp
+  planar/covariance.cpp
+  planar/fix.cpp
+  planar/ggt.cpp
+  planar/ggt_reference.cpp
+  planar/total.cpp
+  sim/simulation.cpp)
 add_library(setloc::setloc ALIAS setloc)
 set_target_properties(setloc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(setloc PUBLIC

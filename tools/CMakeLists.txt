@@ -6,8 +6,22 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Everything of the command but main(): parsing, formatting, subcommands.
 # A library so that tests and fuzz targets reach the readers directly.
-file(GLOB SETLOC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_library(setloc_cli STATIC ${SETLOC_CLI_SOURCES})
+add_library(setloc_cli STATIC
+  cli/choice.cpp
+  cli/common.cpp
+  cli/csv.cpp
+  cli/figure.cpp
+  cli/gdop_map.cpp
+  cli/help_topics.cpp
+  cli/line_reader.cpp
+  cli/locate.cpp
+  cli/locate_summary.cpp
+  cli/map_figure.cpp
+  cli/picture.cpp
+  cli/scene_json.cpp
+  cli/simulate2d.cpp
+  cli/study3d.cpp
+  cli/triangulate.cpp)
 target_include_directories(setloc_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(setloc_cli PUBLIC setloc::setloc CLI11::CLI11 nlohmann_json::nlohmann_json
                       PNG::PNG)
