@@ -170,16 +170,7 @@ bool edge_feasible(double c, const Interval& rj, const DistanceConstraint& k) {
 void add_edge_roots(double A, double D, double y, double x_lo, double x_hi, Range* hull) {
   const double ay_l = down(A * y), ay_h = up(A * y);
   double ay2_l, ay2_h;
-  if (ay_l >= 0.0) {
-    ay2_l = down_nonneg(ay_l * ay_l);
-    ay2_h = up_nonneg(ay_h * ay_h);
-  } else if (ay_h <= 0.0) {
-    ay2_l = down_nonneg(ay_h * ay_h);
-    ay2_h = up_nonneg(ay_l * ay_l);
-  } else {
-    ay2_l = 0.0;
-    ay2_h = up_nonneg(std::fmax(ay_l * ay_l, ay_h * ay_h));
-  }
+  sivia::sqr_bounds(ay_l, ay_h, &ay2_l, &ay2_h);
   const double y2_l = down_nonneg(y * y), y2_h = up_nonneg(y * y);
   // (A y)^2 - 4 (y^2 - D); the products by 4 are exact.
   const double disc_lo = down(down(ay2_l - 4.0 * y2_h) + 4.0 * D);

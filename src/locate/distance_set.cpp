@@ -39,16 +39,7 @@ struct Squares {
     vh = up(x.hi() - y.lo());
     u2l = down_nonneg(ul * ul);
     u2h = up_nonneg(uh * uh);
-    if (vl >= 0.0) {
-      v2l = down_nonneg(vl * vl);
-      v2h = up_nonneg(vh * vh);
-    } else if (vh <= 0.0) {
-      v2l = down_nonneg(vh * vh);
-      v2h = up_nonneg(vl * vl);
-    } else {
-      v2l = 0.0;
-      v2h = up_nonneg(vl * vl > vh * vh ? vl * vl : vh * vh);
-    }
+    sivia::sqr_bounds(vl, vh, &v2l, &v2h);
   }
 };
 

@@ -26,6 +26,21 @@ inline double down(double x) { return x - (std::fabs(x) * 0x1p-52 + 0x1p-1074); 
 inline double up_nonneg(double x) { return x * (1.0 + 0x1p-52) + 0x1p-1074; }
 inline double down_nonneg(double x) { return x * (1.0 - 0x1p-52) - 0x1p-1074; }
 
+// Outward bounds of x² over x in [lo, hi] (lo <= hi, |lo|, |hi| <= kFastBound): the square of the
+// end nearer to 0, or 0 when the interval holds 0, and of the farther one.
+inline void sqr_bounds(double lo, double hi, double* sq_lo, double* sq_hi) {
+  if (lo >= 0.0) {
+    *sq_lo = down_nonneg(lo * lo);
+    *sq_hi = up_nonneg(hi * hi);
+  } else if (hi <= 0.0) {
+    *sq_lo = down_nonneg(hi * hi);
+    *sq_hi = up_nonneg(lo * lo);
+  } else {
+    *sq_lo = 0.0;
+    *sq_hi = up_nonneg(lo * lo > hi * hi ? lo * lo : hi * hi);
+  }
+}
+
 // Whether every bound of the intervals lies in [-limit, limit] (false for empty intervals).
 inline bool within(double limit, const Interval& a) { return a.lo() >= -limit && a.hi() <= limit; }
 
