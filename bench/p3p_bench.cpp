@@ -67,8 +67,9 @@ const std::vector<Scene>& scenes() {
 }
 
 bool is_truth(const setloc::P3PPose& p, const Scene& s) {
-  const Vector3d centre = -p.R_sensor_world.transpose() * p.t_sensor_world;
-  const double angle = Eigen::AngleAxisd(p.R_sensor_world * s.R_sensor_world.transpose()).angle();
+  const Vector3d centre = -p.sensor_T_world.rotation().transpose() * p.sensor_T_world.translation();
+  const double angle =
+      Eigen::AngleAxisd(p.sensor_T_world.rotation() * s.R_sensor_world.transpose()).angle();
   return std::abs(angle) <= kTolerance && (centre - s.centre).norm() <= kTolerance;
 }
 

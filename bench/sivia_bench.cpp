@@ -45,8 +45,7 @@ const Problem& problem() {
                                                     Eigen::Vector3d(46.0, -14.0, -9.0)};
     std::mt19937_64 rng(20240601);
     Problem q;
-    q.scene =
-        simulate_stop(beacons, Eigen::Isometry3d::Identity(), 100.0, ErrorDraw::kUniform, &rng);
+    q.scene = simulate_stop(beacons, Pose(), 100.0, ErrorDraw::kUniform, &rng);
     for (int k = 0; k < 3; ++k) q.truth[k] = beacons[k].norm();
     return q;
   }();

@@ -11,11 +11,12 @@ setloc_target_defaults(setloc_interval)
 
 # The engine.
 add_library(setloc
+  core/se3.cpp
   core/version.cpp
   gdop/gdop.cpp
   locate/certificate.cpp
   locate/distance_constraint.cpp
-  locate/distance_problem.cpp
+  locate/prediction.cpp
   locate/distance_set.cpp
   locate/enclosure.cpp
   locate/locate.cpp

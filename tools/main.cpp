@@ -85,7 +85,7 @@ int main(int argc, char** argv) {
     if (gdop_cmd->parsed()) return run_gdop(gdop);
     if (study3d_cmd->parsed()) return run_study3d(study3d);
     if (help_cmd->parsed()) return run_help(help);
-  } catch (const InputError& e) {
+  } catch (const setloc::InvalidInput& e) {
     std::fprintf(stderr, "setloc: %s\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {

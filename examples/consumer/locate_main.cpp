@@ -30,10 +30,12 @@ int main() {
   std::printf("status %s after %zu stop(s), %zu candidate(s) at stop 0\n",
               setloc::to_string(result.status), result.stops.size(),
               result.stops.front().candidates.size());
-  if (!result.pose) return 1;
-  const auto& p = *result.pose;
-  std::printf("vehicle at (%.3f, %.3f, %.3f), yaw %.3f deg, association %d %d %d\n", p.position.x(),
-              p.position.y(), p.position.z(), p.rpy_deg.z(), p.association[0], p.association[1],
-              p.association[2]);
+  const setloc::Candidate* unique = result.unique_candidate();
+  if (!unique) return 1;
+  const setloc::Pose& world_T_vehicle = *result.world_T_vehicle;
+  const Eigen::Vector3d& t = world_T_vehicle.translation();
+  std::printf("vehicle at (%.3f, %.3f, %.3f), yaw %.3f deg, association %d %d %d\n", t.x(), t.y(),
+              t.z(), world_T_vehicle.rpy_deg().z(), unique->association[0], unique->association[1],
+              unique->association[2]);
   return result.status == setloc::LocateStatus::kUnique ? 0 : 1;
 }

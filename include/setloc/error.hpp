@@ -1,6 +1,8 @@
 // Bad user input is an exception that says what is wrong and where (a JSON
-// path such as "stops[2].measurements", a field name); "no answer" is never
-// an exception but a status in the result.
+// path such as "stops[2].measurements", a field name, FILE:LINE:COLUMN); "no
+// answer" is never an exception but a status in the result. It is the one
+// exception family for bad input: the library and the command line throw it,
+// and the command line reports it with exit code 2.
 #pragma once
 
 #include <stdexcept>
@@ -12,6 +14,8 @@ class InvalidInput : public std::invalid_argument {
  public:
   InvalidInput(std::string where, const std::string& what)
       : std::invalid_argument(where + ": " + what), where_(std::move(where)) {}
+  // A message that already starts with its place ("scene.json:3:7: ...").
+  explicit InvalidInput(const std::string& message) : std::invalid_argument(message) {}
   const std::string& where() const { return where_; }
 
  private:

@@ -7,6 +7,7 @@
 #include <array>
 
 #include "setloc/interval.hpp"
+#include "setloc/interval_matrix.hpp"
 #include "setloc/scene.hpp"
 
 namespace setloc {
@@ -21,7 +22,7 @@ DirectionBox direction_box(const Direction& d, double azimuth_error_arcsec,
                            double elevation_error_arcsec);
 
 // Enclosure of the unit vector (cos s cos l, cos s sin l, sin s).
-std::array<Interval, 3> unit_vector(const DirectionBox& d);
+IVector3 unit_vector(const DirectionBox& d);
 
 // Enclosure of 2 cos(angle between the two directions), within [-2, 2].
 Interval two_cos_between(const DirectionBox& a, const DirectionBox& b);
@@ -37,17 +38,17 @@ inline constexpr std::array<std::array<int, 2>, 3> kBeaconPairs = {{{0, 1}, {1, 
 // One stop's measurements as intervals: a[m][n] for measurement pairs.
 struct StopIntervals {
   std::array<DirectionBox, 3> directions;
-  std::array<std::array<Interval, 3>, 3> a;  // symmetric; diagonal unused
+  IMatrix3 a;  // symmetric; diagonal unused
 
   // [a] of the three distance equations (beacon pairs kBeaconPairs) under an association.
-  std::array<Interval, 3> for_association(const Association& m) const {
-    return {a[m[0]][m[1]], a[m[1]][m[2]], a[m[2]][m[0]]};
+  IVector3 for_association(const Association& m) const {
+    return {a(m[0], m[1]), a(m[1], m[2]), a(m[2], m[0])};
   }
 };
 
 StopIntervals stop_intervals(const Stop& stop, const Scene& scene);
 
 // Enclosures of d_ij^2 = |B_i - B_j|^2 for the pairs kBeaconPairs.
-std::array<Interval, 3> squared_beacon_distances(const Scene& scene);
+IVector3 squared_beacon_distances(const Scene& scene);
 
 }  // namespace setloc

@@ -10,11 +10,12 @@
 
 #include <Eigen/Core>
 
+#include "setloc/se3.hpp"
+
 namespace setloc {
 
 struct P3PPose {
-  Eigen::Matrix3d R_sensor_world;  // x_sensor = R_sensor_world * x_world + t_sensor_world
-  Eigen::Vector3d t_sensor_world;
+  Pose sensor_T_world;     // x_sensor = sensor_T_world * x_world
   Eigen::Vector3d lambda;  // λ_i f_i = x_sensor of world point i (a distance if |f_i| = 1)
 };
 

@@ -13,6 +13,7 @@
 
 #include "setloc/measurement.hpp"
 #include "setloc/scene.hpp"
+#include "setloc/se3.hpp"
 
 namespace setloc {
 
@@ -54,10 +55,10 @@ struct SimulationOptions {
 
 struct SimulatedScene {
   Scene scene;
-  std::vector<Eigen::Isometry3d> world_T_sensor;   // per stop, the truth
-  std::vector<Eigen::Isometry3d> world_T_vehicle;  // per stop
-  std::vector<Eigen::Vector3d> r;                  // per stop, distances to beacons 1..3
-  std::vector<Association> association;            // per stop: m_k of beacon k
+  std::vector<Pose> world_T_sensor;      // per stop, the truth
+  std::vector<Pose> world_T_vehicle;     // per stop
+  std::vector<Eigen::Vector3d> r;        // per stop, distances to beacons 1..3
+  std::vector<Association> association;  // per stop: m_k of beacon k
 };
 
 SimulatedScene simulate_scene(const SimulationOptions& options, std::mt19937_64* rng);
@@ -65,9 +66,8 @@ SimulatedScene simulate_scene(const SimulationOptions& options, std::mt19937_64*
 // One stop seen from a known sensor pose: measurement k is of beacon k (the
 // identity association), each angle off the truth by an error drawn as `how`
 // within +-bound_arcsec, which is also the scene's stated bound; range 1 to 200 m.
-Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons,
-                    const Eigen::Isometry3d& world_T_sensor, double bound_arcsec, ErrorDraw how,
-                    std::mt19937_64* rng);
+Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons, const Pose& world_T_sensor,
+                    double bound_arcsec, ErrorDraw how, std::mt19937_64* rng);
 
 // The direction (azimuth, elevation in degrees) of a point in the sensor frame.
 Direction direction_of(const Eigen::Vector3d& p_sensor);

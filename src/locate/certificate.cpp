@@ -1,5 +1,7 @@
 #include "setloc/locate/certificate.hpp"
 
+#include <optional>
+
 #include <Eigen/LU>
 
 #include "setloc/locate/pose.hpp"
@@ -25,44 +27,46 @@ namespace {
 
 enum class Step { kInside, kDisjoint, kUndecided };
 
-// One Krawczyk step on [x]: K([x]) in *k; kInside when K lies in the interior.
-Step krawczyk_step(const std::array<Interval, 3>& x, const std::array<Interval, 3>& a,
-                   const std::array<Interval, 3>& d2, std::array<Interval, 3>* k_out) {
-  Eigen::Vector3d m, d2m;
-  for (int i = 0; i < 3; ++i) {
-    m[i] = x[i].mid();
-    d2m[i] = d2[i].mid();
-  }
-  const auto lu = distance_jacobian(m, d2m).fullPivLu();
-  if (!lu.isInvertible()) return Step::kUndecided;
-  const Eigen::Matrix3d Y = lu.inverse();
-  if (!Y.allFinite()) return Step::kUndecided;
+Eigen::Vector3d mid(const IVector3& x) { return {x[0].mid(), x[1].mid(), x[2].mid()}; }
 
-  // F(m, [a]) and J([x]) in interval arithmetic.
-  std::array<Interval, 3> f;
-  std::array<std::array<Interval, 3>, 3> J;
-  for (auto& row : J) row.fill(Interval(0.0));
+// Y ~ J(mid [x])^-1 in point arithmetic (any Y keeps the test sound); none when singular.
+std::optional<Eigen::Matrix3d> preconditioner(const IVector3& x, const IVector3& d2) {
+  const auto lu = distance_jacobian(mid(x), mid(d2)).fullPivLu();
+  if (!lu.isInvertible()) return std::nullopt;
+  const Eigen::Matrix3d Y = lu.inverse();
+  if (!Y.allFinite()) return std::nullopt;
+  return Y;
+}
+
+// J([x]) of g (pose.hpp, distance_jacobian) in interval arithmetic.
+IMatrix3 interval_jacobian(const IVector3& x, const IVector3& d2) {
+  IMatrix3 J = IMatrix3::Zero();
   for (int p = 0; p < 3; ++p) {
     const int i = kBeaconPairs[p][0], j = kBeaconPairs[p][1];
-    const Interval mi(m[i]), mj(m[j]);
-    f[p] = (sqr(mi) + sqr(mj) - d2[p]) / (mi * mj) - a[p];
-    const Interval& ri = x[i];
-    const Interval& rj = x[j];
-    J[p][i] = (sqr(ri) - sqr(rj) + d2[p]) / (sqr(ri) * rj);
-    J[p][j] = (sqr(rj) - sqr(ri) + d2[p]) / (sqr(rj) * ri);
+    J(p, i) = (sqr(x[i]) - sqr(x[j]) + d2[p]) / (sqr(x[i]) * x[j]);
+    J(p, j) = (sqr(x[j]) - sqr(x[i]) + d2[p]) / (sqr(x[j]) * x[i]);
   }
+  return J;
+}
+
+// One Krawczyk step on [x]: K([x]) in *k; kInside when K lies in the interior.
+Step krawczyk_step(const IVector3& x, const IVector3& a, const IVector3& d2, IVector3* k) {
+  const auto Y = preconditioner(x, d2);
+  if (!Y) return Step::kUndecided;
+  const Eigen::Vector3d m = mid(x);
+  // F(m, [a]) in interval arithmetic.
+  IVector3 f;
+  for (int p = 0; p < 3; ++p) {
+    const Interval mi(m[kBeaconPairs[p][0]]), mj(m[kBeaconPairs[p][1]]);
+    f[p] = (sqr(mi) + sqr(mj) - d2[p]) / (mi * mj) - a[p];
+  }
+  const IMatrix3 Yi = Y->cast<Interval>();
+  const IVector3 mi = ivector(m);
+  *k = mi - Yi * f + (IMatrix3::Identity() - Yi * interval_jacobian(x, d2)) * (x - mi);
   bool inside = true, disjoint = false;
   for (int r = 0; r < 3; ++r) {
-    Interval k(m[r]);
-    for (int c = 0; c < 3; ++c) k -= Interval(Y(r, c)) * f[c];
-    for (int c = 0; c < 3; ++c) {
-      Interval e = Interval(r == c ? 1.0 : 0.0);
-      for (int q = 0; q < 3; ++q) e -= Interval(Y(r, q)) * J[q][c];
-      k += e * (x[c] - Interval(m[c]));
-    }
-    (*k_out)[r] = k;
-    if (!k.interior_subset_of(x[r])) inside = false;
-    if (!k.intersects(x[r])) disjoint = true;
+    if (!(*k)[r].interior_subset_of(x[r])) inside = false;
+    if (!(*k)[r].intersects(x[r])) disjoint = true;
   }
   if (disjoint) return Step::kDisjoint;
   return inside ? Step::kInside : Step::kUndecided;
@@ -70,40 +74,26 @@ Step krawczyk_step(const std::array<Interval, 3>& x, const std::array<Interval, 
 
 // ||I - Y J([x])||_inf < 1 with Y = J(mid)^-1: every matrix of J([x]) is
 // regular, so g is one-to-one on the convex box [x] (mean value theorem, row by row).
-bool jacobian_regular(const std::array<Interval, 3>& x, const std::array<Interval, 3>& d2) {
-  Eigen::Vector3d m, d2m;
-  for (int i = 0; i < 3; ++i) {
-    m[i] = x[i].mid();
-    d2m[i] = d2[i].mid();
-  }
-  const auto lu = distance_jacobian(m, d2m).fullPivLu();
-  if (!lu.isInvertible()) return false;
-  const Eigen::Matrix3d Y = lu.inverse();
-  if (!Y.allFinite()) return false;
-  std::array<std::array<Interval, 3>, 3> J;
-  for (auto& row : J) row.fill(Interval(0.0));
-  for (int p = 0; p < 3; ++p) {
-    const int i = kBeaconPairs[p][0], j = kBeaconPairs[p][1];
-    J[p][i] = (sqr(x[i]) - sqr(x[j]) + d2[p]) / (sqr(x[i]) * x[j]);
-    J[p][j] = (sqr(x[j]) - sqr(x[i]) + d2[p]) / (sqr(x[j]) * x[i]);
-  }
+bool jacobian_regular(const IVector3& x, const IVector3& d2) {
+  const auto Y = preconditioner(x, d2);
+  if (!Y) return false;
+  const IMatrix3 E = IMatrix3::Identity() - Y->cast<Interval>() * interval_jacobian(x, d2);
   for (int r = 0; r < 3; ++r) {
     Interval row_sum(0.0);
-    for (int c = 0; c < 3; ++c) {
-      Interval e = Interval(r == c ? 1.0 : 0.0);
-      for (int q = 0; q < 3; ++q) e -= Interval(Y(r, q)) * J[q][c];
-      row_sum += Interval(e.mag());
-    }
+    for (int c = 0; c < 3; ++c) row_sum += Interval(E(r, c).mag());
     if (!(row_sum.hi() < 1.0)) return false;
   }
   return true;
 }
 
+IVector3 intersect(const IVector3& a, const IVector3& b) {
+  return {intersect(a[0], b[0]), intersect(a[1], b[1]), intersect(a[2], b[2])};
+}
+
 // Existence of a solution in [x] for every a in [a], by Krawczyk on pieces of
 // [a]: each piece gets a box around its own solution, inside [x].
-bool exists_for_every_a(const std::array<Interval, 3>& x, const std::array<Interval, 3>& a,
-                        const std::array<Interval, 3>& d2, int depth) {
-  std::array<Interval, 3> k;
+bool exists_for_every_a(const IVector3& x, const IVector3& a, const IVector3& d2, int depth) {
+  IVector3 k;
   if (krawczyk_step(x, a, d2, &k) == Step::kInside) return true;
   if (depth == 0) return false;
   // Split the widest a, shrink [x] around each half's solutions.
@@ -111,15 +101,15 @@ bool exists_for_every_a(const std::array<Interval, 3>& x, const std::array<Inter
   for (int i = 1; i < 3; ++i)
     if (a[i].width() > a[w].width()) w = i;
   for (int half = 0; half < 2; ++half) {
-    std::array<Interval, 3> ah = a;
+    IVector3 ah = a;
     ah[w] = half ? Interval(a[w].mid(), a[w].hi()) : Interval(a[w].lo(), a[w].mid());
-    std::array<Interval, 3> xh = x;
+    IVector3 xh = x;
     bool ok = false;
     for (int iteration = 0; iteration < 8 && !ok; ++iteration) {
       const Step st = krawczyk_step(xh, ah, d2, &k);
       if (st == Step::kInside) ok = true;
       if (st == Step::kDisjoint) return false;
-      for (int i = 0; i < 3; ++i) xh[i] = intersect(k[i], xh[i]);
+      xh = intersect(k, xh);
     }
     if (!ok && !exists_for_every_a(xh, ah, d2, depth - 1)) return false;
   }
@@ -128,15 +118,14 @@ bool exists_for_every_a(const std::array<Interval, 3>& x, const std::array<Inter
 
 }  // namespace
 
-Uniqueness krawczyk_distances(const std::array<Interval, 3>& x0, const std::array<Interval, 3>& a,
-                              const std::array<Interval, 3>& d2) {
-  for (const Interval& xi : x0) {
+Uniqueness krawczyk_distances(const DistanceBox& x0, const IVector3& a, const IVector3& d2) {
+  for (const Interval& xi : x0.intervals()) {
     if (xi.is_empty() || !(xi.lo() > 0.0) || !xi.is_bounded()) return Uniqueness::kUnproven;
   }
   // Every solution in [x] lies in K([x]), so [x] <- K([x]) ∩ [x] keeps them
   // all; K inside the interior of the current [x] then proves exactly one,
   // which is the only one of [x0].
-  std::array<Interval, 3> x = x0, k;
+  IVector3 x{x0[0], x0[1], x0[2]}, k;
   for (int iteration = 0; iteration < 12; ++iteration) {
     const Step s = krawczyk_step(x, a, d2, &k);
     if (s == Step::kInside) return Uniqueness::kProven;

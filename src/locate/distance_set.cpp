@@ -171,8 +171,7 @@ Ring make_ring(int i, int j, const Interval& a_in, const Interval& d2) {
 
 }  // namespace
 
-DistanceSet::DistanceSet(const std::array<Interval, 3>& a, const std::array<Interval, 3>& d2,
-                         Projection projection)
+DistanceSet::DistanceSet(const IVector3& a, const IVector3& d2, Projection projection)
     : projection_(projection) {
   for (int p = 0; p < 3; ++p) {
     constraints_[p] = {intersect(a[p], Interval(-2.0, 2.0)), d2[p]};

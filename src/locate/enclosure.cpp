@@ -3,135 +3,100 @@
 namespace setloc {
 namespace {
 
-IVec3 sub(const IVec3& a, const IVec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-IVec3 scale(const Interval& s, const IVec3& v) { return {s * v[0], s * v[1], s * v[2]}; }
-Interval dot(const IVec3& a, const IVec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-IVec3 cross(const IVec3& a, const IVec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-IVec3 normalized(const IVec3& v) {
-  const Interval n = sqrt(sqr(v[0]) + sqr(v[1]) + sqr(v[2]));
-  // every component of a unit vector is in [-1, 1]
-  const Interval unit(-1.0, 1.0);
-  return {intersect(v[0] / n, unit), intersect(v[1] / n, unit), intersect(v[2] / n, unit)};
-}
-// A point read from the scene: each coordinate the decimal it was written as.
-IVec3 point(const Eigen::Vector3d& p) { return {decimal(p[0]), decimal(p[1]), decimal(p[2])}; }
-
-// Columns x, y, z of the triangle frame (see pose.hpp), as a matrix row by row.
-IMat3 frame(const IVec3& p0, const IVec3& p1, const IVec3& p2) {
-  const IVec3 x = normalized(sub(p1, p0));
-  const IVec3 z = normalized(cross(x, sub(p2, p0)));
-  const IVec3 y = cross(z, x);
-  IMat3 f;
-  for (int i = 0; i < 3; ++i) f[i] = {x[i], y[i], z[i]};
+// Columns x, y, z of the triangle frame (see pose.hpp).
+IMatrix3 triangle_frame(const IVector3& p0, const IVector3& p1, const IVector3& p2) {
+  const IVector3 x = normalized(p1 - p0);
+  const IVector3 z = normalized(x.cross(p2 - p0));
+  IMatrix3 f;
+  f << x, z.cross(x), z;
   return f;
 }
 
-IMat3 multiply(const IMat3& a, const IMat3& b) {
-  IMat3 c;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) c[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
-  return c;
-}
-IMat3 transpose(const IMat3& a) {
-  IMat3 t;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) t[i][j] = a[j][i];
-  return t;
-}
-IVec3 times(const IMat3& a, const IVec3& v) { return {dot(a[0], v), dot(a[1], v), dot(a[2], v)}; }
-
 // Rz(yaw) Ry(pitch) Rx(roll), rigorous.
-IMat3 rotation_rpy(const Eigen::Vector3d& rpy_deg) {
+IMatrix3 rotation_rpy(const Eigen::Vector3d& rpy_deg) {
   const Interval r = deg_to_rad(decimal(rpy_deg[0])), p = deg_to_rad(decimal(rpy_deg[1])),
                  y = deg_to_rad(decimal(rpy_deg[2]));
   const Interval cr = cos(r), sr = sin(r), cp = cos(p), sp = sin(p), cy = cos(y), sy = sin(y);
-  IMat3 R;
-  R[0] = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr};
-  R[1] = {sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr};
-  R[2] = {-sp, cp * sr, cp * cr};
+  IMatrix3 R;
+  R << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
+      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
+      -sp, cp * sr, cp * cr;
   return R;
 }
 
-Interval det(const IVec3& a, const IVec3& b, const IVec3& c) { return dot(a, cross(b, c)); }
-
-// The sensor position from |C - B_k| = r_k, in the beacon frame (origin B1,
-// e1 towards B2, e3 normal): x, y from differences of squares, z from
-// r1^2 - x^2 - y^2 with the sign opposite to det[u_m0, u_m1, u_m2] (the
-// tetrahedron keeps its orientation under a rotation). Intersected with
-// *from_rotation; empty when the box holds no real sensor position.
-IVec3 trilaterate(const std::array<Eigen::Vector3d, 3>& beacons,
-                  const std::array<DirectionBox, 3>& directions, const Association& m,
-                  const IVec3& r, const IVec3& from_rotation) {
-  const IVec3 b1 = point(beacons[0]);
-  const IVec3 v2 = sub(point(beacons[1]), b1), v3 = sub(point(beacons[2]), b1);
-  const Interval d12sq = dot(v2, v2), d12 = sqrt(d12sq);
-  const IVec3 e1 = normalized(v2);
-  const IVec3 e3 = normalized(cross(e1, v3));
-  const IVec3 e2 = cross(e3, e1);
-  const Interval p = dot(v3, e1), q = dot(v3, e2);
+// The sensor position from |C - B_k| = r_k, in the beacon frame: x, y from differences of
+// squares, z from r1^2 - x^2 - y^2 with the sign opposite to det[u_m0, u_m1, u_m2] (the
+// tetrahedron keeps its orientation under a rotation). Intersected with *from_rotation; empty
+// when the box holds no real sensor position.
+IVector3 trilaterate(const EnclosureFrames& f, const std::array<DirectionBox, 3>& directions,
+                     const Association& m, const DistanceBox& r, const IVector3& from_rotation) {
   const Interval r1sq = sqr(r[0]);
-  const Interval x = (r1sq - sqr(r[1]) + d12sq) / (Interval(2.0) * d12);
+  const Interval x = (r1sq - sqr(r[1]) + f.d12sq) / (Interval(2.0) * f.d12);
   // y = (r1^2 - r3^2 + |v3|^2 - 2 p x) / (2q) with x substituted, so that each
   // r_k appears once: the interval evaluation is then the exact range.
-  const Interval ratio = p / d12;
-  const Interval y = (r1sq * (Interval(1.0) - ratio) + sqr(r[1]) * ratio - sqr(r[2]) + dot(v3, v3) -
-                      ratio * d12sq) /
-                     (Interval(2.0) * q);
+  const Interval ratio = f.p / f.d12;
+  const Interval y =
+      (r1sq * (Interval(1.0) - ratio) + sqr(r[1]) * ratio - sqr(r[2]) + f.v3sq - ratio * f.d12sq) /
+      (Interval(2.0) * f.q);
   const Interval z2 = r1sq - sqr(x) - sqr(y);
-  if (z2.hi() < 0.0) return {Interval::empty(), Interval::empty(), Interval::empty()};
+  if (z2.hi() < 0.0) return IVector3::Constant(Interval::empty());
   const Interval zabs = sqrt(z2);
-  const Interval orientation = det(unit_vector(directions[m[0]]), unit_vector(directions[m[1]]),
-                                   unit_vector(directions[m[2]]));
+  const Interval orientation = unit_vector(directions[m[0]])
+                                   .cross(unit_vector(directions[m[1]]))
+                                   .dot(unit_vector(directions[m[2]]));
   Interval z = hull(zabs, -zabs);
   if (orientation.lo() > 0.0) z = -zabs;
   if (orientation.hi() < 0.0) z = zabs;
-  IVec3 c;
-  for (int i = 0; i < 3; ++i) {
-    c[i] = intersect(b1[i] + x * e1[i] + y * e2[i] + z * e3[i], from_rotation[i]);
-  }
-  return c;
+  const IVector3 c = f.b1 + f.world_R_beacons * IVector3(x, y, z);
+  return {intersect(c[0], from_rotation[0]), intersect(c[1], from_rotation[1]),
+          intersect(c[2], from_rotation[2])};
 }
 
 Interval to_deg(const Interval& rad) { return rad * (Interval(180.0) / pi()); }
 
 }  // namespace
 
-PoseEnclosure enclose_pose(const std::array<Eigen::Vector3d, 3>& beacons,
-                           const std::array<DirectionBox, 3>& directions, const Association& m,
-                           const IVec3& r, const Mounting& mounting) {
-  std::array<IVec3, 3> p;
-  for (int k = 0; k < 3; ++k) p[k] = scale(r[k], unit_vector(directions[m[k]]));
-  const IMat3 world_R_beacons = frame(point(beacons[0]), point(beacons[1]), point(beacons[2]));
-  const IMat3 sensor_R_beacons = frame(p[0], p[1], p[2]);
-  const IMat3 world_R_sensor = multiply(world_R_beacons, transpose(sensor_R_beacons));
-  const IVec3 sensor_position =
-      trilaterate(beacons, directions, m, r, sub(point(beacons[0]), times(world_R_sensor, p[0])));
+EnclosureFrames enclosure_frames(const std::array<Eigen::Vector3d, 3>& beacons,
+                                 const Mounting& mounting) {
+  EnclosureFrames f;
+  f.b1 = decimal_vector(beacons[0]);
+  const IVector3 b2 = decimal_vector(beacons[1]), b3 = decimal_vector(beacons[2]);
+  f.world_R_beacons = triangle_frame(f.b1, b2, b3);
+  const IVector3 v2 = b2 - f.b1, v3 = b3 - f.b1;
+  f.d12sq = squared_norm(v2);
+  f.d12 = sqrt(f.d12sq);
+  f.p = v3.dot(f.world_R_beacons.col(0));
+  f.q = v3.dot(f.world_R_beacons.col(1));
+  f.v3sq = squared_norm(v3);
   // sensor_T_vehicle = (vehicle_T_sensor)^-1: R_sv = R_vs^T, t_sv = -R_vs^T t_vs.
-  const IMat3 sensor_R_vehicle = transpose(rotation_rpy(mounting.rpy_deg));
-  const IVec3 t_sv = times(sensor_R_vehicle, point(-mounting.translation));
+  f.sensor_R_vehicle = rotation_rpy(mounting.rpy_deg).transpose();
+  f.sensor_t_vehicle = f.sensor_R_vehicle * decimal_vector(-mounting.translation);
+  return f;
+}
+
+PoseEnclosure enclose_pose(const EnclosureFrames& f, const std::array<DirectionBox, 3>& directions,
+                           const Association& m, const DistanceBox& r) {
+  std::array<IVector3, 3> p;
+  for (int k = 0; k < 3; ++k) p[k] = r[k] * unit_vector(directions[m[k]]);
+  const IMatrix3 sensor_R_beacons = triangle_frame(p[0], p[1], p[2]);
+  const IMatrix3 world_R_sensor = f.world_R_beacons * sensor_R_beacons.transpose();
+  const IVector3 sensor_position = trilaterate(f, directions, m, r, f.b1 - world_R_sensor * p[0]);
   PoseEnclosure e;
-  e.rotation = multiply(world_R_sensor, sensor_R_vehicle);
-  const IVec3 offset = times(world_R_sensor, t_sv);
-  for (int i = 0; i < 3; ++i) e.position[i] = sensor_position[i] + offset[i];
   const Interval unit(-1.0, 1.0);
-  for (auto& row : e.rotation)
-    for (auto& v : row) v = intersect(v, unit);
-  const IMat3& R = e.rotation;
-  e.rpy_deg = {to_deg(atan2(R[2][1], R[2][2])), to_deg(asin(-R[2][0])),
-               to_deg(atan2(R[1][0], R[0][0]))};
+  e.rotation = (world_R_sensor * f.sensor_R_vehicle).unaryExpr([&unit](const Interval& v) {
+    return intersect(v, unit);
+  });
+  e.position = sensor_position + world_R_sensor * f.sensor_t_vehicle;
+  const IMatrix3& R = e.rotation;
+  e.rpy_deg = {to_deg(atan2(R(2, 1), R(2, 2))), to_deg(asin(-R(2, 0))),
+               to_deg(atan2(R(1, 0), R(0, 0)))};
   return e;
 }
 
 PoseEnclosure hull(const PoseEnclosure& a, const PoseEnclosure& b) {
-  PoseEnclosure h;
-  for (int i = 0; i < 3; ++i) {
-    h.position[i] = hull(a.position[i], b.position[i]);
-    h.rpy_deg[i] = hull(a.rpy_deg[i], b.rpy_deg[i]);
-    for (int j = 0; j < 3; ++j) h.rotation[i][j] = hull(a.rotation[i][j], b.rotation[i][j]);
-  }
-  return h;
+  const auto h = [](const Interval& x, const Interval& y) { return hull(x, y); };
+  return {a.position.binaryExpr(b.position, h), a.rotation.binaryExpr(b.rotation, h),
+          a.rpy_deg.binaryExpr(b.rpy_deg, h)};
 }
 
 }  // namespace setloc

@@ -5,20 +5,26 @@
 #include <cmath>
 #include <limits>
 
-#include "distance_problem.hpp"
+#include "prediction.hpp"
 #include "setloc/error.hpp"
 #include "setloc/locate/set_observer.hpp"
 
 namespace setloc {
 
 bool Candidate::contains(const Eigen::Vector3d& r) const {
-  const auto in = [&r](const RBox& b) {
-    return b[0].contains(r[0]) && b[1].contains(r[1]) && b[2].contains(r[2]);
-  };
-  if (box_list.empty()) return in(r_hull);
-  for (const RBox& b : box_list)
-    if (in(b)) return true;
+  const sivia::Point<3> p{r[0], r[1], r[2]};
+  if (box_list.empty()) return r_hull.contains(p);
+  for (const DistanceBox& b : box_list)
+    if (b.contains(p)) return true;
   return false;
+}
+
+const Candidate* LocateResult::unique_candidate() const {
+  if (!world_T_vehicle || pose_stop < 0 || pose_candidate < 0) return nullptr;
+  const auto stop = static_cast<std::size_t>(pose_stop);
+  const auto index = static_cast<std::size_t>(pose_candidate);
+  if (stop >= stops.size() || index >= stops[stop].candidates.size()) return nullptr;
+  return &stops[stop].candidates[index];
 }
 
 const char* to_string(LocateStatus s) {
@@ -45,8 +51,6 @@ std::string LocateOptions::invalid_reason() const {
 
 namespace {
 
-using locate_detail::Box3;
-
 double ms_since(SetObserver::Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(SetObserver::Clock::now() - t0).count();
 }
@@ -56,14 +60,15 @@ double ms_since(SetObserver::Clock::time_point t0) {
 // the inflated box stays inside the searched domain and meets no other
 // candidate of the same association, so that a solution it proves is this
 // candidate's.
-void certify(const Scene& scene, int stop, const Box3& domain, std::vector<Candidate>* candidates) {
+void certify(const Scene& scene, int stop, const DistanceBox& domain,
+             std::vector<Candidate>* candidates) {
   const StopIntervals intervals = stop_intervals(scene.stops[stop], scene);
-  const std::array<Interval, 3> d2 = squared_beacon_distances(scene);
+  const IVector3 d2 = squared_beacon_distances(scene);
   for (auto& c : *candidates) {
     const auto a = intervals.for_association(c.association);
     c.uniqueness = krawczyk_distances(c.r_hull, a, d2);
     if (c.uniqueness != Uniqueness::kUnproven) continue;
-    Box3 wide;
+    DistanceBox wide;
     for (int k = 0; k < 3; ++k) {
       const double grow = 0.5 * c.r_hull[k].width() + 1e-9 * c.r_hull[k].mag();
       wide[k] = Interval(c.r_hull[k].lo() - grow, c.r_hull[k].hi() + grow);
@@ -71,12 +76,10 @@ void certify(const Scene& scene, int stop, const Box3& domain, std::vector<Candi
     if (!wide.subset_of(domain)) continue;
     bool alone = true;
     for (const auto& o : *candidates) {
-      if (&o != &c && o.association == c.association && wide.intersects(Box3(o.r_hull)))
-        alone = false;
+      if (&o != &c && o.association == c.association && wide.intersects(o.r_hull)) alone = false;
     }
     if (!alone) continue;
-    if (krawczyk_distances(wide.intervals(), a, d2) == Uniqueness::kProven)
-      c.uniqueness = Uniqueness::kProven;
+    if (krawczyk_distances(wide, a, d2) == Uniqueness::kProven) c.uniqueness = Uniqueness::kProven;
   }
 }
 
@@ -89,7 +92,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
     throw InvalidInput("options", why);
   }
   LocateResult result;
-  const Box3 range = locate_detail::range_box(scene);
+  const DistanceBox range = locate_detail::range_box(scene);
 
   // Stop 0: the six associations over the range box; later stops: each
   // candidate predicted through the odometry, updated with the new
@@ -132,7 +135,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   certify(scene, 0, range, &result.stops[0].candidates);
   if (last_stop > 0) {
     certify(scene, last_stop,
-            Box3::filled(Interval(std::numeric_limits<double>::min(), detail::kInf)),
+            DistanceBox::filled(Interval(std::numeric_limits<double>::min(), detail::kInf)),
             &result.stops[last_stop].candidates);
   }
   const StopResult& last = result.stops.back();
@@ -147,8 +150,9 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
                      " contradict the stated error bounds";
   } else if (last.candidates.size() == 1) {
     result.status = LocateStatus::kUnique;
-    result.pose = last.candidates[0].pose;
+    result.world_T_vehicle = last.candidates[0].world_T_vehicle;
     result.pose_stop = last_stop;
+    result.pose_candidate = 0;
     if (!last.candidates[0].newton_converged) {
       result.message =
           "Newton-Raphson did not converge inside the candidate; the pose is that of its centre";

@@ -15,7 +15,7 @@ DirectionBox direction_box(const Direction& d, double azimuth_error_arcsec,
   return {deg_to_rad(decimal_mod(d.azimuth_deg, 360.0)) + az_err, elevation};
 }
 
-std::array<Interval, 3> unit_vector(const DirectionBox& d) {
+IVector3 unit_vector(const DirectionBox& d) {
   const Interval ce = cos(d.elevation);
   return {ce * cos(d.azimuth), ce * sin(d.azimuth), sin(d.elevation)};
 }
@@ -37,21 +37,18 @@ StopIntervals stop_intervals(const Stop& stop, const Scene& scene) {
   }
   for (int m = 0; m < 3; ++m) {
     for (int n = m + 1; n < 3; ++n) {
-      s.a[m][n] = s.a[n][m] = two_cos_between(s.directions[m], s.directions[n]);
+      s.a(m, n) = s.a(n, m) = two_cos_between(s.directions[m], s.directions[n]);
     }
-    s.a[m][m] = Interval(2.0);
+    s.a(m, m) = Interval(2.0);
   }
   return s;
 }
 
-std::array<Interval, 3> squared_beacon_distances(const Scene& scene) {
-  std::array<Interval, 3> d2;
+IVector3 squared_beacon_distances(const Scene& scene) {
+  IVector3 d2;
   for (int p = 0; p < 3; ++p) {
-    const auto& bi = scene.beacons[kBeaconPairs[p][0]];
-    const auto& bj = scene.beacons[kBeaconPairs[p][1]];
-    Interval s(0.0);
-    for (int c = 0; c < 3; ++c) s += sqr(decimal(bi[c]) - decimal(bj[c]));
-    d2[p] = s;
+    d2[p] = squared_norm(decimal_vector(scene.beacons[kBeaconPairs[p][0]]) -
+                         decimal_vector(scene.beacons[kBeaconPairs[p][1]]));
   }
   return d2;
 }

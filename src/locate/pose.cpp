@@ -1,6 +1,5 @@
 #include "setloc/locate/pose.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -21,74 +20,27 @@ Eigen::Matrix3d triangle_frame(const Eigen::Vector3d& p0, const Eigen::Vector3d&
   return f;
 }
 
-double wrap180(double deg) {
-  if (deg <= -180.0) deg += 360.0;
-  if (deg > 180.0) deg -= 360.0;
-  return deg;
-}
-
 }  // namespace
 
-Eigen::Matrix3d rotation_from_rpy_deg(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy[2] * kDeg, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy[1] * kDeg, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy[0] * kDeg, Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
-
-Eigen::Vector3d rpy_deg_from_rotation(const Eigen::Matrix3d& R) {
-  const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
-  double roll, yaw;
-  if (std::fabs(R(2, 0)) < 1.0 - 1e-12) {
-    roll = std::atan2(R(2, 1), R(2, 2));
-    yaw = std::atan2(R(1, 0), R(0, 0));
-  } else {  // gimbal lock: put the whole turn in yaw
-    roll = 0.0;
-    yaw = std::atan2(-R(0, 1), R(1, 1));
-  }
-  return {wrap180(roll / kDeg), pitch / kDeg, wrap180(yaw / kDeg)};
-}
-
-Eigen::Isometry3d vehicle_T_sensor(const Mounting& m) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = rotation_from_rpy_deg(m.rpy_deg);
-  T.translation() = m.translation;
-  return T;
-}
+Pose vehicle_T_sensor(const Mounting& m) { return Pose::from_rpy_deg(m.rpy_deg, m.translation); }
 
 Eigen::Vector3d unit_vector(const Direction& d) {
   const double a = d.azimuth_deg * kDeg, e = d.elevation_deg * kDeg;
   return {std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)};
 }
 
-Eigen::Isometry3d world_T_sensor_from_distances(const std::array<Eigen::Vector3d, 3>& beacons,
-                                                const std::array<Eigen::Vector3d, 3>& directions,
-                                                const Association& m, const Eigen::Vector3d& r) {
+Pose world_T_sensor_from_distances(const std::array<Eigen::Vector3d, 3>& beacons,
+                                   const std::array<Eigen::Vector3d, 3>& directions,
+                                   const Association& m, const Eigen::Vector3d& r) {
   std::array<Eigen::Vector3d, 3> p;
   for (int k = 0; k < 3; ++k) p[k] = r[k] * directions[m[k]].normalized();
-  const Eigen::Matrix3d world_R_beacons = triangle_frame(beacons[0], beacons[1], beacons[2]);
-  const Eigen::Matrix3d sensor_R_beacons = triangle_frame(p[0], p[1], p[2]);
-  Eigen::Isometry3d world_T_beacons = Eigen::Isometry3d::Identity();
-  world_T_beacons.linear() = world_R_beacons;
-  world_T_beacons.translation() = beacons[0];
-  Eigen::Isometry3d sensor_T_beacons = Eigen::Isometry3d::Identity();
-  sensor_T_beacons.linear() = sensor_R_beacons;
-  sensor_T_beacons.translation() = p[0];
+  const Pose world_T_beacons(triangle_frame(beacons[0], beacons[1], beacons[2]), beacons[0]);
+  const Pose sensor_T_beacons(triangle_frame(p[0], p[1], p[2]), p[0]);
   return world_T_beacons * sensor_T_beacons.inverse();
 }
 
-Pose vehicle_pose(const Eigen::Isometry3d& world_T_sensor, const Mounting& mounting,
-                  const Eigen::Vector3d& r, const Association& m) {
-  const Eigen::Isometry3d world_T_vehicle = world_T_sensor * vehicle_T_sensor(mounting).inverse();
-  Pose pose;
-  pose.position = world_T_vehicle.translation();
-  pose.rotation = world_T_vehicle.linear();
-  pose.rpy_deg = rpy_deg_from_rotation(pose.rotation);
-  pose.quaternion = Eigen::Quaterniond(pose.rotation).normalized();
-  if (pose.quaternion.w() < 0.0) pose.quaternion.coeffs() *= -1.0;
-  pose.r = r;
-  pose.association = m;
-  return pose;
+Pose world_T_vehicle(const Pose& world_T_sensor, const Mounting& mounting) {
+  return world_T_sensor * vehicle_T_sensor(mounting).inverse();
 }
 
 Eigen::Vector3d distance_equations(const Eigen::Vector3d& r, const Eigen::Vector3d& d2) {

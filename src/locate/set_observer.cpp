@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "distance_problem.hpp"
+#include "prediction.hpp"
 #include "setloc/locate/distance_set.hpp"
 #include "setloc/p3p.hpp"
 #include "setloc/planar/ggt.hpp"
@@ -14,9 +14,6 @@
 #include "sivia/separator.hpp"
 
 namespace setloc {
-
-using locate_detail::Box3;
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -31,8 +28,9 @@ struct StopContext {
   int stop = 0;
   StopIntervals intervals;
   std::array<Eigen::Vector3d, 3> directions;  // measured unit vectors
-  std::array<Interval, 3> d2;
+  IVector3 d2;
   Eigen::Vector3d d2_mid;
+  EnclosureFrames frames;
 };
 
 StopContext stop_context(const Scene& scene, int stop) {
@@ -43,6 +41,7 @@ StopContext stop_context(const Scene& scene, int stop) {
   for (int m = 0; m < 3; ++m) c.directions[m] = unit_vector(scene.stops[stop].measurements[m]);
   c.d2 = squared_beacon_distances(scene);
   for (int p = 0; p < 3; ++p) c.d2_mid[p] = c.d2[p].mid();
+  c.frames = enclosure_frames(scene.beacons, scene.sensor_in_vehicle);
   return c;
 }
 
@@ -91,8 +90,9 @@ struct PavedSet {
 // set, decided by the method's own separator), intersected with the union of
 // the predicted boxes at later stops.
 template <class Sep>
-sivia::Paving<3> pave_set(const Sep& set, const Box3& x0, const std::vector<Box3>* predicted,
-                          bool contract_to_prediction, const sivia::PaverOptions& po) {
+sivia::Paving<3> pave_set(const Sep& set, const DistanceBox& x0,
+                          const std::vector<DistanceBox>* predicted, bool contract_to_prediction,
+                          const sivia::PaverOptions& po) {
   if (predicted == nullptr) return sivia::pave_separated(set, x0, po);
   const sivia::BoxUnion<3> prediction(predicted);
   if (contract_to_prediction) {
@@ -105,8 +105,8 @@ sivia::Paving<3> pave_set(const Sep& set, const Box3& x0, const std::vector<Box3
 
 // Set inversion of one association's distance set over x0, optionally
 // restricted to the union of predicted boxes, then its connected components.
-PavedSet pave_association(const StopContext& ctx, const Association& m, const Box3& x0,
-                          const std::vector<Box3>* predicted, const LocateOptions& options,
+PavedSet pave_association(const StopContext& ctx, const Association& m, const DistanceBox& x0,
+                          const std::vector<DistanceBox>* predicted, const LocateOptions& options,
                           Budget* budget, LocateStats* stats) {
   const DistanceSet set(ctx.intervals.for_association(m), ctx.d2);
   const sivia::PaverOptions po = budget->paver_options(options);
@@ -137,8 +137,6 @@ PavedSet pave_association(const StopContext& ctx, const Association& m, const Bo
   return out;
 }
 
-RBox rbox(const Box3& b) { return {b[0], b[1], b[2]}; }
-
 bool holds_point(const sivia::Paving<3>& paving, const sivia::Component<3>& c,
                  const Eigen::Vector3d& r) {
   for (const std::uint32_t k : c.members) {
@@ -159,7 +157,7 @@ Candidate make_candidate(const StopContext& ctx, const Association& m,
                          const std::vector<Eigen::Vector3d>& roots) {
   Candidate c;
   c.association = m;
-  c.r_hull = rbox(comp.hull);
+  c.r_hull = comp.hull;
   c.boxes = comp.count;
   c.volume = comp.volume;
   const Eigen::Vector3d* seed_root = nullptr;
@@ -170,8 +168,7 @@ Candidate make_candidate(const StopContext& ctx, const Association& m,
       break;
     }
   }
-  c.enclosure = enclose_pose(ctx.scene->beacons, ctx.intervals.directions, m, c.r_hull,
-                             ctx.scene->sensor_in_vehicle);
+  c.enclosure = enclose_pose(ctx.frames, ctx.intervals.directions, m, c.r_hull);
   // Newton-Raphson on the measured (central) a, from the root or the hull's centre.
   Eigen::Vector3d a;
   for (int p = 0; p < 3; ++p) {
@@ -194,11 +191,13 @@ Candidate make_candidate(const StopContext& ctx, const Association& m,
     }
   }
   // Without convergence inside the component the pose is that of its centre.
-  c.pose = vehicle_pose(world_T_sensor_from_distances(ctx.scene->beacons, ctx.directions, m, r),
-                        ctx.scene->sensor_in_vehicle, r, m);
+  c.world_T_vehicle =
+      world_T_vehicle(world_T_sensor_from_distances(ctx.scene->beacons, ctx.directions, m, r),
+                      ctx.scene->sensor_in_vehicle);
+  c.r = r;
   // Kept for the next stop's prediction; dropped at the end unless asked for.
   c.box_list.reserve(comp.count);
-  for (const std::uint32_t k : comp.members) c.box_list.push_back(rbox(paving.box(k).box));
+  for (const std::uint32_t k : comp.members) c.box_list.push_back(paving.box(k).box);
   return c;
 }
 
@@ -255,13 +254,11 @@ std::vector<PlanarFix> planar_fixes(const StopContext& ctx) {
         z = s.beacons[0].z() -
             (n.x() * (fix.x - s.beacons[0].x()) + n.y() * (fix.y - s.beacons[0].y())) / n.z();
       }
-      Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
-      world_T_sensor.linear() =
-          Eigen::AngleAxisd(fix.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      world_T_sensor.translation() = Eigen::Vector3d(fix.x, fix.y, z);
-      Eigen::Vector3d r;
-      for (int k = 0; k < 3; ++k) r[k] = (s.beacons[k] - world_T_sensor.translation()).norm();
-      pf.pose = vehicle_pose(world_T_sensor, s.sensor_in_vehicle, r, m);
+      const Pose world_T_sensor(
+          Eigen::AngleAxisd(fix.theta, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+          Eigen::Vector3d(fix.x, fix.y, z));
+      for (int k = 0; k < 3; ++k) pf.r[k] = (s.beacons[k] - world_T_sensor.translation()).norm();
+      pf.world_T_vehicle = world_T_vehicle(world_T_sensor, s.sensor_in_vehicle);
     }
     out.push_back(pf);
   }
@@ -272,8 +269,8 @@ std::vector<PlanarFix> planar_fixes(const StopContext& ctx) {
 // one by one, their hull, and the associations it may have there.
 struct Predicted {
   int parent = 0;
-  std::vector<Box3> boxes;
-  Box3 hull;
+  std::vector<DistanceBox> boxes;
+  DistanceBox hull;
 };
 
 }  // namespace
@@ -282,7 +279,7 @@ struct SetObserver::Impl {
   const Scene* scene;
   LocateOptions options;
   Budget budget;
-  Box3 range;
+  DistanceBox range;
   LocateStats stats;
   StopContext ctx;  // of the current stop
   StopResult current;
@@ -402,7 +399,7 @@ void SetObserver::predict(const Interval& delta, const Interval& alpha) {
   for (std::size_t ci = 0; ci < s.current.candidates.size(); ++ci) {
     const Candidate& cand = s.current.candidates[ci];
     // x-components of beacon k's direction at the current stop.
-    std::array<Interval, 3> c;
+    IVector3 c;
     for (int k = 0; k < 3; ++k) {
       const DirectionBox& d = s.ctx.intervals.directions[cand.association[k]];
       c[k] = cos(d.elevation) * cos(d.azimuth);
@@ -410,9 +407,9 @@ void SetObserver::predict(const Interval& delta, const Interval& alpha) {
     Predicted p;
     p.parent = static_cast<int>(ci);
     p.boxes.reserve(cand.box_list.size());
-    p.hull = Box3::empty();
-    for (const RBox& b : cand.box_list) {
-      p.boxes.push_back(locate_detail::predict(Box3(b), c, delta, alpha));
+    p.hull = DistanceBox::empty();
+    for (const DistanceBox& b : cand.box_list) {
+      p.boxes.push_back(locate_detail::predict(b, c, delta, alpha));
       p.hull = hull(p.hull, p.boxes.back());
     }
     // The range bounds the initial box only (Bouvet & Garcia 2001, eq. 12):

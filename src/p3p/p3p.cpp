@@ -491,19 +491,22 @@ bool pose_from_distances(const World& w, const Sight& s, const std::array<int, 3
   // R = F_sensor F_worldᵀ and t = centroid_sensor - R centroid_world.
   const V3 centroid = (1.0 / 3.0) * (y[0] + y[1] + y[2]);
   double sum = 0.0;  // a NaN or an infinity anywhere makes it non-finite
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
   for (int row = 0; row < 3; ++row) {
     double moved = 0.0;
     for (int col = 0; col < 3; ++col) {
       const double e =
           f[0][row] * w.frame[0][col] + f[1][row] * w.frame[1][col] + f[2][row] * w.frame[2][col];
-      pose->R_sensor_world(row, col) = e;
+      R(row, col) = e;
       moved += e * w.centroid[col];
       sum += e;
     }
-    pose->t_sensor_world[row] = centroid[row] - moved;
+    t[row] = centroid[row] - moved;
     pose->lambda[row] = dist[row] * s.inverse_norm[m[row]];
-    sum += pose->t_sensor_world[row] + pose->lambda[row];
+    sum += t[row] + pose->lambda[row];
   }
+  pose->sensor_T_world = Pose(R, t);
   return std::isfinite(sum);
 }
 

@@ -129,7 +129,7 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
   // Which beacon each measurement slot sees; tracked keeps it across stops.
   std::array<int, 3> beacon_of{0, 1, 2};
   std::shuffle(beacon_of.begin(), beacon_of.end(), *rng);
-  const Eigen::Isometry3d sensor_T_vehicle = vehicle_T_sensor(o.sensor_in_vehicle).inverse();
+  const Pose sensor_T_vehicle = vehicle_T_sensor(o.sensor_in_vehicle).inverse();
   for (int stop = 0; stop < o.stops; ++stop) {
     Stop st;
     if (stop > 0) {
@@ -159,23 +159,22 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
       r[k] = p.norm();
     }
     s.stops.push_back(st);
-    sim.world_T_sensor.push_back(world_T_sensor);
-    sim.world_T_vehicle.push_back(world_T_sensor * sensor_T_vehicle);
+    sim.world_T_sensor.push_back(Pose::from_isometry(world_T_sensor));
+    sim.world_T_vehicle.push_back(sim.world_T_sensor.back() * sensor_T_vehicle);
     sim.r.push_back(r);
     sim.association.push_back(assoc);
   }
   return sim;
 }
 
-Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons,
-                    const Eigen::Isometry3d& world_T_sensor, double bound_arcsec, ErrorDraw how,
-                    std::mt19937_64* rng) {
+Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons, const Pose& world_T_sensor,
+                    double bound_arcsec, ErrorDraw how, std::mt19937_64* rng) {
   Scene s;
   s.beacons = beacons;
   s.azimuth_error_arcsec = bound_arcsec;
   s.elevation_error_arcsec = bound_arcsec;
   Stop st;
-  const Eigen::Isometry3d sensor_T_world = world_T_sensor.inverse();
+  const Pose sensor_T_world = world_T_sensor.inverse();
   for (int k = 0; k < 3; ++k) {
     st.measurements[k] = measure(sensor_T_world * beacons[k], how, bound_arcsec, bound_arcsec, rng);
   }

@@ -40,12 +40,10 @@ LocateResult two_stops_to_one() {
   r.stops[0].candidates = {candidate({1, 2, 0}, 1), candidate({0, 1, 2}, 0)};
   r.stops[1].boxes = 2;
   r.stops[1].candidates = {candidate({1, 2, 0}, 2)};
-  Pose p;
-  p.position = {14.0, -18.0, 0.0};
-  p.rpy_deg = {0.0, 0.0, 35.0};
-  p.association = {1, 2, 0};
-  r.pose = p;
+  r.world_T_vehicle = Pose::from_rpy_deg({0.0, 0.0, 35.0}, {14.0, -18.0, 0.0});
+  r.stops[1].candidates[0].world_T_vehicle = r.world_T_vehicle;
   r.pose_stop = 1;
+  r.pose_candidate = 0;
   return r;
 }
 
@@ -73,8 +71,9 @@ TEST(LocateSummary, GivesStatusPoseWithItsBoxAttitudeAndAssociationInWords) {
 TEST(LocateSummary, AnAmbiguousResultListsTheCandidatesLeft) {
   LocateResult r = two_stops_to_one();
   r.status = LocateStatus::kAmbiguous;
-  r.pose.reset();
+  r.world_T_vehicle.reset();
   r.pose_stop = -1;
+  r.pose_candidate = -1;
   r.stops.pop_back();
   const std::string s = cli::locate_summary(r);
   EXPECT_TRUE(has(s, "status: ambiguous: 2 candidates left after the last stop (0)")) << s;

@@ -1,5 +1,5 @@
 // The CSV path of `setloc triangulate`: header, rows, quoting, line ends, any
-// bytes. Every input must give a header error (InputError) or one output row
+// bytes. Every input must give a header error (InvalidInput) or one output row
 // per input row, never a crash.
 #include <cstddef>
 #include <cstdint>
@@ -23,7 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.method = size % 2 ? setloc::cli::PlanarMethod::kTotal : setloc::cli::PlanarMethod::kGgt;
   try {
     setloc::cli::triangulate_stream(options, in, "fuzz", out, err);
-  } catch (const setloc::cli::InputError&) {
+  } catch (const setloc::InvalidInput&) {
   }
   std::fclose(in);
   std::fclose(out);

@@ -1,5 +1,5 @@
 // The scene reader of `setloc locate` and, for scenes it accepts, a short
-// localization with a small box limit: bad JSON must be an InputError with a
+// localization with a small box limit: bad JSON must be an InvalidInput with a
 // path, never a crash, a hang or unbounded memory.
 #include <cstddef>
 #include <cstdint>
@@ -25,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (o.epsilon < 1e-3) o.epsilon = 1e-3;
     const setloc::LocateResult r = setloc::locate(in.scene, o);
     (void)setloc::cli::result_to_json(r).dump();
-  } catch (const setloc::cli::InputError&) {
+  } catch (const setloc::InvalidInput&) {
   } catch (const setloc::InvalidInput&) {
   }
   return 0;

@@ -3,7 +3,7 @@ setloc_add_test(test_locate
           observer_test.cpp near_zero_test.cpp near_beacon_test.cpp distance_set_test.cpp
           set_observer_test.cpp
   LIBS setloc::setloc quadmath)
-# The engine's private set-inversion problem (src/locate/distance_problem.hpp).
+# The engine's private search box and prediction (src/locate/prediction.hpp).
 target_include_directories(test_locate PRIVATE ${PROJECT_SOURCE_DIR}/src/locate)
 # __float128 literals are a GNU extension.
 target_compile_options(test_locate PRIVATE -Wno-pedantic)

@@ -31,7 +31,7 @@ SeenFromOrigin seen_from_origin(std::uint64_t seed) {
                                                   Eigen::Vector3d(46.0, -14.0, -9.0)};
   std::mt19937_64 rng(seed);
   SeenFromOrigin p;
-  p.scene = simulate_stop(beacons, Eigen::Isometry3d::Identity(), 100.0, ErrorDraw::kUniform, &rng);
+  p.scene = simulate_stop(beacons, Pose(), 100.0, ErrorDraw::kUniform, &rng);
   for (int k = 0; k < 3; ++k) p.truth[k] = beacons[k].norm();
   return p;
 }

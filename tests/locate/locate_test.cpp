@@ -145,16 +145,17 @@ TEST(Locate, ExactAnglesGiveTheTrueCandidatePoseWithin1e6) {
     const int c = covering_candidate(r.stops[0], sim.association[0], sim.r[0]);
     ASSERT_GE(c, 0);
     const Candidate& cand = r.stops[0].candidates[c];
-    ASSERT_TRUE(cand.pose.has_value());
+    ASSERT_TRUE(cand.world_T_vehicle.has_value());
     // Only a component proven to hold one solution has "the" pose: near the
     // danger cylinder two roots can share a component, and Newton may pick either.
     if (cand.uniqueness != Uniqueness::kProven) continue;
     ASSERT_TRUE(cand.newton_converged);
     ++checked;
-    const Eigen::Isometry3d& truth = sim.world_T_vehicle[0];
-    EXPECT_LT((cand.pose->position - truth.translation()).norm(), 1e-6);
-    EXPECT_LT(Eigen::AngleAxisd(cand.pose->rotation.transpose() * truth.linear()).angle(), 1e-6);
-    EXPECT_LT((cand.pose->r - sim.r[0]).norm(), 1e-6);
+    const Pose& truth = sim.world_T_vehicle[0];
+    const Pose& pose = *cand.world_T_vehicle;
+    EXPECT_LT((pose.translation() - truth.translation()).norm(), 1e-6);
+    EXPECT_LT(Eigen::AngleAxisd(pose.rotation().transpose() * truth.rotation()).angle(), 1e-6);
+    EXPECT_LT((cand.r - sim.r[0]).norm(), 1e-6);
   }
   // Components near the danger cylinder stay unproven (about 1 in 5 here).
   EXPECT_GT(checked, scaled(2000) * 75 / 100);
@@ -274,9 +275,9 @@ TEST(Locate, ASensorOnTheDangerCylinderGivesAStatusNotNaN) {
   for (int k = 0; k < 3; ++k) truth[k] = (s.beacons[k] - sensor).norm();
   EXPECT_GE(covering_candidate(r.stops[0], {0, 1, 2}, truth), 0);
   for (const auto& c : r.stops[0].candidates) {
-    ASSERT_TRUE(c.pose.has_value());
-    EXPECT_TRUE(c.pose->position.allFinite());
-    EXPECT_TRUE(c.pose->rotation.allFinite());
+    ASSERT_TRUE(c.world_T_vehicle.has_value());
+    EXPECT_TRUE(c.world_T_vehicle->translation().allFinite());
+    EXPECT_TRUE(c.world_T_vehicle->rotation().allFinite());
   }
 }
 
@@ -307,8 +308,9 @@ TEST(LocatePlanar, SensorLevelWithTheBeaconsIsFlaggedCoveredAndFixedByGgt) {
     ASSERT_EQ(r.stops[0].planar_fixes.size(), 6u);
     for (const PlanarFix& f : r.stops[0].planar_fixes) {
       if (f.association != sim.association[0] || !f.ok) continue;
-      EXPECT_TRUE(f.pose.position.allFinite());
-      if ((f.pose.position - sim.world_T_vehicle[0].translation()).norm() < 0.5) ++good_fix;
+      EXPECT_TRUE(f.world_T_vehicle.translation().allFinite());
+      if ((f.world_T_vehicle.translation() - sim.world_T_vehicle[0].translation()).norm() < 0.5)
+        ++good_fix;
     }
   }
   EXPECT_EQ(planar, n) << "every elevation is within its bound of zero";

@@ -58,7 +58,7 @@ TEST(Measurement, PairCosinesAreNotMuchWiderThanTheErrorBoundsImply) {
 TEST(Measurement, AssociationsPickThePairCosinesOfTheirBeaconPairs) {
   StopIntervals s;
   for (int m = 0; m < 3; ++m)
-    for (int n = 0; n < 3; ++n) s.a[m][n] = Interval(10.0 * std::min(m, n) + std::max(m, n));
+    for (int n = 0; n < 3; ++n) s.a(m, n) = Interval(10.0 * std::min(m, n) + std::max(m, n));
   // association (1, 2, 0): beacon 0 <-> m1, beacon 1 <-> m2, beacon 2 <-> m0
   const auto a = s.for_association({1, 2, 0});
   EXPECT_EQ(a[0], Interval(12.0));  // pair (0,1) -> measurements (1,2)

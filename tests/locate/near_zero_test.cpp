@@ -9,8 +9,8 @@
 #include <cmath>
 #include <random>
 
-#include "distance_problem.hpp"
 #include "locate_testing.hpp"
+#include "prediction.hpp"
 #include "setloc/locate/certificate.hpp"
 #include "setloc/locate/distance_constraint.hpp"
 #include "setloc/locate/distance_set.hpp"
@@ -20,7 +20,7 @@ namespace setloc {
 namespace {
 
 using quad = __float128;
-using locate_detail::Box3;
+
 using testing::scaled;
 
 // g(ri, rj) = (ri^2 + rj^2 - d2) / (ri rj) in 113-bit arithmetic: within
@@ -191,7 +191,7 @@ TEST(NearZero, ProjectionAndRangeHoldEverySampledSolutionOnBoxesTouchingZero) {
 // 113-bit arithmetic from the double distances (so that the double point r
 // is a solution), widened by a random amount.
 struct NearScene {
-  std::array<Interval, 3> a, d2;
+  IVector3 a, d2;
   std::array<double, 3> d2_point{};
   Eigen::Vector3d r;
 };
@@ -223,9 +223,9 @@ NearScene near_scene(std::mt19937_64& rng) {
   }
 }
 
-Box3 box_around(const NearScene& s, int kind, std::mt19937_64& rng) {
+DistanceBox box_around(const NearScene& s, int kind, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  Box3 x;
+  DistanceBox x;
   for (int k = 0; k < 3; ++k) {
     const double w = std::ldexp(u(rng), -static_cast<int>(rng() % 14)) * 10.0;
     x[k] = Interval(std::fmax(0.0, s.r[k] - w * u(rng)), s.r[k] + w * u(rng));
@@ -237,7 +237,7 @@ Box3 box_around(const NearScene& s, int kind, std::mt19937_64& rng) {
   return x;
 }
 
-bool holds(const Box3& x, const Eigen::Vector3d& r) {
+bool holds(const DistanceBox& x, const Eigen::Vector3d& r) {
   return !x.is_empty() && x[0].contains(r[0]) && x[1].contains(r[1]) && x[2].contains(r[2]);
 }
 
@@ -260,18 +260,18 @@ TEST(NearZero, EveryTestContractorAndSeparatorKeepsTheTruthOnBoxesTouchingTheBea
     const DistanceSet set(s.a, s.d2);
     const NaturalDistanceTest natural(set);
     const sivia::Hc4<3> hc4 = distance_hc4(set);
-    const Box3 x = box_around(s, trial % 4, rng);
+    const DistanceBox x = box_around(s, trial % 4, rng);
     // The distance set's contractor, test and separator (contract mode), the
     // paper's natural test (bisect) and HC4.
-    Box3 y = x;
+    DistanceBox y = x;
     set.contract(y);
     if (!holds(y, s.r)) ++lost;
     if (set.test(x) == sivia::Verdict::kOutside) ++lost;
     if (set.test(y) == sivia::Verdict::kOutside) ++lost;
-    Box3 z = x;
+    DistanceBox z = x;
     if (set.separate(z) == sivia::Verdict::kOutside || !holds(z, s.r)) ++lost;
     if (natural.test(x) == sivia::Verdict::kOutside) ++lost;
-    Box3 h = x;
+    DistanceBox h = x;
     hc4.contract(h);
     if (!holds(h, s.r) || hc4.test(h) == sivia::Verdict::kOutside) ++lost;
     // "inside" is a proof: every point of the box is a solution.
@@ -298,7 +298,7 @@ TEST(NearZero, PavingsOfBoxesTouchingTheBeaconCoverTheTruthWithEveryMethod) {
     const NearScene s = near_scene(rng);
     const DistanceSet set(s.a, s.d2);
     const sivia::Hc4<3> hc4 = distance_hc4(set);
-    Box3 x;
+    DistanceBox x;
     for (int k = 0; k < 3; ++k) x[k] = Interval(std::fmax(0.0, s.r[k] - 2.0), s.r[k] + 2.0);
     x[0] = Interval(0.0, x[0].hi());
     sivia::PaverOptions po;
@@ -324,8 +324,8 @@ TEST(NearZero, KrawczykNeverClaimsNoSolutionNextToABeacon) {
   int wrong = 0, proven = 0;
   for (int trial = 0; trial < scaled(4000); ++trial) {
     const NearScene s = near_scene(rng);
-    const Box3 x = box_around(s, trial % 4, rng);
-    std::array<Interval, 3> hull{x[0], x[1], x[2]};
+    const DistanceBox x = box_around(s, trial % 4, rng);
+    DistanceBox hull = x;
     if (trial % 2)
       hull[0] = Interval(s.r[0] * 0.5, s.r[0] * 1.5);  // away from 0, holding the truth
     const Uniqueness u = krawczyk_distances(hull, s.a, s.d2);
@@ -341,8 +341,8 @@ TEST(NearZero, PredictionHoldsEverySampledMoveAndStaysNonNegative) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int failures = 0;
   for (int trial = 0; trial < scaled(50000); ++trial) {
-    Box3 r;
-    std::array<Interval, 3> c;
+    DistanceBox r;
+    IVector3 c;
     for (int k = 0; k < 3; ++k) {
       const double lo = trial % 3 == 0 ? 0.0 : 3.0 * u(rng);
       r[k] = trial % 5 == 0 ? Interval(lo) : Interval(lo, lo + 3.0 * u(rng));
@@ -353,7 +353,7 @@ TEST(NearZero, PredictionHoldsEverySampledMoveAndStaysNonNegative) {
     const Interval delta =
         trial % 4 == 0 ? Interval(odo) : locate_detail::odometry_interval(odo, 0.01);
     const Interval alpha = trial % 2 ? Interval(0.0) : decimal_bound(0.8 * u(rng));
-    const Box3 p = locate_detail::predict(r, c, delta, alpha);
+    const DistanceBox p = locate_detail::predict(r, c, delta, alpha);
     for (int k = 0; k < 3; ++k) {
       if (p[k].is_empty() || p[k].lo() < 0.0) ++failures;
       for (int s = 0; s < 30; ++s) {

@@ -77,16 +77,60 @@ TEST(Pose, ExactAnglesGiveTheTruePoseWithin1e6) {
     // Newton from a start 5% off the truth
     const auto r = newton_distances(a, squared_distances(s), sim.r[0] * 1.05);
     ASSERT_TRUE(r.has_value());
-    const Pose pose = vehicle_pose(world_T_sensor_from_distances(s.beacons, dirs, m, *r),
-                                   s.sensor_in_vehicle, *r, m);
-    worst_pos = std::fmax(worst_pos, (pose.position - sim.world_T_vehicle[0].translation()).norm());
+    const Pose pose =
+        world_T_vehicle(world_T_sensor_from_distances(s.beacons, dirs, m, *r), s.sensor_in_vehicle);
+    worst_pos =
+        std::fmax(worst_pos, (pose.translation() - sim.world_T_vehicle[0].translation()).norm());
     worst_rot =
-        std::fmax(worst_rot, rotation_angle(pose.rotation, sim.world_T_vehicle[0].linear()));
-    ASSERT_LT((pose.rotation * pose.rotation.transpose() - Eigen::Matrix3d::Identity()).norm(),
+        std::fmax(worst_rot, rotation_angle(pose.rotation(), sim.world_T_vehicle[0].rotation()));
+    ASSERT_LT((pose.rotation() * pose.rotation().transpose() - Eigen::Matrix3d::Identity()).norm(),
               1e-12);
   }
   EXPECT_LT(worst_pos, 1e-6);
   EXPECT_LT(worst_rot, 1e-6);
+}
+
+TEST(Pose, ComposeInverseAndActAreThoseOfTheRigidTransform) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 10000; ++i) {
+    const Pose a_T_b = Pose::from_rpy_deg({170 * u(rng), 85 * u(rng), 170 * u(rng)},
+                                          {10 * u(rng), 10 * u(rng), 10 * u(rng)});
+    const Pose b_T_c = Pose::from_rpy_deg({170 * u(rng), 85 * u(rng), 170 * u(rng)},
+                                          {10 * u(rng), 10 * u(rng), 10 * u(rng)});
+    const Eigen::Vector3d x_c(u(rng), u(rng), u(rng));
+    // composition acts as the two transforms in turn, and agrees with Eigen's isometries
+    EXPECT_LT(((a_T_b * b_T_c) * x_c - a_T_b * (b_T_c * x_c)).norm(), 1e-12);
+    EXPECT_LT(((a_T_b * b_T_c) * x_c - a_T_b.isometry() * (b_T_c.isometry() * x_c)).norm(), 1e-12);
+    // the inverse undoes it on both sides
+    EXPECT_LT((a_T_b.inverse() * (a_T_b * x_c) - x_c).norm(), 1e-12);
+    const Pose id = a_T_b * a_T_b.inverse();
+    EXPECT_LT((id.rotation() - Eigen::Matrix3d::Identity()).norm(), 1e-14);
+    EXPECT_LT(id.translation().norm(), 1e-13);
+    // derived views: the quaternion (w >= 0) and roll/pitch/yaw give back the rotation
+    const Eigen::Quaterniond q = a_T_b.quaternion();
+    EXPECT_GE(q.w(), 0.0);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+    EXPECT_LT((q.toRotationMatrix() - a_T_b.rotation()).norm(), 1e-14);
+    EXPECT_LT((rotation_from_rpy_deg(a_T_b.rpy_deg()) - a_T_b.rotation()).norm(), 1e-12);
+  }
+}
+
+TEST(Pose, IdentityAndGimbalLockByName) {
+  const Pose id;
+  EXPECT_EQ(id.rotation(), Eigen::Matrix3d::Identity());
+  EXPECT_EQ(id.translation(), Eigen::Vector3d::Zero());
+  EXPECT_EQ(id.quaternion().w(), 1.0);
+  EXPECT_EQ(id.rpy_deg(), Eigen::Vector3d::Zero());
+  // a half turn about z: the quaternion is (0, 0, 0, 1) up to sign, chosen with w >= 0
+  const Pose half = Pose::from_rpy_deg({0.0, 0.0, 180.0}, Eigen::Vector3d::Zero());
+  EXPECT_GE(half.quaternion().w(), 0.0);
+  EXPECT_NEAR(std::fabs(half.quaternion().z()), 1.0, 1e-15);
+  // pitch 90 deg: the whole turn is put in yaw, and the rotation is kept
+  const Pose lock = Pose::from_rpy_deg({20.0, 90.0, 30.0}, Eigen::Vector3d::Zero());
+  EXPECT_EQ(lock.rpy_deg()[0], 0.0);
+  EXPECT_NEAR(lock.rpy_deg()[1], 90.0, 1e-6);
+  EXPECT_LT((rotation_from_rpy_deg(lock.rpy_deg()) - lock.rotation()).norm(), 1e-6);
 }
 
 TEST(Pose, MountingTransformsRoundTrip) {
@@ -96,10 +140,12 @@ TEST(Pose, MountingTransformsRoundTrip) {
     Mounting m;
     m.translation = {u(rng), u(rng), u(rng)};
     m.rpy_deg = {170 * u(rng), 80 * u(rng), 170 * u(rng)};
-    const Eigen::Isometry3d T = vehicle_T_sensor(m);
+    const Pose T = vehicle_T_sensor(m);
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));
     EXPECT_LT((T.inverse() * (T * p) - p).norm(), 1e-14);
-    EXPECT_LT((rpy_deg_from_rotation(T.linear()) - m.rpy_deg).norm(), 1e-9);
+    EXPECT_LT((T.rpy_deg() - m.rpy_deg).norm(), 1e-9);
+    // the same transform as Eigen's isometry
+    EXPECT_LT(((T.isometry() * p) - T * p).norm(), 1e-15);
   }
 }
 
@@ -116,17 +162,17 @@ TEST(PoseEnclosure, HoldsTheTruePoseForErrorsAnywhereInTheBounds) {
       const SimulatedScene sim = simulate_scene(o, &rng);
       const Scene& s = sim.scene;
       const StopIntervals si = stop_intervals(s.stops[0], s);
-      IVec3 r;
+      DistanceBox r;
       for (int k = 0; k < 3; ++k) r[k] = Interval(sim.r[0][k] - 0.05, sim.r[0][k] + 0.05);
-      const PoseEnclosure e =
-          enclose_pose(s.beacons, si.directions, sim.association[0], r, s.sensor_in_vehicle);
-      const Eigen::Isometry3d& truth = sim.world_T_vehicle[0];
+      const PoseEnclosure e = enclose_pose(enclosure_frames(s.beacons, s.sensor_in_vehicle),
+                                           si.directions, sim.association[0], r);
+      const Pose& truth = sim.world_T_vehicle[0];
       for (int i = 0; i < 3; ++i) {
         if (!e.position[i].contains(truth.translation()[i])) ++failures;
         for (int j = 0; j < 3; ++j)
-          if (!e.rotation[i][j].contains(truth.linear()(i, j))) ++failures;
+          if (!e.rotation(i, j).contains(truth.rotation()(i, j))) ++failures;
       }
-      const Eigen::Vector3d rpy = rpy_deg_from_rotation(truth.linear());
+      const Eigen::Vector3d rpy = truth.rpy_deg();
       for (int i = 0; i < 3; ++i)
         if (!e.rpy_deg[i].contains(rpy[i])) ++failures;
       // Tight as well as guaranteed: within 5x (+10 cm, + the lever arm of the
@@ -166,7 +212,7 @@ TEST(Certificate, ProvesUniquenessOnASmallBoxAroundAnIsolatedRoot) {
     const StopIntervals si = stop_intervals(s.stops[0], s);
     const auto a = si.for_association(sim.association[0]);
     const auto d2 = squared_beacon_distances(s);
-    std::array<Interval, 3> x;
+    DistanceBox x;
     for (int k = 0; k < 3; ++k) x[k] = Interval(sim.r[0][k] - 0.5, sim.r[0][k] + 0.5);
     const Uniqueness u = krawczyk_distances(x, a, d2);
     if (u == Uniqueness::kProven) ++proven;
@@ -181,7 +227,7 @@ TEST(Certificate, ReportsNoSolutionForABoxFarFromEveryRoot) {
   std::mt19937_64 rng(6);
   const SimulatedScene sim = simulate_scene({}, &rng);
   const StopIntervals si = stop_intervals(sim.scene.stops[0], sim.scene);
-  std::array<Interval, 3> x;
+  DistanceBox x;
   for (int k = 0; k < 3; ++k) x[k] = Interval(sim.r[0][k] + 20.0, sim.r[0][k] + 20.5);
   EXPECT_NE(krawczyk_distances(x, si.for_association(sim.association[0]),
                                squared_beacon_distances(sim.scene)),

@@ -6,8 +6,8 @@
 
 #include <random>
 
-#include "distance_problem.hpp"
 #include "locate_testing.hpp"
+#include "prediction.hpp"
 #include "setloc/simulation.hpp"
 
 namespace setloc {

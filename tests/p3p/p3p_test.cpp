@@ -85,11 +85,13 @@ double rotation_error(const Matrix3d& a, const Matrix3d& b) {
   return std::abs(d.angle());
 }
 
-Vector3d centre_of(const P3PPose& p) { return -p.R_sensor_world.transpose() * p.t_sensor_world; }
+Vector3d centre_of(const P3PPose& p) {
+  return -p.sensor_T_world.rotation().transpose() * p.sensor_T_world.translation();
+}
 
 bool pose_matches(const P3PPose& p, const Scene& s, double tol) {
   const Vector3d true_centre = -s.R_sensor_world.transpose() * s.t_sensor_world;
-  return rotation_error(p.R_sensor_world, s.R_sensor_world) <= tol &&
+  return rotation_error(p.sensor_T_world.rotation(), s.R_sensor_world) <= tol &&
          (centre_of(p) - true_centre).norm() <= tol;
 }
 
@@ -124,17 +126,18 @@ void expect_valid_solutions(const Points& bearings, const Points& world,
   double scale = 0.0;
   for (const Vector3d& x : world) scale = std::max(scale, x.norm());
   for (const P3PPose& p : poses) {
-    ASSERT_TRUE(p.R_sensor_world.allFinite() && p.t_sensor_world.allFinite() &&
-                p.lambda.allFinite());
+    ASSERT_TRUE(p.sensor_T_world.rotation().allFinite() &&
+                p.sensor_T_world.translation().allFinite() && p.lambda.allFinite());
     EXPECT_GT(p.lambda.minCoeff(), 0.0);
     EXPECT_LE(max_relative_residual(bearings, world, p.lambda), kResidualTolerance);
-    EXPECT_LE((p.R_sensor_world.transpose() * p.R_sensor_world - Matrix3d::Identity())
+    EXPECT_LE((p.sensor_T_world.rotation().transpose() * p.sensor_T_world.rotation() -
+               Matrix3d::Identity())
                   .cwiseAbs()
                   .maxCoeff(),
               1e-12);
-    EXPECT_NEAR(p.R_sensor_world.determinant(), 1.0, 1e-12);
+    EXPECT_NEAR(p.sensor_T_world.rotation().determinant(), 1.0, 1e-12);
     for (int i = 0; i < 3; ++i) {
-      const Vector3d x = p.R_sensor_world * world[i] + p.t_sensor_world;
+      const Vector3d x = p.sensor_T_world.rotation() * world[i] + p.sensor_T_world.translation();
       EXPECT_LE((x - p.lambda[i] * bearings[i]).norm(), 1e-8 * std::max(1.0, scale));
     }
   }
@@ -301,7 +304,7 @@ TEST(P3P, NonUnitBearingsGiveLambdasThatScaleTheirBearings) {
   expect_valid_solutions(scaled, s.world, poses);
   for (const P3PPose& p : poses) {
     for (int i = 0; i < 3; ++i) {
-      const Vector3d x = p.R_sensor_world * s.world[i] + p.t_sensor_world;
+      const Vector3d x = p.sensor_T_world.rotation() * s.world[i] + p.sensor_T_world.translation();
       EXPECT_NEAR(x.norm(), p.lambda[i] * k[i], 1e-9 * x.norm());
     }
   }
@@ -318,7 +321,7 @@ TEST(P3P, TinyAndHugeBearingVectorsAreSolved) {
   ASSERT_TRUE(contains_true_pose(poses, s, 1e-9));
   for (const P3PPose& p : poses) {
     for (int i = 0; i < 3; ++i) {
-      const Vector3d x = p.R_sensor_world * s.world[i] + p.t_sensor_world;
+      const Vector3d x = p.sensor_T_world.rotation() * s.world[i] + p.sensor_T_world.translation();
       EXPECT_NEAR(x.norm(), p.lambda[i] * k[i], 1e-9 * x.norm());
     }
   }
@@ -412,8 +415,8 @@ TEST(P3P, DenseScanFindsNoPositiveRootThatTheSolverMisses) {
 }
 
 bool same_pose(const P3PPose& a, const P3PPose& b) {
-  return a.R_sensor_world == b.R_sensor_world && a.t_sensor_world == b.t_sensor_world &&
-         a.lambda == b.lambda;
+  return a.sensor_T_world.rotation() == b.sensor_T_world.rotation() &&
+         a.sensor_T_world.translation() == b.sensor_T_world.translation() && a.lambda == b.lambda;
 }
 
 TEST(P3P, SixAssociationsAreExactlyTheUnionOfThePerAssociationCalls) {
@@ -515,8 +518,8 @@ TEST(P3P, NearlyCollinearWorldPointsGiveOnlyValidSolutions) {
         s.bearings[i] = (s.R_sensor_world * s.world[i] + s.t_sensor_world).normalized();
       p3p(s.bearings, s.world, &poses);
       for (const P3PPose& p : poses) {
-        ASSERT_TRUE(p.R_sensor_world.allFinite() && p.t_sensor_world.allFinite() &&
-                    p.lambda.allFinite());
+        ASSERT_TRUE(p.sensor_T_world.rotation().allFinite() &&
+                    p.sensor_T_world.translation().allFinite() && p.lambda.allFinite());
         EXPECT_LE(max_relative_residual(s.bearings, s.world, p.lambda), kResidualTolerance);
       }
     }

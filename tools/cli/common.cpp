@@ -16,7 +16,7 @@ namespace setloc::cli {
 FilePtr open_input(const std::string& name) {
   if (name.empty() || name == "-") return FilePtr(stdin);
   std::FILE* f = std::fopen(name.c_str(), "rb");
-  if (!f) throw InputError(name + ": cannot open: " + std::strerror(errno));
+  if (!f) throw InvalidInput(name + ": cannot open: " + std::strerror(errno));
   return FilePtr(f);
 }
 
@@ -33,8 +33,8 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     const std::string_view item = rest.substr(0, comma);
     const auto v = parse_number(item);
     if (!v || !std::isfinite(*v)) {
-      throw InputError(what + ": item " + std::to_string(index + 1) + " ('" + std::string(item) +
-                       "') is not a finite number");
+      throw InvalidInput(what + ": item " + std::to_string(index + 1) + " ('" + std::string(item) +
+                         "') is not a finite number");
     }
     out.push_back(*v);
     ++index;

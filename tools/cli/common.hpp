@@ -15,13 +15,13 @@ struct FileCloser {
 };
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
-// stdin for "-" or ""; throws InputError naming the file when it cannot be opened.
+// stdin for "-" or ""; throws InvalidInput naming the file when it cannot be opened.
 FilePtr open_input(const std::string& name);
 
 // The name used in messages: "<stdin>" for "-".
 std::string display_name(const std::string& name);
 
-// "1,2.5,-3" -> numbers; throws InputError "<what>: ..." on anything else.
+// "1,2.5,-3" -> numbers; throws InvalidInput "<what>: ..." on anything else.
 std::vector<double> parse_number_list(const std::string& text, const std::string& what);
 
 // Caps TBB's parallelism for the lifetime of the object (0 or less: all cores).

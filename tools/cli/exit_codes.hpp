@@ -1,8 +1,7 @@
 // Exit codes of the setloc command (docs/cli.md, "Exit codes").
 #pragma once
 
-#include <stdexcept>
-#include <string>
+#include "setloc/error.hpp"
 
 namespace setloc::cli {
 
@@ -13,10 +12,7 @@ enum ExitCode : int {
   kExitIncomplete = 3,  // a resource limit was hit; partial results printed
 };
 
-// Unusable input: the message names the file, line or JSON path and what is wrong.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// Unusable input is setloc::InvalidInput (setloc/error.hpp), whose message names the
+// file, line or JSON path and what is wrong: exit code kExitBadInput.
 
 }  // namespace setloc::cli

@@ -134,12 +134,12 @@ void write_png(cairo_surface_t* recording, int width, int height, const std::str
   }
   cairo_surface_destroy(image);
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw InputError(path + ": cannot write: " + std::strerror(errno));
+  if (!f) throw InvalidInput(path + ": cannot write: " + std::strerror(errno));
   PngError error;
   const bool ok = write_png_rows(f, width, height, o.grey, o.compression, rows, &error);
   const bool closed = std::fclose(f) == 0;
-  if (!ok) throw InputError(path + ": cannot write the PNG: " + error.message);
-  if (!closed) throw InputError(path + ": cannot write: " + std::strerror(errno));
+  if (!ok) throw InvalidInput(path + ": cannot write the PNG: " + error.message);
+  if (!closed) throw InvalidInput(path + ": cannot write: " + std::strerror(errno));
 }
 
 bool ends_with(const std::string& s, const char* tail) {
@@ -496,7 +496,7 @@ void Figure::write(const std::string& path, FigureFormat format, const PngOption
   const cairo_status_t status = cairo_surface_status(out);
   cairo_surface_destroy(out);
   if (status != CAIRO_STATUS_SUCCESS) {
-    throw InputError(path + ": cannot write: " + cairo_status_to_string(status));
+    throw InvalidInput(path + ": cannot write: " + cairo_status_to_string(status));
   }
 }
 

@@ -160,7 +160,7 @@ class Figure {
   double legend(double x, double y, const std::vector<LegendEntry>& entries, double size = 11.0);
   double legend_width(const std::vector<LegendEntry>& entries, double size = 11.0);
 
-  // Throws InputError naming the path when it cannot be written.
+  // Throws InvalidInput naming the path when it cannot be written.
   void write(const std::string& path, FigureFormat format, const PngOptions& png = {}) const;
 
  private:

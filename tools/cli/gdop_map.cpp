@@ -113,9 +113,10 @@ Grid grid_of(const GdopOptions& o) {
     r.height = std::max(2, static_cast<int>(std::lround(800.0 * h / longest)));
   }
   if (r.width < 2 || r.height < 2 || r.width > kMaxPixels || r.height > kMaxPixels) {
-    throw InputError(std::string(o.width > 0 ? "--size" : "--resolution") + ": the map would be " +
-                     std::to_string(r.width) + " x " + std::to_string(r.height) +
-                     " pixels (each side must be 2 to " + std::to_string(kMaxPixels) + ")");
+    throw InvalidInput(std::string(o.width > 0 ? "--size" : "--resolution") +
+                       ": the map would be " + std::to_string(r.width) + " x " +
+                       std::to_string(r.height) + " pixels (each side must be 2 to " +
+                       std::to_string(kMaxPixels) + ")");
   }
   return r;
 }
@@ -123,47 +124,47 @@ Grid grid_of(const GdopOptions& o) {
 void check_options(const GdopOptions& o) {
   const int need = gdop::beacons_used(o.model);
   if (static_cast<int>(o.beacons.size()) < need) {
-    throw InputError("--beacons: --model " + std::string(gdop::to_string(o.model)) + " needs " +
-                     std::to_string(need) + " beacons, got " + std::to_string(o.beacons.size()));
+    throw InvalidInput("--beacons: --model " + std::string(gdop::to_string(o.model)) + " needs " +
+                       std::to_string(need) + " beacons, got " + std::to_string(o.beacons.size()));
   }
   for (int i = 0; i < need; ++i) {
     for (int j = i + 1; j < need; ++j) {
       if (o.beacons[i].x == o.beacons[j].x && o.beacons[i].y == o.beacons[j].y) {
-        throw InputError("--beacons: beacons " + std::to_string(i + 1) + " and " +
-                         std::to_string(j + 1) + " coincide");
+        throw InvalidInput("--beacons: beacons " + std::to_string(i + 1) + " and " +
+                           std::to_string(j + 1) + " coincide");
       }
     }
   }
   if (o.region) {
     const auto& r = *o.region;
     if (!(r[2] > r[0] && r[3] > r[1])) {
-      throw InputError("--region: expected X0,Y0,X1,Y1 with X1 > X0 and Y1 > Y0");
+      throw InvalidInput("--region: expected X0,Y0,X1,Y1 with X1 > X0 and Y1 > Y0");
     }
   }
   if (o.width > 0 && o.resolution > 0.0) {
-    throw InputError("--size and --resolution: give one of them, not both");
+    throw InvalidInput("--size and --resolution: give one of them, not both");
   }
   if (!(o.resolution >= 0.0) || !std::isfinite(o.resolution)) {
-    throw InputError("--resolution: must be a positive number (world units per pixel)");
+    throw InvalidInput("--resolution: must be a positive number (world units per pixel)");
   }
   const GdopQuantity q = resolved_quantity(o);
   if (q == GdopQuantity::kHeading && o.model != gdop::Model::kTriangulation) {
-    throw InputError("--quantity heading: only --model triangulation estimates the heading");
+    throw InvalidInput("--quantity heading: only --model triangulation estimates the heading");
   }
   if (!(o.sigma_deg > 0.0) || !std::isfinite(o.sigma_deg)) {
-    throw InputError("--sigma-deg: must be a positive number of degrees");
+    throw InvalidInput("--sigma-deg: must be a positive number of degrees");
   }
   if (!(o.sigma_range > 0.0) || !std::isfinite(o.sigma_range)) {
-    throw InputError("--sigma-range: must be a positive number");
+    throw InvalidInput("--sigma-range: must be a positive number");
   }
   if (o.scale_min && !(*o.scale_min > 0.0 && std::isfinite(*o.scale_min))) {
-    throw InputError("--scale-min: must be positive (the colour scale is logarithmic)");
+    throw InvalidInput("--scale-min: must be positive (the colour scale is logarithmic)");
   }
   if (o.scale_max && !(*o.scale_max > 0.0 && std::isfinite(*o.scale_max))) {
-    throw InputError("--scale-max: must be positive (the colour scale is logarithmic)");
+    throw InvalidInput("--scale-max: must be positive (the colour scale is logarithmic)");
   }
   if (o.scale_min && o.scale_max && !(*o.scale_max > *o.scale_min)) {
-    throw InputError("--scale-max: must be larger than --scale-min");
+    throw InvalidInput("--scale-max: must be larger than --scale-min");
   }
 }
 
@@ -294,7 +295,7 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
   cmd->final_callback([=] {
     const std::vector<double> b = parse_number_list(*beacons_text, "--beacons");
     if (b.size() % 2 != 0 || b.size() < 4) {
-      throw InputError(
+      throw InvalidInput(
           "--beacons: expected X1,Y1,X2,Y2,... (an even count, at least 4 numbers), "
           "got " +
           std::to_string(b.size()) + " numbers");
@@ -304,8 +305,8 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
     if (region->count() > 0) {
       const std::vector<double> r = parse_number_list(*region_text, "--region");
       if (r.size() != 4) {
-        throw InputError("--region: expected 4 numbers X0,Y0,X1,Y1, got " +
-                         std::to_string(r.size()));
+        throw InvalidInput("--region: expected 4 numbers X0,Y0,X1,Y1, got " +
+                           std::to_string(r.size()));
       }
       options->region = std::array<double, 4>{r[0], r[1], r[2], r[3]};
     }
@@ -313,8 +314,8 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
       const std::vector<double> s = parse_number_list(*size_text, "--size");
       if (s.size() != 2 || s[0] != std::floor(s[0]) || s[1] != std::floor(s[1]) || s[0] < 2 ||
           s[1] < 2 || s[0] > kMaxPixels || s[1] > kMaxPixels) {
-        throw InputError("--size: expected W,H, two whole numbers of pixels from 2 to " +
-                         std::to_string(kMaxPixels));
+        throw InvalidInput("--size: expected W,H, two whole numbers of pixels from 2 to " +
+                           std::to_string(kMaxPixels));
       }
       options->width = static_cast<int>(s[0]);
       options->height = static_cast<int>(s[1]);
@@ -402,8 +403,8 @@ int run_gdop(const GdopOptions& o) {
   map.title = title_of(o, q);
   try {
     write_map(map, o.out, format_of(o.out, FigureFormat::kPng), {false, o.compression});
-  } catch (const InputError& e) {
-    throw InputError(std::string("--out: ") + e.what());
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("--out: ") + e.what());
   }
 
   std::printf("model,quantity,width,height,x0,y0,x1,y1,min,p1,median,p99,max,singular_pixels\n");

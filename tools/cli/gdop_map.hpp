@@ -41,7 +41,7 @@ struct GdopOptions {
 CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options);
 
 // Writes the PNG and prints a one-row CSV summary on standard output.
-// Throws InputError naming the option for unusable arguments.
+// Throws InvalidInput naming the option for unusable arguments.
 int run_gdop(const GdopOptions& options);
 
 }  // namespace setloc::cli

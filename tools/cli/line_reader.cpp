@@ -26,7 +26,7 @@ bool LineReader::read_header(std::string* line) {
   if (buf_.empty()) return false;
   std::size_t end = buf_.find('\n');
   if (end == std::string::npos) {
-    if (buf_.size() > kMaxLineBytes) throw InputError("line 1: header longer than 1 MiB");
+    if (buf_.size() > kMaxLineBytes) throw InvalidInput("line 1: header longer than 1 MiB");
     end = buf_.size();
   }
   *line = buf_.substr(0, end);

@@ -33,28 +33,35 @@ using nlohmann::json;
 
 json interval_json(const Interval& x) { return json::array({x.lo(), x.hi()}); }
 
-json ivec_json(const IVec3& v) {
+json ivec_json(const IVector3& v) {
   return json::array({interval_json(v[0]), interval_json(v[1]), interval_json(v[2])});
 }
 
+json box_json(const DistanceBox& b) {
+  return json::array({interval_json(b[0]), interval_json(b[1]), interval_json(b[2])});
+}
+
+json association_json(const Association& m) { return json::array({m[0], m[1], m[2]}); }
+
 json vec_json(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
 
-json pose_json(const Pose& p) {
+// world_T_vehicle with the distances and the association it was computed for.
+json pose_json(const Pose& world_T_vehicle, const Eigen::Vector3d& r, const Association& m) {
+  const Eigen::Matrix3d& R = world_T_vehicle.rotation();
+  const Eigen::Quaterniond q = world_T_vehicle.quaternion();
   json rot = json::array();
-  for (int i = 0; i < 3; ++i)
-    rot.push_back(json::array({p.rotation(i, 0), p.rotation(i, 1), p.rotation(i, 2)}));
-  return {{"position", vec_json(p.position)},
+  for (int i = 0; i < 3; ++i) rot.push_back(json::array({R(i, 0), R(i, 1), R(i, 2)}));
+  return {{"position", vec_json(world_T_vehicle.translation())},
           {"rotation", rot},
-          {"rpy_deg", vec_json(p.rpy_deg)},
-          {"quaternion",
-           json::array({p.quaternion.w(), p.quaternion.x(), p.quaternion.y(), p.quaternion.z()})},
-          {"r", vec_json(p.r)},
-          {"association", json::array({p.association[0], p.association[1], p.association[2]})}};
+          {"rpy_deg", vec_json(world_T_vehicle.rpy_deg())},
+          {"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})},
+          {"r", vec_json(r)},
+          {"association", association_json(m)}};
 }
 
 json candidate_json(const Candidate& c) {
-  json j = {{"association", json::array({c.association[0], c.association[1], c.association[2]})},
-            {"r_hull", ivec_json(c.r_hull)},
+  json j = {{"association", association_json(c.association)},
+            {"r_hull", box_json(c.r_hull)},
             {"boxes", c.boxes},
             {"volume", c.volume},
             {"holds_root", c.holds_root},
@@ -63,7 +70,7 @@ json candidate_json(const Candidate& c) {
             {"position_box", ivec_json(c.enclosure.position)},
             {"rpy_deg_box", ivec_json(c.enclosure.rpy_deg)}};
   if (c.parent >= 0) j["parent"] = c.parent;
-  if (c.pose) j["pose"] = pose_json(*c.pose);
+  if (c.world_T_vehicle) j["pose"] = pose_json(*c.world_T_vehicle, c.r, c.association);
   return j;
 }
 
@@ -97,10 +104,6 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     } else if (r.status == LocateStatus::kEmpty) {
       out.messages.push_back(where + r.message);
     }
-  } catch (const InputError& e) {
-    out.exit_code = kExitBadInput;
-    out.messages.push_back(where + e.what());
-    out.result = {{"status", "invalid"}, {"error", where + e.what()}};
   } catch (const InvalidInput& e) {
     out.exit_code = kExitBadInput;
     out.messages.push_back(where + e.what());
@@ -144,7 +147,7 @@ class JsonSink {
 
  private:
   [[noreturn]] void fail() const {
-    throw InputError("--output: cannot write " + path_ + ": " + std::strerror(errno));
+    throw InvalidInput("--output: cannot write " + path_ + ": " + std::strerror(errno));
   }
   std::string path_;
   std::FILE* file_ = nullptr;
@@ -159,10 +162,10 @@ int run_single(const LocateCommandOptions& options, std::FILE* in, const std::st
   while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) {
     text.append(buf, n);
     if (text.size() > (std::size_t{64} << 20))
-      throw InputError(name + ": scene larger than 64 MiB");
+      throw InvalidInput(name + ": scene larger than 64 MiB");
   }
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    throw InputError(name + ": empty input, expected a scene object");
+    throw InvalidInput(name + ": empty input, expected a scene object");
   const LocateOutput where = choose_output(options, isatty(fileno(stdout)) != 0);
   JsonSink sink(options.output);
   Outcome o = solve_text(text, options, name + ": ");
@@ -268,11 +271,10 @@ json result_to_json(const LocateResult& r) {
       js["planar"] = true;
       json fixes = json::array();
       for (const PlanarFix& f : s.planar_fixes) {
-        json jf = {
-            {"association", json::array({f.association[0], f.association[1], f.association[2]})},
-            {"status", f.ok ? "ok" : "singular"}};
+        json jf = {{"association", association_json(f.association)},
+                   {"status", f.ok ? "ok" : "singular"}};
         if (f.ok) {
-          jf["pose"] = pose_json(f.pose);
+          jf["pose"] = pose_json(f.world_T_vehicle, f.r, f.association);
           jf["reliability"] = f.reliability;
         }
         fixes.push_back(jf);
@@ -291,8 +293,8 @@ json result_to_json(const LocateResult& r) {
               {"empty_overturned", r.stats.empty_overturned},
               {"paving_ms", r.stats.paving_ms},
               {"total_ms", r.stats.total_ms}}}};
-  if (r.pose) {
-    j["pose"] = pose_json(*r.pose);
+  if (const Candidate* c = r.unique_candidate()) {
+    j["pose"] = pose_json(*r.world_T_vehicle, c->r, c->association);
     j["pose"]["stop"] = r.pose_stop;
   }
   if (!r.message.empty()) j["message"] = r.message;
@@ -367,7 +369,7 @@ int run_locate(const LocateCommandOptions& options) {
   FilePtr in = open_input(options.input);
   const std::string name = display_name(options.input);
   if (options.jsonl) {
-    if (!options.picture.empty()) throw InputError("--picture: not available with --jsonl");
+    if (!options.picture.empty()) throw InvalidInput("--picture: not available with --jsonl");
     return run_jsonl(options, in.get(), name);
   }
   return run_single(options, in.get(), name);

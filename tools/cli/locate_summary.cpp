@@ -17,11 +17,11 @@ std::string interval_text(const Interval& x) {
 
 // One line per component: "  x        14.819 m   [14.770, 14.868]".
 std::string components(const char* const names[3], const Eigen::Vector3d& value,
-                       const std::array<Interval, 3>& box, const char* unit) {
+                       const IVector3& box, const char* unit) {
   std::string out;
   for (int i = 0; i < 3; ++i) {
     char line[160];
-    const Interval& x = box[static_cast<std::size_t>(i)];
+    const Interval& x = box[i];
     std::snprintf(line, sizeof line, "  %-6s %10.3f %-3s [%.3f, %.3f]\n", names[i], value[i], unit,
                   x.lo(), x.hi());
     out += line;
@@ -33,24 +33,12 @@ std::string candidate_line(const Candidate& c) {
   static const char* const kXyz[3] = {"x", "y", "z"};
   std::string out = association_in_words(c.association) + "\n      position box";
   for (int i = 0; i < 3; ++i) {
-    out += std::string(" ") + kXyz[i] + " " +
-           interval_text(c.enclosure.position[static_cast<std::size_t>(i)]);
+    out += std::string(" ") + kXyz[i] + " " + interval_text(c.enclosure.position[i]);
   }
   return out + " m";
 }
 
 }  // namespace
-
-const Candidate* pose_candidate(const LocateResult& r) {
-  if (!r.pose) return nullptr;
-  if (r.pose_stop < 0 || static_cast<std::size_t>(r.pose_stop) >= r.stops.size()) return nullptr;
-  const StopResult& s = r.stops[static_cast<std::size_t>(r.pose_stop)];
-  if (s.candidates.size() == 1) return &s.candidates[0];
-  for (const Candidate& c : s.candidates) {
-    if (c.association == r.pose->association) return &c;
-  }
-  return nullptr;
-}
 
 std::string count_of(std::size_t n, const std::string& singular, const std::string& plural) {
   return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
@@ -100,17 +88,15 @@ std::string locate_summary(const LocateResult& r) {
              "; the stops above are what was done\n";
       break;
   }
-  if (r.pose) {
+  if (const Candidate* c = r.unique_candidate()) {
     static const char* const kXyz[3] = {"x", "y", "z"};
     static const char* const kRpy[3] = {"roll", "pitch", "yaw"};
-    const Pose& p = *r.pose;
+    const Pose& p = *r.world_T_vehicle;
     out += "pose at stop " + std::to_string(r.pose_stop) +
            " (world frame; [lo, hi]: every pose consistent with the data is inside)\n";
-    if (const Candidate* c = pose_candidate(r)) {
-      out += components(kXyz, p.position, c->enclosure.position, "m");
-      out += components(kRpy, p.rpy_deg, c->enclosure.rpy_deg, "deg");
-    }
-    out += "  " + association_in_words(p.association) + "\n";
+    out += components(kXyz, p.translation(), c->enclosure.position, "m");
+    out += components(kRpy, p.rpy_deg(), c->enclosure.rpy_deg, "deg");
+    out += "  " + association_in_words(c->association) + "\n";
   } else if (r.status == LocateStatus::kAmbiguous || r.status == LocateStatus::kIncomplete) {
     if (!r.stops.empty()) {
       const auto& cands = r.stops.back().candidates;

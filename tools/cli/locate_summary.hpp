@@ -12,10 +12,6 @@ namespace setloc::cli {
 
 std::string locate_summary(const LocateResult& result);
 
-// The candidate the pose came from: the one left at its stop, else the one
-// with the pose's association; nullptr without a pose.
-const Candidate* pose_candidate(const LocateResult& result);
-
 // "1 candidate", "2 candidates"; plural defaults to singular + "s".
 std::string count_of(std::size_t n, const std::string& singular, const std::string& plural = "");
 

@@ -34,7 +34,7 @@ struct MapFigure {
 
 // Rasters smaller than min_map_pixels on their long side are enlarged by an
 // integer factor so that the labels keep their size against the map. Throws
-// InputError naming the path when it cannot be written.
+// InvalidInput naming the path when it cannot be written.
 void write_map(const MapFigure& map, const std::string& path, FigureFormat format,
                const PngOptions& png, int min_map_pixels = 480);
 

@@ -46,7 +46,8 @@ std::pair<Range, Range> square(Range u, Range v, double pad, double minimum) {
 // Where the vehicle was at a stop according to one candidate: its pose, else
 // the centre of its position box.
 std::array<double, 2> position_of(const Candidate& c) {
-  if (c.pose) return {c.pose->position.x(), c.pose->position.y()};
+  if (c.world_T_vehicle)
+    return {c.world_T_vehicle->translation().x(), c.world_T_vehicle->translation().y()};
   return {c.enclosure.position[0].mid(), c.enclosure.position[1].mid()};
 }
 
@@ -80,13 +81,13 @@ void draw_beacons(const Plot& p, const Scene& scene) {
 }
 
 void draw_final_pose(Figure& f, const Plot& p, const LocateResult& r) {
-  if (!r.pose) return;
-  if (const Candidate* c = pose_candidate(r)) {
-    const auto& box = c->enclosure.position;
-    p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), kNone, {kFinal, 1.6});
-  }
-  const double yaw = r.pose->rpy_deg[2] * std::numbers::pi / 180.0;
-  const double x = p.X(r.pose->position.x()), y = p.Y(r.pose->position.y());
+  const Candidate* c = r.unique_candidate();
+  if (!c) return;
+  const auto& box = c->enclosure.position;
+  p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), kNone, {kFinal, 1.6});
+  const Pose& pose = *r.world_T_vehicle;
+  const double yaw = pose.rpy_deg()[2] * std::numbers::pi / 180.0;
+  const double x = p.X(pose.translation().x()), y = p.Y(pose.translation().y());
   f.arrow(x, y, x + 34.0 * std::cos(yaw), y - 34.0 * std::sin(yaw), {kFinal, 2.2}, 10.0);
   f.disc(x, y, 3.2, kFinal, {kWhite, 0.8});
 }
@@ -139,7 +140,7 @@ void draw_stop_row(Figure& f, const StopResult& stop, std::size_t index, double 
                           {sv.lo, sv.hi, "r" + std::to_string(b) + " (m)"});
     for (std::size_t ci = 0; ci < stop.candidates.size(); ++ci) {
       const Candidate& c = stop.candidates[ci];
-      for (const RBox& box : c.box_list) {
+      for (const DistanceBox& box : c.box_list) {
         p.box(box[a].lo(), box[a].hi(), box[b].lo(), box[b].hi(), palette(ci).alpha(0.6),
               {palette(ci), 0.3});
       }
@@ -202,7 +203,7 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
                           ? "path over the stops (odometry moves)"
                           : "paths of the " + count_of(paths.size(), "candidate") + " left"});
   }
-  if (r.pose) {
+  if (r.world_T_vehicle) {
     legend.push_back({Swatch::kArrow, kFinal,
                       "final pose at stop " + std::to_string(r.pose_stop) + ", heading"});
     legend.push_back({Swatch::kFrame, kFinal, "its guaranteed position box"});
@@ -218,11 +219,11 @@ void write_locate_picture(const std::string& path, FigureFormat format, const Sc
 
   f.title("setloc locate: " + picture_status(r), 0.5 * f.width(), 14.0);
   std::string second;
-  if (r.pose) {
-    const Pose& p = *r.pose;
-    second = "pose at stop " + std::to_string(r.pose_stop) + ": x " + fixed(p.position.x(), 3) +
-             " m, y " + fixed(p.position.y(), 3) + " m, z " + fixed(p.position.z(), 3) +
-             " m, yaw " + fixed(p.rpy_deg[2], 2) + "\u00b0";
+  if (r.world_T_vehicle) {
+    const Eigen::Vector3d& t = r.world_T_vehicle->translation();
+    second = "pose at stop " + std::to_string(r.pose_stop) + ": x " + fixed(t.x(), 3) + " m, y " +
+             fixed(t.y(), 3) + " m, z " + fixed(t.z(), 3) + " m, yaw " +
+             fixed(r.world_T_vehicle->rpy_deg()[2], 2) + "\u00b0";
   } else {
     second = r.message.empty() ? "no pose" : r.message;
   }

@@ -15,7 +15,7 @@
 namespace setloc::cli {
 
 // Needs the boxes: run locate with LocateOptions::keep_boxes. Throws
-// InputError when the file cannot be written.
+// InvalidInput when the file cannot be written.
 // The picture's captions, with plurals by count ("1 candidate", "2 candidates"):
 // the title's status, each stop row's heading, each stop's legend entry.
 std::string picture_status(const LocateResult& result);

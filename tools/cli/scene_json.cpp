@@ -16,7 +16,7 @@ using nlohmann::json;
 constexpr int kMaxDepth = 64;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw InputError(path + ": " + what);
+  throw InvalidInput(path + ": " + what);
 }
 
 std::string type_name(const json& v) {
@@ -83,7 +83,7 @@ json parse_json_text(std::string_view text) {
   try {
     return json::parse(text.begin(), text.end(), [](int depth, json::parse_event_t, json&) {
       if (depth > kMaxDepth) {
-        throw InputError("nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+        throw InvalidInput("nesting deeper than " + std::to_string(kMaxDepth) + " levels");
       }
       return true;
     });
@@ -101,14 +101,14 @@ json parse_json_text(std::string_view text) {
     std::string what = e.what();
     const auto pos = what.find("error: ");
     if (pos != std::string::npos) what = what.substr(pos + 7);
-    throw InputError("line " + std::to_string(line) + ", column " + std::to_string(column) +
-                     ": invalid JSON: " + what);
+    throw InvalidInput("line " + std::to_string(line) + ", column " + std::to_string(column) +
+                       ": invalid JSON: " + what);
   } catch (const json::exception& e) {
     // out_of_range for a number beyond double (found by fuzz_scene), and the like.
     std::string what = e.what();
     const auto pos = what.find("] ");
     if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw InputError("invalid JSON: " + what);
+    throw InvalidInput("invalid JSON: " + what);
   }
 }
 
@@ -176,11 +176,7 @@ SceneInput scene_from_json(const json& root) {
     }
     s.stops.push_back(stop);
   }
-  try {
-    validate(s);
-  } catch (const InvalidInput& e) {
-    throw InputError(e.what());
-  }
+  validate(s);
   if (in.epsilon && !(*in.epsilon > 0.0)) fail("epsilon", "must be > 0");
   return in;
 }

@@ -1,5 +1,5 @@
 // Reads a `setloc locate` scene from JSON (docs/cli.md): every
-// problem is an InputError whose message starts with the JSON path of the
+// problem is an InvalidInput whose message starts with the JSON path of the
 // offending value ("stops[1].measurements[2].azimuth_deg: expected a number").
 #pragma once
 

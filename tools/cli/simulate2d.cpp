@@ -479,23 +479,23 @@ std::string summary_row(const StudyConfiguration& c, const Row& r, const Simulat
 
 void check_options(const Simulate2dOptions& o) {
   if (!(o.step > 0.0) || !std::isfinite(o.step)) {
-    throw InputError("--step: must be a positive number, got " + format_number(o.step));
+    throw InvalidInput("--step: must be a positive number, got " + format_number(o.step));
   }
   if (!(o.side > 0.0) || !std::isfinite(o.side)) {
-    throw InputError("--side: must be a positive number, got " + format_number(o.side));
+    throw InvalidInput("--side: must be a positive number, got " + format_number(o.side));
   }
   if (o.side / o.step + 1.0 > kMaxPointsPerSide) {
-    throw InputError("--step: " + format_number(o.step) + " gives more than " +
-                     std::to_string(kMaxPointsPerSide) + " points per side of " +
-                     format_number(o.side));
+    throw InvalidInput("--step: " + format_number(o.step) + " gives more than " +
+                       std::to_string(kMaxPointsPerSide) + " points per side of " +
+                       format_number(o.side));
   }
   if (!(o.resolution_deg >= 0.0) || !std::isfinite(o.resolution_deg)) {
-    throw InputError("--resolution-deg: must be 0 or positive, got " +
-                     format_number(o.resolution_deg));
+    throw InvalidInput("--resolution-deg: must be 0 or positive, got " +
+                       format_number(o.resolution_deg));
   }
   if (!(o.clip_percentile > 0.0 && o.clip_percentile <= 100.0)) {
-    throw InputError("--clip-percentile: must be in (0, 100], got " +
-                     format_number(o.clip_percentile));
+    throw InvalidInput("--clip-percentile: must be in (0, 100], got " +
+                       format_number(o.clip_percentile));
   }
 }
 
@@ -555,13 +555,13 @@ int run_simulate2d(const Simulate2dOptions& o) {
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec || !fs::is_directory(o.out_dir)) {
-    throw InputError("--out: cannot create directory " + o.out_dir + ": " +
-                     (ec ? ec.message() : std::string("a file of that name exists")));
+    throw InvalidInput("--out: cannot create directory " + o.out_dir + ": " +
+                       (ec ? ec.message() : std::string("a file of that name exists")));
   }
   const std::string summary_path = (fs::path(o.out_dir) / "summary.csv").string();
   FilePtr summary(std::fopen(summary_path.c_str(), "wb"));
   if (!summary) {
-    throw InputError("--out: cannot write " + summary_path + ": " + std::strerror(errno));
+    throw InvalidInput("--out: cannot write " + summary_path + ": " + std::strerror(errno));
   }
   const bool progress = isatty(fileno(stderr)) != 0;
   if (progress) {
@@ -596,7 +596,7 @@ int run_simulate2d(const Simulate2dOptions& o) {
   if (progress) std::fprintf(stderr, " done\n");
   if (std::fwrite(table.data(), 1, table.size(), summary.get()) != table.size() ||
       std::fflush(summary.get()) != 0) {
-    throw InputError("--out: cannot write " + summary_path + ": " + std::strerror(errno));
+    throw InvalidInput("--out: cannot write " + summary_path + ": " + std::strerror(errno));
   }
   std::fwrite(table.data(), 1, table.size(), stdout);
   std::fflush(stdout);

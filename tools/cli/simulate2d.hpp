@@ -49,7 +49,7 @@ struct Simulate2dOptions {
 CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options);
 
 // Writes the PNGs and DIR/summary.csv, prints the summary on standard output.
-// Throws InputError for unusable options or an unwritable DIR.
+// Throws InvalidInput for unusable options or an unwritable DIR.
 int run_simulate2d(const Simulate2dOptions& options);
 
 }  // namespace setloc::cli

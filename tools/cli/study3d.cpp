@@ -62,9 +62,10 @@ SceneRow run_scene(const Study3dOptions& o, int index) {
       found = found || (c.association == sim.association[s] && c.contains(sim.r[s]));
     row.covered = row.covered && found;
   }
-  if (r.status == LocateStatus::kUnique && r.pose) {
+  if (r.status == LocateStatus::kUnique && r.world_T_vehicle) {
     row.unique = true;
-    row.pose_error = (r.pose->position - sim.world_T_vehicle[r.pose_stop].translation()).norm();
+    row.pose_error =
+        (r.world_T_vehicle->translation() - sim.world_T_vehicle[r.pose_stop].translation()).norm();
   }
   Eigen::Vector3d d2;
   for (int p = 0; p < 3; ++p) {
@@ -172,7 +173,7 @@ int run_study3d(const Study3dOptions& o) {
   const ThreadLimit limit(o.threads);
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
-  if (ec) throw InputError("--out " + o.out_dir + ": cannot create: " + ec.message());
+  if (ec) throw InvalidInput("--out " + o.out_dir + ": cannot create: " + ec.message());
   std::vector<SceneRow> rows(static_cast<std::size_t>(o.scenes));
   // Progress on a terminal, at most once a second, by whichever worker finishes a scene.
   const bool progress = isatty(fileno(stderr)) != 0;
@@ -216,7 +217,7 @@ int run_study3d(const Study3dOptions& o) {
       gdop.push_back(r.gdop);
     }
   }
-  if (!csv) throw InputError(scenes_path + ": cannot write");
+  if (!csv) throw InvalidInput(scenes_path + ": cannot write");
   std::vector<double> candd(cand.begin(), cand.end());
   const std::string summary_path = o.out_dir + "/summary.csv";
   std::ofstream sum(summary_path);
@@ -227,7 +228,7 @@ int run_study3d(const Study3dOptions& o) {
       << *std::max_element(cand.begin(), cand.end()) << ',' << quantile(stops_to_one, 0.5) << ','
       << quantile(err, 0.5) << ',' << quantile(err, 0.95) << ',' << quantile(ms, 0.5) << ','
       << quantile(ms, 0.95) << ',' << *std::max_element(ms.begin(), ms.end()) << '\n';
-  if (!sum) throw InputError(summary_path + ": cannot write");
+  if (!sum) throw InvalidInput(summary_path + ": cannot write");
   bar_chart(cand, "Candidates at the first stop", "candidates", o.out_dir + "/candidates.png");
   bar_chart(stops_hist, "Moves until one candidate remains", "one-metre moves",
             o.out_dir + "/stops.png");

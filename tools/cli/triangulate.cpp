@@ -37,7 +37,7 @@ Layout parse_header(const std::string& header, const std::string& input_name, st
   std::vector<std::string_view> fields;
   std::string error;
   if (!split_csv_line(header, &fields, &error)) {
-    throw InputError(input_name + ": line 1: " + error);
+    throw InvalidInput(input_name + ": line 1: " + error);
   }
   Layout layout;
   layout.fields = fields.size();
@@ -48,7 +48,7 @@ Layout parse_header(const std::string& header, const std::string& input_name, st
     for (std::size_t k = 0; k < 3; ++k) {
       if (name == kBearingColumns[k]) {
         if (seen[k]) {
-          throw InputError(input_name + ": line 1: column " + name + " appears twice");
+          throw InvalidInput(input_name + ": line 1: column " + name + " appears twice");
         }
         seen[k] = true;
         layout.bearing[k] = i;
@@ -59,8 +59,8 @@ Layout parse_header(const std::string& header, const std::string& input_name, st
   }
   for (std::size_t k = 0; k < 3; ++k) {
     if (!seen[k]) {
-      throw InputError(input_name + ": line 1: missing column " + kBearingColumns[k] +
-                       " (the header must name lambda1, lambda2, lambda3)");
+      throw InvalidInput(input_name + ": line 1: missing column " + kBearingColumns[k] +
+                         " (the header must name lambda1, lambda2, lambda3)");
     }
   }
   std::string line;
@@ -255,16 +255,16 @@ class RowSolver {
 
 planar::Beacons beacons_from(const std::vector<double>& v) {
   if (v.size() != 6) {
-    throw InputError("--beacons: expected 6 numbers X1,Y1,X2,Y2,X3,Y3, got " +
-                     std::to_string(v.size()));
+    throw InvalidInput("--beacons: expected 6 numbers X1,Y1,X2,Y2,X3,Y3, got " +
+                       std::to_string(v.size()));
   }
   planar::Beacons b{};
   for (std::size_t k = 0; k < 3; ++k) b[k] = {v[2 * k], v[2 * k + 1]};
   for (std::size_t i = 0; i < 3; ++i) {
     for (std::size_t j = i + 1; j < 3; ++j) {
       if (b[i].x == b[j].x && b[i].y == b[j].y) {
-        throw InputError("--beacons: beacons " + std::to_string(i + 1) + " and " +
-                         std::to_string(j + 1) + " coincide");
+        throw InvalidInput("--beacons: beacons " + std::to_string(i + 1) + " and " +
+                           std::to_string(j + 1) + " coincide");
       }
     }
   }
@@ -302,8 +302,8 @@ int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
   LineReader reader(in);
   std::string header;
   if (!reader.read_header(&header)) {
-    throw InputError(input_name +
-                     ": empty input: expected a header row with lambda1,lambda2,lambda3");
+    throw InvalidInput(input_name +
+                       ": empty input: expected a header row with lambda1,lambda2,lambda3");
   }
   const Layout layout = parse_header(header, input_name, out);
   const RowSolver solver(options, layout);
@@ -331,7 +331,7 @@ int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
             std::fwrite(owned->out.data(), 1, owned->out.size(), out);
             if (!owned->err.empty()) std::fwrite(owned->err.data(), 1, owned->err.size(), err);
           }));
-  if (reader.error()) throw InputError(input_name + ": read error");
+  if (reader.error()) throw InvalidInput(input_name + ": read error");
   std::fflush(out);
   return kExitOk;
 }

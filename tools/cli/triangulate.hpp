@@ -27,7 +27,7 @@ struct TriangulateOptions {
 CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options);
 
 // Runs on open streams; input_name names the input in messages. Returns the
-// exit code. Throws InputError for unusable input (missing column, ...).
+// exit code. Throws InvalidInput for unusable input (missing column, ...).
 int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
                        const std::string& input_name, std::FILE* out, std::FILE* err);
 

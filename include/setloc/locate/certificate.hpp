@@ -5,9 +5,9 @@
 // exactly one r with g(r) = a (Krawczyk 1969; Neumaier 1990, Thm 5.1.8).
 #pragma once
 
-#include <array>
-
 #include "setloc/interval.hpp"
+#include "setloc/interval_matrix.hpp"
+#include "setloc/locate/distance_box.hpp"
 
 namespace setloc {
 
@@ -21,7 +21,6 @@ enum class Uniqueness {
 const char* to_string(Uniqueness u);
 
 // [x]: box of (r1, r2, r3); a and d2 per beacon pair (kBeaconPairs).
-Uniqueness krawczyk_distances(const std::array<Interval, 3>& x, const std::array<Interval, 3>& a,
-                              const std::array<Interval, 3>& d2);
+Uniqueness krawczyk_distances(const DistanceBox& x, const IVector3& a, const IVector3& d2);
 
 }  // namespace setloc

@@ -20,6 +20,8 @@
 #include <array>
 
 #include "setloc/interval.hpp"
+#include "setloc/interval_matrix.hpp"
+#include "setloc/locate/distance_box.hpp"
 #include "setloc/locate/distance_constraint.hpp"
 #include "setloc/measurement.hpp"
 #include "setloc/scene.hpp"
@@ -28,9 +30,6 @@
 #include "sivia/inclusion_test.hpp"
 
 namespace setloc {
-
-// A box of the distances (r1, r2, r3) to beacons 1..3, in metres.
-using DistanceBox = sivia::Box<3>;
 
 class DistanceSet {
  public:
@@ -44,7 +43,7 @@ class DistanceSet {
 
   // a: 2 cos(angle between the measured directions) and d2: the squared beacon distance, per
   // beacon pair (kBeaconPairs). [a] is taken within [-2, 2], where every cosine lies.
-  DistanceSet(const std::array<Interval, 3>& a, const std::array<Interval, 3>& d2,
+  DistanceSet(const IVector3& a, const IVector3& d2,
               Projection projection = Projection::kRingThenExact);
 
   // kInside when every r of the box is in the set, kOutside when none is, else kUnknown.

@@ -7,23 +7,38 @@
 #include <array>
 
 #include "setloc/interval.hpp"
+#include "setloc/interval_matrix.hpp"
+#include "setloc/locate/distance_box.hpp"
 #include "setloc/measurement.hpp"
 #include "setloc/scene.hpp"
 
 namespace setloc {
 
-using IVec3 = std::array<Interval, 3>;
-using IMat3 = std::array<IVec3, 3>;  // row by row
-
 struct PoseEnclosure {
-  IVec3 position;  // origin of F_M in F0
-  IMat3 rotation;  // world_R_vehicle
-  IVec3 rpy_deg;   // roll, pitch, yaw (each within [-180, 180])
+  IVector3 position;  // origin of F_M in F0
+  IMatrix3 rotation;  // world_R_vehicle
+  IVector3 rpy_deg;   // roll, pitch, yaw (each within [-180, 180])
 };
 
-PoseEnclosure enclose_pose(const std::array<Eigen::Vector3d, 3>& beacons,
+// What every enclosure of a scene shares, built once: the beacons' triangle frame F_B (origin
+// B1, e1 towards B2, e3 normal to the beacon plane, e2 = e3 x e1; world_R_beacons has the
+// columns e1, e2, e3) with the trilateration constants in it, and the mounting.
+struct EnclosureFrames {
+  IVector3 b1;
+  IMatrix3 world_R_beacons;
+  Interval d12sq, d12;  // |B2 - B1|^2, |B2 - B1|
+  Interval p, q;        // B3 - B1 = p e1 + q e2
+  Interval v3sq;        // |B3 - B1|^2
+  IMatrix3 sensor_R_vehicle;
+  IVector3 sensor_t_vehicle;  // origin of F_M in F_S
+};
+
+EnclosureFrames enclosure_frames(const std::array<Eigen::Vector3d, 3>& beacons,
+                                 const Mounting& mounting);
+
+PoseEnclosure enclose_pose(const EnclosureFrames& frames,
                            const std::array<DirectionBox, 3>& directions, const Association& m,
-                           const IVec3& r, const Mounting& mounting);
+                           const DistanceBox& r);
 
 // Hull of two enclosures (component of several boxes).
 PoseEnclosure hull(const PoseEnclosure& a, const PoseEnclosure& b);

@@ -14,6 +14,7 @@
 
 #include "setloc/interval.hpp"
 #include "setloc/locate/certificate.hpp"
+#include "setloc/locate/distance_box.hpp"
 #include "setloc/locate/enclosure.hpp"
 #include "setloc/locate/pose.hpp"
 #include "setloc/measurement.hpp"
@@ -50,20 +51,20 @@ struct LocateOptions {
 enum class LocateStatus { kUnique, kAmbiguous, kEmpty, kIncomplete };
 const char* to_string(LocateStatus s);
 
-using RBox = std::array<Interval, 3>;  // a box of distances (r1, r2, r3)
-
 struct Candidate {
-  Association association{};       // at this stop: m_k of beacon k
-  std::array<Interval, 3> r_hull;  // hull of the component
+  Association association{};  // at this stop: m_k of beacon k
+  DistanceBox r_hull;         // hull of the component
   std::size_t boxes = 0;
   double volume = 0.0;      // total volume of its boxes (m^3)
   int parent = -1;          // index of the candidate it came from at the previous stop
   bool holds_root = false;  // a P3P root of the measured angles lies in it
   Uniqueness uniqueness = Uniqueness::kNotChecked;  // checked at the first and last stop
   PoseEnclosure enclosure;                          // every pose of the component is inside
-  std::optional<Pose> pose;                         // Newton-Raphson from inside the component
-  bool newton_converged = false;                    // false: pose is that of the hull's centre
-  std::vector<RBox> box_list;                       // only with LocateOptions::keep_boxes
+  // Newton-Raphson from inside the component, and the distances it was computed from.
+  std::optional<Pose> world_T_vehicle;
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  bool newton_converged = false;      // false: the pose is that of the hull's centre
+  std::vector<DistanceBox> box_list;  // only with LocateOptions::keep_boxes
 
   // Whether the distances r lie in one of its (closed) boxes; without box_list, in its hull.
   bool contains(const Eigen::Vector3d& r) const;
@@ -74,9 +75,10 @@ struct Candidate {
 // sensor level with the plane of the beacons. A point estimate, not an enclosure.
 struct PlanarFix {
   Association association{};
-  bool ok = false;           // false: singular geometry for this association
-  Pose pose;                 // vehicle pose, sensor height from the beacons' plane
-  double reliability = 0.0;  // ToTal's 1/|D| of the fix
+  bool ok = false;                              // false: singular geometry for this association
+  Pose world_T_vehicle;                         // sensor height from the beacons' plane
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();  // the distances of that pose
+  double reliability = 0.0;                     // ToTal's 1/|D| of the fix
 };
 
 struct StopResult {
@@ -109,8 +111,13 @@ struct LocateResult {
   LocateStatus status = LocateStatus::kEmpty;
   std::vector<StopResult> stops;  // every processed stop
   LocateStats stats;
-  std::optional<Pose> pose;  // with kUnique: the pose at stop pose_stop
+  // With kUnique: the pose at stop pose_stop, of candidate pose_candidate there (which holds
+  // its association and distances).
+  std::optional<Pose> world_T_vehicle;
   int pose_stop = -1;
+  int pose_candidate = -1;
+  // That candidate; null without a pose or when the indices are out of range.
+  const Candidate* unique_candidate() const;
   std::string message;  // why empty / incomplete, in words
 };
 

@@ -13,35 +13,23 @@
 
 #include "setloc/measurement.hpp"
 #include "setloc/scene.hpp"
+#include "setloc/se3.hpp"
 
 namespace setloc {
 
-struct Pose {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();      // origin of F_M in F0
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // world_R_vehicle (0_R_M)
-  Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();       // R = Rz(yaw) Ry(pitch) Rx(roll)
-  Eigen::Quaterniond quaternion = Eigen::Quaterniond::Identity();
-  Eigen::Vector3d r = Eigen::Vector3d::Zero();  // distances to beacons 1, 2, 3
-  Association association{0, 1, 2};
-};
-
-// R = Rz(yaw) Ry(pitch) Rx(roll) for rpy = [roll, pitch, yaw] in degrees, and back
-// (yaw and roll in (-180, 180], pitch in [-90, 90]).
-Eigen::Matrix3d rotation_from_rpy_deg(const Eigen::Vector3d& rpy_deg);
-Eigen::Vector3d rpy_deg_from_rotation(const Eigen::Matrix3d& R);
-
-Eigen::Isometry3d vehicle_T_sensor(const Mounting& m);
+// vehicle_T_sensor of the mounting (the scene's sensor_in_vehicle).
+Pose vehicle_T_sensor(const Mounting& m);
 
 // The measured unit vector of a direction (no error bounds).
 Eigen::Vector3d unit_vector(const Direction& d);
 
 // world_T_sensor for distances r and an association; beacon k is at r_k u_{m_k}.
-Eigen::Isometry3d world_T_sensor_from_distances(const std::array<Eigen::Vector3d, 3>& beacons,
-                                                const std::array<Eigen::Vector3d, 3>& directions,
-                                                const Association& m, const Eigen::Vector3d& r);
+Pose world_T_sensor_from_distances(const std::array<Eigen::Vector3d, 3>& beacons,
+                                   const std::array<Eigen::Vector3d, 3>& directions,
+                                   const Association& m, const Eigen::Vector3d& r);
 
-Pose vehicle_pose(const Eigen::Isometry3d& world_T_sensor, const Mounting& mounting,
-                  const Eigen::Vector3d& r, const Association& m);
+// world_T_vehicle = world_T_sensor * (vehicle_T_sensor)^-1.
+Pose world_T_vehicle(const Pose& world_T_sensor, const Mounting& mounting);
 
 // Newton-Raphson on a = g(r) (Bouvet & Garcia 2001, eq. 7) with g_p = (r_i^2 + r_j^2 - d_p^2) /
 // (r_i r_j) over the beacon pairs p. Converges to |dr| <= 1e-13 |r| or fails

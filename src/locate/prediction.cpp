@@ -1,21 +1,21 @@
-#include "distance_problem.hpp"
+#include "prediction.hpp"
 
 #include <cmath>
 
 namespace setloc::locate_detail {
 
-Box3 range_box(const Scene& scene) {
-  return Box3::filled(hull(decimal(scene.range_min), decimal(scene.range_max)));
+DistanceBox range_box(const Scene& scene) {
+  return DistanceBox::filled(hull(decimal(scene.range_min), decimal(scene.range_max)));
 }
 
 Interval odometry_interval(double odometry, double odometry_error) {
   return decimal(odometry) + decimal_bound(odometry_error);
 }
 
-Box3 predict(const Box3& r, const std::array<Interval, 3>& c, const Interval& delta,
-             const Interval& alpha) {
+DistanceBox predict(const DistanceBox& r, const IVector3& c, const Interval& delta,
+                    const Interval& alpha) {
   const Interval non_negative(0.0, detail::kInf);
-  Box3 out;
+  DistanceBox out;
   for (int k = 0; k < 3; ++k) {
     // 1 - c^2 >= 0 in exact arithmetic; rounding may leave a negative lower
     // bound, which is dropped. A negative delta (the odometry's bound reaching

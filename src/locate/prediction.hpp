@@ -3,18 +3,15 @@
 // The distance set they are intersected with is include/setloc/locate/distance_set.hpp.
 #pragma once
 
-#include <array>
-
 #include "setloc/interval.hpp"
+#include "setloc/interval_matrix.hpp"
+#include "setloc/locate/distance_box.hpp"
 #include "setloc/scene.hpp"
-#include "sivia/box.hpp"
 
 namespace setloc::locate_detail {
 
-using Box3 = sivia::Box<3>;
-
 // The search box of stop 0, [range_min, range_max]^3 as decimals (outward).
-Box3 range_box(const Scene& scene);
+DistanceBox range_box(const Scene& scene);
 
 // The travelled distance within its bound, both read as decimals (outward).
 Interval odometry_interval(double odometry, double odometry_error);
@@ -27,7 +24,7 @@ Interval odometry_interval(double odometry, double odometry_error);
 // once, and kept in [0, +inf): a distance may reach 0 (the sensor next to a
 // beacon). Domain: [r] in [0, +inf], [c] in [-1, 1], any [delta] (a negative
 // delta is a move backwards).
-Box3 predict(const Box3& r, const std::array<Interval, 3>& c, const Interval& delta,
-             const Interval& alpha);
+DistanceBox predict(const DistanceBox& r, const IVector3& c, const Interval& delta,
+                    const Interval& alpha);
 
 }  // namespace setloc::locate_detail
