@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cli/render.hpp"
+
 namespace setloc::cli {
 
-void write_map(const MapFigure& map, const std::string& path, FigureFormat format,
-               const PngOptions& png, int min_map_pixels) {
+void render_map(const MapFigure& map, const std::string& path, FigureFormat format,
+                const PngOptions& png, int min_map_pixels) {
   const int long_side = std::max({map.raster.width, map.raster.height, 1});
   const int factor = std::max(1, (min_map_pixels + long_side - 1) / long_side);
   const double map_w = map.raster.width * factor, map_h = map.raster.height * factor;

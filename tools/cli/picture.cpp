@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli/locate_summary.hpp"
+#include "cli/render.hpp"
 
 namespace setloc::cli {
 namespace {
@@ -187,8 +188,8 @@ std::string picture_stop_legend(const StopResult& stop, std::size_t index) {
          (n == 1 ? "box" : "boxes");
 }
 
-void write_locate_picture(const std::string& path, FigureFormat format, const Scene& scene,
-                          const LocateResult& r) {
+void render_locate_picture(const std::string& path, FigureFormat format, const Scene& scene,
+                           const LocateResult& r) {
   const auto paths = lineages(r);
 
   std::vector<LegendEntry> legend = {{Swatch::kSquare, kBlack, "beacons B0, B1, B2 (world x, y)"}};

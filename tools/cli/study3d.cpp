@@ -18,9 +18,9 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/SVD>
 
+#include "cli/charts.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
-#include "cli/figure.hpp"
 #include "setloc/locate/locate.hpp"
 #include "setloc/simulation.hpp"
 
@@ -83,64 +83,6 @@ double quantile(std::vector<double> v, double q) {
   if (v.empty()) return NAN;
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(q * (v.size() - 1) + 0.5)];
-}
-
-constexpr double kW = 640, kH = 420;
-constexpr Rect kArea{78, 46, 540, 306};
-constexpr Colour kBars = Colour::rgb8(31, 119, 180);
-
-// Bars of counts per integer value lo..hi.
-void bar_chart(const std::vector<int>& values, const std::string& title, const std::string& xlabel,
-               const std::string& path) {
-  Figure f(kW, kH);
-  f.title(title, kArea.x + 0.5 * kArea.w, 12.0);
-  const int lo = values.empty() ? 0 : *std::min_element(values.begin(), values.end());
-  const int hi = values.empty() ? 0 : *std::max_element(values.begin(), values.end());
-  std::vector<int> count(static_cast<std::size_t>(hi - lo + 1), 0);
-  for (int v : values) ++count[static_cast<std::size_t>(v - lo)];
-  const int top = std::max(1, *std::max_element(count.begin(), count.end()));
-  Axis x{lo - 0.5, hi + 0.5, xlabel};
-  // Every value labelled while they fit, else the nice ones.
-  if (count.size() <= 20) {
-    for (int v = lo; v <= hi; ++v) x.ticks.push_back({static_cast<double>(v), std::to_string(v)});
-  }
-  const Plot p = f.plot(kArea, std::move(x), {0.0, top * 1.12, "scenes"});
-  for (std::size_t i = 0; i < count.size(); ++i) {
-    if (count[i] == 0) continue;
-    const double v = lo + static_cast<double>(i);
-    p.box(v - 0.4, v + 0.4, 0.0, count[i], kBars, {kBars.alpha(0.0), 0.0});
-    p.text(v, count[i], 0.0, -4.0, std::to_string(count[i]), {10.0, kBlack, Anchor::kMiddle});
-  }
-  p.frame();
-  f.write(path, FigureFormat::kPng);
-}
-
-// Log-log scatter of y against x.
-void scatter(const std::vector<double>& xs, const std::vector<double>& ys, const std::string& title,
-             const std::string& xlabel, const std::string& ylabel, const std::string& path) {
-  Figure f(kW, kH);
-  f.title(title, kArea.x + 0.5 * kArea.w, 12.0);
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  const auto usable = [&](std::size_t i) {
-    return xs[i] > 0 && ys[i] > 0 && std::isfinite(xs[i]) && std::isfinite(ys[i]);
-  };
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    if (!usable(i)) continue;
-    x0 = std::min(x0, std::log10(xs[i])), x1 = std::max(x1, std::log10(xs[i]));
-    y0 = std::min(y0, std::log10(ys[i])), y1 = std::max(y1, std::log10(ys[i]));
-  }
-  if (!(x1 >= x0 && y1 >= y0)) x0 = y0 = 0.0, x1 = y1 = 1.0;
-  // Whole decades, at least one.
-  x0 = std::floor(x0), x1 = std::max(std::ceil(x1), x0 + 1.0);
-  y0 = std::floor(y0), y1 = std::max(std::ceil(y1), y0 + 1.0);
-  const Plot p = f.plot(kArea, {std::pow(10.0, x0), std::pow(10.0, x1), xlabel, true},
-                        {std::pow(10.0, y0), std::pow(10.0, y1), ylabel, true});
-  const Colour dot = Colour::rgb8(214, 39, 40);
-  for (std::size_t i = 0; i < xs.size(); ++i) {
-    if (usable(i)) p.disc(xs[i], ys[i], 2.2, dot.alpha(0.7), {kNone, 0.0});
-  }
-  p.frame();
-  f.write(path, FigureFormat::kPng);
 }
 
 }  // namespace
@@ -229,11 +171,12 @@ int run_study3d(const Study3dOptions& o) {
       << quantile(err, 0.5) << ',' << quantile(err, 0.95) << ',' << quantile(ms, 0.5) << ','
       << quantile(ms, 0.95) << ',' << *std::max_element(ms.begin(), ms.end()) << '\n';
   if (!sum) throw InvalidInput(summary_path + ": cannot write");
-  bar_chart(cand, "Candidates at the first stop", "candidates", o.out_dir + "/candidates.png");
-  bar_chart(stops_hist, "Moves until one candidate remains", "one-metre moves",
-            o.out_dir + "/stops.png");
-  scatter(gdop, err, "Pose error against GDOP", "GDOP = 1 / smallest singular value of dg/dr",
-          "position error (m)", o.out_dir + "/error_vs_gdop.png");
+  write_bar_chart(cand, "Candidates at the first stop", "candidates",
+                  o.out_dir + "/candidates.png");
+  write_bar_chart(stops_hist, "Moves until one candidate remains", "one-metre moves",
+                  o.out_dir + "/stops.png");
+  write_scatter(gdop, err, "Pose error against GDOP", "GDOP = 1 / smallest singular value of dg/dr",
+                "position error (m)", o.out_dir + "/error_vs_gdop.png");
   std::printf(
       "scenes %zu, truth contained in %d (%.1f%%), unique %d, median candidates at stop 0 %.0f, "
       "median moves to one %.0f, median pose error %.4f m, median %.2f ms\n",
