@@ -27,8 +27,9 @@ find_package(Boost 1.74 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 
-add_subdirectory(src)
+add_subdirectory(interval)
 add_subdirectory(sivia)
+add_subdirectory(src)
 
 if(SETLOC_BUILD_TOOLS AND EXISTS ${PROJECT_SOURCE_DIR}/tools/CMakeLists.txt)
   add_subdirectory(tools)
@@ -46,6 +47,7 @@ endif()
 
 if(SETLOC_INSTALL)
   include(CMakePackageConfigHelpers)
+  install(DIRECTORY interval/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(DIRECTORY sivia/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT setlocTargets NAMESPACE setloc::

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
   mapfile -t files < <(git ls-files '*.cpp' '*.hpp' '*.h')
 else
-  mapfile -t files < <(find include src sivia tools tests bench examples -name '*.cpp' -o -name '*.hpp' -o -name '*.h')
+  mapfile -t files < <(find interval include src sivia tools tests bench examples -name '*.cpp' -o -name '*.hpp' -o -name '*.h')
 fi
 if [ "${1:-}" = "--check" ]; then
   bad=()

@@ -1,14 +1,3 @@
-# The interval core: the only code that sees Boost.Interval.
-add_library(setloc_interval interval.cpp)
-add_library(setloc::interval ALIAS setloc_interval)
-set_target_properties(setloc_interval PROPERTIES EXPORT_NAME interval
-                      POSITION_INDEPENDENT_CODE ON)
-target_include_directories(setloc_interval PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(setloc_interval PUBLIC Boost::headers)
-setloc_target_defaults(setloc_interval)
-
 # The engine.
 add_library(setloc
   core/version.cpp
@@ -39,7 +28,7 @@ target_link_libraries(setloc PUBLIC setloc_interval setloc_sivia Eigen3::Eigen T
 setloc_target_defaults(setloc)
 
 if(SETLOC_INSTALL)
-  install(TARGETS setloc setloc_interval EXPORT setlocTargets
+  install(TARGETS setloc EXPORT setlocTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endif()

@@ -39,7 +39,7 @@ check() {
 for f in "$root"/README.md "$root"/docs/*.md; do
   check "${f#"$root"/}" "$f" "$(dirname "$f")"
 done
-for f in $(find "$root/scripts" "$root/examples" "$root/tools" "$root/src" "$root/include" \
+for f in $(find "$root/scripts" "$root/examples" "$root/tools" "$root/src" "$root/include" "$root/interval" \
   "$root/sivia" -type f \( -name '*.md' -o -name '*.sh' -o -name '*.cpp' -o -name '*.hpp' \
   -o -name '*.json' -o -name '*.txt' \) | sort); do
   check "${f#"$root"/}" "$f" "$(dirname "$f")"

@@ -1,6 +1,8 @@
 // Bad user input is an exception that says what is wrong and where (a JSON
-// path such as "stops[2].measurements", a field name); "no answer" is never
-// an exception but a status in the result.
+// path such as "stops[2].measurements", a field name, "sivia::PaverOptions");
+// "no answer" is never an exception but a status in the result. It lives in
+// the interval core so that every layer (sivia/, the engine) throws the same
+// type and callers catch one.
 #pragma once
 
 #include <stdexcept>
