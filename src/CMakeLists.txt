@@ -18,7 +18,10 @@ add_library(setloc
   planar/ggt.cpp
   planar/ggt_reference.cpp
   planar/total.cpp
-  sim/simulation.cpp)
+  sim/simulate2d.cpp
+  sim/simulation.cpp
+  sim/singular_set.cpp
+  sim/zone_statistics.cpp)
 add_library(setloc::setloc ALIAS setloc)
 set_target_properties(setloc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(setloc PUBLIC

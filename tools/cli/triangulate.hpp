@@ -14,7 +14,7 @@ class App;
 
 namespace setloc::cli {
 
-enum class PlanarMethod { kGgt, kTotal };
+using PlanarMethod = planar::Method;
 
 struct TriangulateOptions {
   planar::Beacons beacons{};

@@ -29,6 +29,9 @@ enum class FixStatus {
 
 const char* to_string(FixStatus s);  // "ok", "singular", "invalid"
 
+// Which planar solver: the improved GGT (ggt.hpp) or ToTal (total.hpp).
+enum class Method { kGgt, kTotal };
+
 struct Fix {
   FixStatus status = FixStatus::kInvalid;
   double x = 0.0;  // world frame
