@@ -19,13 +19,11 @@ namespace setloc::cli {
 struct DrawingModule {
   int version = 1;
   void (*write_map)(const MapFigure&, const std::string&, FigureFormat, const PngOptions&, int);
-  void (*write_locate_picture)(const std::string&, FigureFormat, const Scene&,
-                               const LocateResult&);
+  void (*write_locate_picture)(const std::string&, FigureFormat, const Scene&, const LocateResult&);
   void (*write_bar_chart)(const std::vector<int>&, const std::string&, const std::string&,
                           const std::string&);
-  void (*write_scatter)(const std::vector<double>&, const std::vector<double>&,
-                        const std::string&, const std::string&, const std::string&,
-                        const std::string&);
+  void (*write_scatter)(const std::vector<double>&, const std::vector<double>&, const std::string&,
+                        const std::string&, const std::string&, const std::string&);
 };
 
 // The loaded module; throws std::runtime_error naming the places looked in when it is missing.

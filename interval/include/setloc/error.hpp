@@ -1,8 +1,9 @@
 // Bad user input is an exception that says what is wrong and where (a JSON
-// path such as "stops[2].measurements", a field name, FILE:LINE:COLUMN); "no
-// answer" is never an exception but a status in the result. It is the one
-// exception family for bad input: the library and the command line throw it,
-// and the command line reports it with exit code 2.
+// path such as "stops[2].measurements", a field name, FILE:LINE:COLUMN,
+// "sivia::PaverOptions"); "no answer" is never an exception but a status in the
+// result. It is the one exception family for bad input: sivia/, the engine and
+// the command line throw it, and the command line reports it with exit code 2.
+// It lives in the interval core so that every layer throws the same type.
 #pragma once
 
 #include <stdexcept>
