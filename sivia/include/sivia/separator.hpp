@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <concepts>
 #include <cstdint>
 #include <tuple>
@@ -64,22 +65,37 @@ TestOnly<N, Test> test_only(Test test) {
   return TestOnly<N, Test>(std::move(test));
 }
 
-// X = X_1 ∩ ... ∩ X_n, each separated in turn on what the previous ones left. kInside needs every
-// verdict kInside: each was given for a box holding the final one, so it holds for that box too.
+// X = X_1 ∩ ... ∩ X_n, each separated in turn on what the previous ones left, in rounds until a
+// round leaves the box as it found it (at most kRounds): a box that a later separator shrank is
+// separated again by the earlier ones, so a piece that lies in the hull of X_1 but, once shrunk
+// by X_2, in no part of X_1 is proven outside. kInside needs every separator's verdict kInside in
+// some round: each was given for a box holding the final one, so it holds for that box too.
 // Codac writes this sep1 & sep2.
 template <int N, class... S>
 class SeparatorIntersection {
  public:
+  static constexpr int kRounds = 3;
+
   explicit SeparatorIntersection(S... s) : s_(std::move(s)...) {}
   Verdict separate(Box<N>& x) const {
-    return std::apply(
-        [&x](const S&... s) {
-          bool inside = true;
-          bool outside = false;
-          ((outside = outside || step(s, x, &inside)), ...);
-          return outside ? Verdict::kOutside : inside ? Verdict::kInside : Verdict::kUnknown;
-        },
-        s_);
+    std::array<bool, sizeof...(S)> inside{};
+    for (int round = 0; round < kRounds; ++round) {
+      const Box<N> before = x;
+      const bool outside = std::apply(
+          [&](const S&... s) {
+            std::size_t i = 0;
+            bool out = false;
+            ((out = out || step(s, x, &inside[i++])), ...);
+            return out;
+          },
+          s_);
+      if (outside) return Verdict::kOutside;
+      bool all_inside = true;
+      for (const bool b : inside) all_inside = all_inside && b;
+      if (all_inside) return Verdict::kInside;
+      if (x == before) break;
+    }
+    return Verdict::kUnknown;
   }
 
  private:
@@ -87,7 +103,7 @@ class SeparatorIntersection {
   static bool step(const U& s, Box<N>& x, bool* inside) {
     const Verdict v = s.separate(x);
     if (v == Verdict::kOutside || x.is_empty()) return true;
-    if (v != Verdict::kInside) *inside = false;
+    if (v == Verdict::kInside) *inside = true;
     return false;
   }
   std::tuple<S...> s_;
