@@ -13,6 +13,7 @@ setloc_target_defaults(setloc_interval)
 add_library(setloc
   core/version.cpp
   gdop/gdop.cpp
+  locate/angles.cpp
   locate/certificate.cpp
   locate/distance_constraint.cpp
   locate/distance_problem.cpp

@@ -20,6 +20,19 @@ struct DirectionBox {
 DirectionBox direction_box(const Direction& d, double azimuth_error_arcsec,
                            double elevation_error_arcsec);
 
+// The bounds on |error| of the horizontal and vertical directions, in radians,
+// as [-b, b]: angle_error_arcsec, or bound_sigmas * angle_sigma.
+struct AngleBounds {
+  Interval azimuth;
+  Interval elevation;
+};
+AngleBounds angle_bounds(const Scene& scene);
+
+// The measured direction (its reading in the scene's conventions when it has
+// one) widened by the bounds; the elevation clipped to [-pi/2, pi/2].
+DirectionBox direction_box(const Direction& d, const AngleConventions& conventions,
+                           const AngleBounds& bounds);
+
 // Enclosure of the unit vector (cos s cos l, cos s sin l, sin s).
 std::array<Interval, 3> unit_vector(const DirectionBox& d);
 

@@ -12,11 +12,17 @@
 
 #include <Eigen/Core>
 
+#include "setloc/angles.hpp"
+
 namespace setloc {
 
 struct Direction {
   double azimuth_deg = 0.0;
   double elevation_deg = 0.0;
+  // When set, the instrument's reading in the scene's AngleConventions: it is
+  // what the enclosures are computed from, and the degrees above are only its
+  // approximate value (for starting points, pictures and summaries).
+  std::optional<Reading> reading = std::nullopt;
 };
 
 struct Stop {
@@ -37,12 +43,20 @@ struct Scene {
   double range_max = 200.0;
   double azimuth_error_arcsec = 100.0;    // bound on |error| of each azimuth
   double elevation_error_arcsec = 100.0;  // bound on |error| of each elevation
-  double odometry_error = 0.01;           // bound on |error| of each travelled distance
-  double model_noise = 0.0;               // bound on the prediction model noise (alpha)
+  // When set, the bounds are bound_sigmas * sigma instead of the two above.
+  std::optional<AngleSigma> angle_sigma;
+  double bound_sigmas = 3.0;
+  AngleConventions angles;       // of the readings (Direction::reading)
+  double odometry_error = 0.01;  // bound on |error| of each travelled distance
+  double model_noise = 0.0;      // bound on the prediction model noise (alpha)
   Mounting sensor_in_vehicle;
   bool tracked = true;  // measurement m is of the same beacon at every stop
   std::vector<Stop> stops;
 };
+
+// The direction of a reading: the reading itself, and its approximate
+// azimuth and elevation in degrees. Throws InvalidInput as reading_box does.
+Direction measured_direction(const Reading& reading, const AngleConventions& conventions);
 
 // Throws InvalidInput naming the offending field ("range", "stops[1].odometry",
 // "beacons") for anything a computation cannot start from: non-finite numbers,

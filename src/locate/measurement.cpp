@@ -7,12 +7,31 @@ namespace setloc {
 DirectionBox direction_box(const Direction& d, double azimuth_error_arcsec,
                            double elevation_error_arcsec) {
   // Every number is the decimal it was written as (interval.hpp, decimal).
-  const Interval az_err = arcsec_to_rad(decimal_bound(azimuth_error_arcsec));
-  const Interval el_err = arcsec_to_rad(decimal_bound(elevation_error_arcsec));
-  const Interval elevation = intersect(deg_to_rad(decimal(d.elevation_deg)) + el_err,
-                                       Interval(-half_pi().hi(), half_pi().hi()));
+  return direction_box(d, AngleConventions{},
+                       {arcsec_to_rad(decimal_bound(azimuth_error_arcsec)),
+                        arcsec_to_rad(decimal_bound(elevation_error_arcsec))});
+}
+
+AngleBounds angle_bounds(const Scene& scene) {
+  if (!scene.angle_sigma) {
+    return {arcsec_to_rad(decimal_bound(scene.azimuth_error_arcsec)),
+            arcsec_to_rad(decimal_bound(scene.elevation_error_arcsec))};
+  }
+  const AngleSigma& s = *scene.angle_sigma;
+  const Interval k = decimal(scene.bound_sigmas) * sigma_unit_to_rad(s.unit);
+  return {decimal_bound(s.hz) * k, decimal_bound(s.v) * k};
+}
+
+DirectionBox direction_box(const Direction& d, const AngleConventions& conventions,
+                           const AngleBounds& bounds) {
+  const Interval clip(-half_pi().hi(), half_pi().hi());
+  if (d.reading) {
+    const ReadingBox r = reading_box(*d.reading, conventions);
+    return {r.azimuth + bounds.azimuth, intersect(r.elevation + bounds.elevation, clip)};
+  }
   // Reducing the degrees first keeps huge azimuths meaningful.
-  return {deg_to_rad(decimal_mod(d.azimuth_deg, 360.0)) + az_err, elevation};
+  return {deg_to_rad(decimal_mod(d.azimuth_deg, 360.0)) + bounds.azimuth,
+          intersect(deg_to_rad(decimal(d.elevation_deg)) + bounds.elevation, clip)};
 }
 
 std::array<Interval, 3> unit_vector(const DirectionBox& d) {
@@ -31,10 +50,9 @@ Interval two_cos_between(const DirectionBox& a, const DirectionBox& b) {
 
 StopIntervals stop_intervals(const Stop& stop, const Scene& scene) {
   StopIntervals s;
-  for (int m = 0; m < 3; ++m) {
-    s.directions[m] = direction_box(stop.measurements[m], scene.azimuth_error_arcsec,
-                                    scene.elevation_error_arcsec);
-  }
+  const AngleBounds bounds = angle_bounds(scene);
+  for (int m = 0; m < 3; ++m)
+    s.directions[m] = direction_box(stop.measurements[m], scene.angles, bounds);
   for (int m = 0; m < 3; ++m) {
     for (int n = m + 1; n < 3; ++n) {
       s.a[m][n] = s.a[n][m] = two_cos_between(s.directions[m], s.directions[n]);

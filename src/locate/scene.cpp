@@ -32,6 +32,16 @@ void require_non_negative(double v, const std::string& where) {
 
 }  // namespace
 
+Direction measured_direction(const Reading& reading, const AngleConventions& conventions) {
+  const ReadingBox box = reading_box(reading, conventions);
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  Direction d;
+  d.azimuth_deg = std::remainder(box.azimuth.mid() * kDeg, 360.0);
+  d.elevation_deg = std::fmax(-90.0, std::fmin(90.0, box.elevation.mid() * kDeg));
+  d.reading = reading;
+  return d;
+}
+
 void validate(const Scene& scene) {
   double scale = 0.0;
   for (int k = 0; k < 3; ++k) {
@@ -78,11 +88,31 @@ void validate(const Scene& scene) {
   if (!(scene.range_min < scene.range_max)) {
     throw InvalidInput("range", "must be [min, max] with min < max");
   }
-  require_non_negative(scene.azimuth_error_arcsec, "angle_error_arcsec.azimuth");
-  require_non_negative(scene.elevation_error_arcsec, "angle_error_arcsec.elevation");
-  if (scene.azimuth_error_arcsec >= 180.0 * 3600.0 ||
-      scene.elevation_error_arcsec >= 90.0 * 3600.0) {
-    throw InvalidInput("angle_error_arcsec", "bounds of half a turn or more carry no information");
+  if (scene.angle_sigma) {
+    require_non_negative(scene.angle_sigma->hz, "angle_sigma.hz");
+    require_non_negative(scene.angle_sigma->v, "angle_sigma.v");
+    require_finite(scene.bound_sigmas, "bound_sigmas");
+    if (!(scene.bound_sigmas > 0.0)) throw InvalidInput("bound_sigmas", "must be > 0");
+    const Interval k = Interval(scene.bound_sigmas) * sigma_unit_to_rad(scene.angle_sigma->unit);
+    if ((Interval(scene.angle_sigma->hz) * k).hi() >= pi().lo() ||
+        (Interval(scene.angle_sigma->v) * k).hi() >= half_pi().lo()) {
+      throw InvalidInput(
+          "angle_sigma",
+          "bounds (bound_sigmas * sigma) of half a turn or more carry no information");
+    }
+  } else {
+    require_non_negative(scene.azimuth_error_arcsec, "angle_error_arcsec.azimuth");
+    require_non_negative(scene.elevation_error_arcsec, "angle_error_arcsec.elevation");
+    if (scene.azimuth_error_arcsec >= 180.0 * 3600.0 ||
+        scene.elevation_error_arcsec >= 90.0 * 3600.0) {
+      throw InvalidInput("angle_error_arcsec",
+                         "bounds of half a turn or more carry no information");
+    }
+  }
+  try {
+    angle_to_rad(scene.angles.hz_zero, scene.angles.unit);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput("angles.hz_zero", std::string(e.what()).substr(e.where().size() + 2));
   }
   require_non_negative(scene.odometry_error, "odometry_error");
   require_length(scene.odometry_error, "odometry_error");
@@ -113,6 +143,14 @@ void validate(const Scene& scene) {
     }
     for (int m = 0; m < 3; ++m) {
       const std::string mw = where + ".measurements[" + std::to_string(m) + "]";
+      if (const auto& r = stop.measurements[m].reading) {
+        try {
+          reading_box(*r, scene.angles);
+        } catch (const InvalidInput& e) {
+          throw InvalidInput(mw + "." + e.where(),
+                             std::string(e.what()).substr(e.where().size() + 2));
+        }
+      }
       require_finite(stop.measurements[m].azimuth_deg, mw + ".azimuth_deg");
       require_finite(stop.measurements[m].elevation_deg, mw + ".elevation_deg");
       if (std::fabs(stop.measurements[m].elevation_deg) > 90.0) {

@@ -1,0 +1,154 @@
+#include "setloc/angles.hpp"
+
+#include <cmath>
+
+#include "setloc/error.hpp"
+
+namespace setloc {
+namespace {
+
+struct UnitDomain {
+  Interval turn;    // a full turn, in the unit (degrees for dms)
+  Interval to_rad;  // radians in one unit
+  double exact_turn = 0.0;  // the turn as a double when it is one (0 for rad and dms)
+};
+
+UnitDomain domain(AngleUnit unit) {
+  switch (unit) {
+    case AngleUnit::kDeg:
+      return {Interval(360.0), pi() / Interval(180.0), 360.0};
+    case AngleUnit::kDms:
+      return {Interval(360.0), pi() / Interval(180.0), 0.0};
+    case AngleUnit::kGon:
+      return {Interval(400.0), pi() / Interval(200.0), 400.0};
+    case AngleUnit::kMil:
+      return {Interval(6400.0), pi() / Interval(3200.0), 6400.0};
+    case AngleUnit::kRad:
+      break;
+  }
+  return {two_pi(), Interval(1.0), 0.0};
+}
+
+// DDD.MMSS: a decimal that is valid (minutes and seconds below 60) cannot lie
+// just below an integer degree or minute, since that would read 99 minutes or
+// seconds; so the parts of the decimal's enclosure there are dropped. Seconds
+// within 1e-6 of 60 are taken as 60 (no instrument resolves a micro-second of arc).
+Interval dms_to_deg(double x, const char* what) {
+  const double a = std::fabs(x);
+  Interval t = decimal(a);
+  const double degrees = std::floor(t.hi());
+  t = intersect(t, Interval(degrees, t.hi()));
+  Interval m = (t - Interval(degrees)) * Interval(100.0);
+  const double minutes = std::floor(m.hi());
+  if (minutes >= 60.0) throw InvalidInput(what, "not a DDD.MMSS angle: 60 minutes or more");
+  m = intersect(m, Interval(minutes, m.hi()));
+  const Interval s = (m - Interval(minutes)) * Interval(100.0);
+  if (!(s.mid() < 60.0 - 1e-6)) throw InvalidInput(what, "not a DDD.MMSS angle: 60 seconds or more");
+  const Interval deg = Interval(degrees) + Interval(minutes) / Interval(60.0) +
+                       intersect(s, Interval(0.0, 60.0)) / Interval(3600.0);
+  return x < 0.0 ? -deg : deg;
+}
+
+Interval in_unit(double x, AngleUnit unit, const char* what) {
+  if (!std::isfinite(x)) throw InvalidInput(what, "must be a finite number");
+  return unit == AngleUnit::kDms ? dms_to_deg(x, what) : decimal(x);
+}
+
+// v shifted by whole turns so that its midpoint lies in [lo, lo + turn):
+// the same direction, still an enclosure.
+Interval wrap(const Interval& v, const UnitDomain& d, double lo) {
+  const double k = std::floor((v.mid() - lo) / d.turn.mid());
+  return k == 0.0 ? v : v - Interval(k) * d.turn;
+}
+
+}  // namespace
+
+Interval angle_to_rad(double x, AngleUnit unit) { return in_unit(x, unit, "angle") * domain(unit).to_rad; }
+
+ReadingBox reading_box(const Reading& r, const AngleConventions& c) {
+  const UnitDomain d = domain(c.unit);
+  const Interval half = d.turn * Interval(0.5);
+  const Interval quarter = d.turn * Interval(0.25);
+  if (!std::isfinite(r.hz)) throw InvalidInput("hz", "must be a finite number");
+  Interval hz = d.exact_turn > 0.0 ? decimal_mod(r.hz, d.exact_turn)
+                                   : wrap(in_unit(r.hz, c.unit, "hz"), d, 0.0);
+  Interval v = in_unit(r.v, c.unit, "v");
+  if (c.vertical == VerticalAngle::kZenith) {
+    if (!(v.mid() >= 0.0 && v.mid() < d.turn.mid())) v = wrap(v, d, 0.0);
+    if (v.mid() > half.mid()) {  // face II
+      v = d.turn - v;
+      hz = hz + half;
+    }
+    v = quarter - v;
+  } else {
+    if (!(v.mid() >= -half.mid() && v.mid() < half.mid())) v = wrap(v, d, -half.mid());
+    if (v.mid() > quarter.mid() || v.mid() < -quarter.mid()) {  // face II
+      v = (v.mid() > 0.0 ? half : -half) - v;
+      hz = hz + half;
+    }
+  }
+  Interval azimuth = c.horizontal == HorizontalSense::kCcw ? hz : -hz;
+  if (c.hz_zero != 0.0) {
+    const Interval zero = in_unit(c.hz_zero, c.unit, "hz_zero");
+    azimuth = c.horizontal == HorizontalSense::kCcw ? azimuth - zero : azimuth + zero;
+  }
+  return {azimuth * d.to_rad, v * d.to_rad};
+}
+
+Interval sigma_unit_to_rad(SigmaUnit unit) {
+  switch (unit) {
+    case SigmaUnit::kArcsec:
+      return pi() / Interval(648000.0);
+    case SigmaUnit::kMgon:
+      return pi() / Interval(200000.0);
+    case SigmaUnit::kMrad:
+      break;
+  }
+  return Interval(1.0) / Interval(1000.0);
+}
+
+std::optional<AngleUnit> angle_unit_from(const std::string& name) {
+  if (name == "deg") return AngleUnit::kDeg;
+  if (name == "gon") return AngleUnit::kGon;
+  if (name == "rad") return AngleUnit::kRad;
+  if (name == "mil") return AngleUnit::kMil;
+  if (name == "dms") return AngleUnit::kDms;
+  return std::nullopt;
+}
+
+std::optional<SigmaUnit> sigma_unit_from(const std::string& name) {
+  if (name == "arcsec") return SigmaUnit::kArcsec;
+  if (name == "mgon") return SigmaUnit::kMgon;
+  if (name == "mrad") return SigmaUnit::kMrad;
+  return std::nullopt;
+}
+
+const char* to_string(AngleUnit unit) {
+  switch (unit) {
+    case AngleUnit::kDeg:
+      return "deg";
+    case AngleUnit::kGon:
+      return "gon";
+    case AngleUnit::kRad:
+      return "rad";
+    case AngleUnit::kMil:
+      return "mil";
+    case AngleUnit::kDms:
+      return "dms";
+  }
+  return "deg";
+}
+
+const char* to_string(SigmaUnit unit) {
+  switch (unit) {
+    case SigmaUnit::kArcsec:
+      return "arcsec";
+    case SigmaUnit::kMgon:
+      return "mgon";
+    case SigmaUnit::kMrad:
+      return "mrad";
+  }
+  return "arcsec";
+}
+
+}  // namespace setloc
