@@ -12,12 +12,16 @@ add_library(setloc_cli STATIC
   cli/csv.cpp
   cli/figure.cpp
   cli/gdop_map.cpp
+  cli/gsi.cpp
   cli/help_topics.cpp
+  cli/import.cpp
   cli/line_reader.cpp
   cli/locate.cpp
   cli/locate_summary.cpp
   cli/map_figure.cpp
   cli/picture.cpp
+  cli/recording.cpp
+  cli/recording_csv.cpp
   cli/scene_json.cpp
   cli/simulate2d.cpp
   cli/study3d.cpp

@@ -7,6 +7,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/gdop_map.hpp"
 #include "cli/help_topics.hpp"
+#include "cli/import.hpp"
 #include "cli/locate.hpp"
 #include "cli/simulate2d.hpp"
 #include "cli/study3d.hpp"
@@ -58,6 +59,8 @@ int main(int argc, char** argv) {
   CLI::App* triangulate_cmd = add_triangulate_command(app, &triangulate);
   LocateCommandOptions locate;
   CLI::App* locate_cmd = add_locate_command(app, &locate);
+  ImportOptions import_options;
+  CLI::App* import_cmd = add_import_command(app, &import_options);
   Simulate2dOptions simulate2d;
   CLI::App* simulate2d_cmd = add_simulate2d_command(app, &simulate2d);
   GdopOptions gdop;
@@ -81,6 +84,7 @@ int main(int argc, char** argv) {
     }
     if (triangulate_cmd->parsed()) return run_triangulate(triangulate);
     if (locate_cmd->parsed()) return run_locate(locate);
+    if (import_cmd->parsed()) return run_import(import_options);
     if (simulate2d_cmd->parsed()) return run_simulate2d(simulate2d);
     if (gdop_cmd->parsed()) return run_gdop(gdop);
     if (study3d_cmd->parsed()) return run_study3d(study3d);

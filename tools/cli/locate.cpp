@@ -67,6 +67,24 @@ json candidate_json(const Candidate& c) {
   return j;
 }
 
+// The bounds the run used, as the contract asks the output to state them.
+json angle_bounds_json(const Scene& s) {
+  const AngleBounds b = angle_bounds(s);
+  constexpr double kArcsecPerRad = 648000.0 / 3.14159265358979323846;
+  json j = {{"hz_rad", b.azimuth.hi()},
+            {"v_rad", b.elevation.hi()},
+            {"hz_arcsec", b.azimuth.hi() * kArcsecPerRad},
+            {"v_arcsec", b.elevation.hi() * kArcsecPerRad},
+            {"from", s.angle_sigma ? "angle_sigma" : "angle_error_arcsec"}};
+  if (s.angle_sigma) {
+    j["bound_sigmas"] = s.bound_sigmas;
+    j["sigma"] = {{"hz", s.angle_sigma->hz},
+                  {"v", s.angle_sigma->v},
+                  {"unit", to_string(s.angle_sigma->unit)}};
+  }
+  return j;
+}
+
 struct Outcome {
   json result;
   std::optional<LocateResult> located;  // absent for unusable input
@@ -86,6 +104,7 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     engine.keep_boxes = !options.picture.empty();
     const LocateResult r = locate(in.scene, engine);
     out.result = result_to_json(r);
+    out.result["angle_bounds"] = angle_bounds_json(in.scene);
     out.located = r;
     if (!options.picture.empty()) {
       write_locate_picture(options.picture, format_of(options.picture, FigureFormat::kSvg),
@@ -152,17 +171,8 @@ class JsonSink {
 
 void write_text(const std::string& s, std::FILE* out) { std::fwrite(s.data(), 1, s.size(), out); }
 
-int run_single(const LocateCommandOptions& options, std::FILE* in, const std::string& name) {
-  std::string text;
-  char buf[1 << 16];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) {
-    text.append(buf, n);
-    if (text.size() > (std::size_t{64} << 20))
-      throw InputError(name + ": scene larger than 64 MiB");
-  }
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    throw InputError(name + ": empty input, expected a scene object");
+int run_text(const LocateCommandOptions& options, const std::string& text,
+             const std::string& name) {
   const LocateOutput where = choose_output(options, isatty(fileno(stdout)) != 0);
   JsonSink sink(options.output);
   Outcome o = solve_text(text, options, name + ": ");
@@ -174,6 +184,20 @@ int run_single(const LocateCommandOptions& options, std::FILE* in, const std::st
   }
   sink.close();
   return o.exit_code;
+}
+
+int run_single(const LocateCommandOptions& options, std::FILE* in, const std::string& name) {
+  std::string text;
+  char buf[1 << 16];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, in)) > 0) {
+    text.append(buf, n);
+    if (text.size() > (std::size_t{64} << 20))
+      throw InputError(name + ": scene larger than 64 MiB");
+  }
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(name + ": empty input, expected a scene object");
+  return run_text(options, text, name);
 }
 
 struct Line {
@@ -357,13 +381,32 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       "a top view of the beacons, the candidates' position boxes stop by stop, the path "
       "and the final pose with its heading and box; per stop, the subpaving on (r0,r1), "
       "(r0,r2), (r1,r2) coloured by candidate (not with --jsonl)");
+  add_recording_options(cmd, &o->recording, false);
   cmd->add_option("input", o->input,
-                  "Scene file (JSON, or JSON lines with --jsonl), or - for standard input");
+                  "Scene file (JSON, or JSON lines with --jsonl), or with --site a GSI or CSV "
+                  "recording; - for standard input");
   return cmd;
 }
 
 int run_locate(const LocateCommandOptions& options) {
   const ThreadLimit limit(options.engine.threads);
+  if (!options.recording.site.empty()) {
+    if (options.jsonl) throw InputError("--site: reads one recording, not with --jsonl");
+    std::vector<std::string> warnings;
+    nlohmann::json scene;
+    try {
+      scene = import_recording(options.recording, options.input, &warnings);
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "%s\n", e.what());  // FILE:LINE:COLUMN: reason, as the contract has it
+      return kExitBadInput;
+    }
+    for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    return run_text(options, scene.dump(), display_name(options.input));
+  }
+  if (options.recording.per_stop > 0 || options.recording.format != RecordingFormat::kFromName ||
+      !options.recording.odometry.empty()) {
+    throw InputError("--format, --per-stop, --odometry: only with --site (a recording)");
+  }
   FilePtr in = open_input(options.input);
   const std::string name = display_name(options.input);
   if (options.jsonl) {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "cli/import.hpp"
 #include "setloc/locate/locate.hpp"
 
 namespace CLI {
@@ -25,7 +26,8 @@ struct LocateCommandOptions {
   bool compact = false;  // --compact: the JSON on one line
   std::string output;    // --output FILE: the JSON goes there
   std::string input = "-";
-  std::string picture;  // --picture FILE.svg
+  std::string picture;         // --picture FILE.svg
+  RecordingOptions recording;  // --site: the input is a GSI or CSV recording
 };
 
 // What goes to standard output: the summary for a person, the JSON, or

@@ -77,6 +77,86 @@ Eigen::Vector3d vector3(const json& v, const std::string& path) {
   return {number(v[0], index(path, 0)), number(v[1], index(path, 1)), number(v[2], index(path, 2))};
 }
 
+std::string string_of(const json& v, const std::string& path) {
+  if (!v.is_string()) fail(path, "expected a string, got " + type_name(v));
+  return v.get<std::string>();
+}
+
+void read_angles(const json& root, Scene* s, std::vector<std::string>* warnings) {
+  if (root.contains("angles")) {
+    const json& a = object(root["angles"], "angles");
+    check_keys(a, "angles", {"unit", "horizontal", "vertical", "hz_zero"}, warnings);
+    if (a.contains("unit")) {
+      const std::string u = string_of(a["unit"], "angles.unit");
+      const auto unit = angle_unit_from(u);
+      if (!unit) fail("angles.unit", "expected deg, gon, rad, mil or dms, got \"" + u + "\"");
+      s->angles.unit = *unit;
+    }
+    if (a.contains("horizontal")) {
+      const std::string h = string_of(a["horizontal"], "angles.horizontal");
+      if (h != "ccw" && h != "cw")
+        fail("angles.horizontal", "expected ccw or cw, got \"" + h + "\"");
+      s->angles.horizontal = h == "cw" ? HorizontalSense::kCw : HorizontalSense::kCcw;
+    }
+    if (a.contains("vertical")) {
+      const std::string v = string_of(a["vertical"], "angles.vertical");
+      if (v != "elevation" && v != "zenith")
+        fail("angles.vertical", "expected elevation or zenith, got \"" + v + "\"");
+      s->angles.vertical = v == "zenith" ? VerticalAngle::kZenith : VerticalAngle::kElevation;
+    }
+    if (a.contains("hz_zero")) s->angles.hz_zero = number(a["hz_zero"], "angles.hz_zero");
+  }
+  const bool has_bound = root.contains("angle_error_arcsec");
+  if (has_bound) {
+    const json& err = object(root["angle_error_arcsec"], "angle_error_arcsec");
+    check_keys(err, "angle_error_arcsec", {"azimuth", "elevation"}, warnings);
+    s->azimuth_error_arcsec =
+        number(member(err, "azimuth", "angle_error_arcsec"), "angle_error_arcsec.azimuth");
+    s->elevation_error_arcsec =
+        number(member(err, "elevation", "angle_error_arcsec"), "angle_error_arcsec.elevation");
+  }
+  if (root.contains("bound_sigmas")) s->bound_sigmas = number(root["bound_sigmas"], "bound_sigmas");
+  if (root.contains("angle_sigma")) {
+    const json& g = object(root["angle_sigma"], "angle_sigma");
+    check_keys(g, "angle_sigma", {"hz", "v", "unit"}, warnings);
+    AngleSigma sigma;
+    sigma.hz = number(member(g, "hz", "angle_sigma"), "angle_sigma.hz");
+    sigma.v = number(member(g, "v", "angle_sigma"), "angle_sigma.v");
+    const std::string u = string_of(member(g, "unit", "angle_sigma"), "angle_sigma.unit");
+    const auto unit = sigma_unit_from(u);
+    if (!unit) fail("angle_sigma.unit", "expected arcsec, mgon or mrad, got \"" + u + "\"");
+    sigma.unit = *unit;
+    if (has_bound) {
+      warnings->push_back("angle_sigma: ignored, angle_error_arcsec gives the bounds");
+    } else {
+      s->angle_sigma = sigma;
+    }
+  }
+  if (!has_bound && !s->angle_sigma) fail("angle_error_arcsec", "missing (or give angle_sigma)");
+}
+
+Direction measurement_of(const json& mj, const std::string& p, const Scene& s,
+                         std::vector<std::string>* warnings) {
+  check_keys(mj, p, {"azimuth_deg", "elevation_deg", "hz", "v", "point", "slope_distance", "time"},
+             warnings);
+  const bool reading = mj.contains("hz") || mj.contains("v");
+  if (reading && (mj.contains("azimuth_deg") || mj.contains("elevation_deg")))
+    fail(p, "give either hz and v or azimuth_deg and elevation_deg, not both");
+  if (!reading) {
+    Direction d;
+    d.azimuth_deg = number(member(mj, "azimuth_deg", p), child(p, "azimuth_deg"));
+    d.elevation_deg = number(member(mj, "elevation_deg", p), child(p, "elevation_deg"));
+    return d;
+  }
+  const Reading r{number(member(mj, "hz", p), child(p, "hz")),
+                  number(member(mj, "v", p), child(p, "v"))};
+  try {
+    return measured_direction(r, s.angles);
+  } catch (const InvalidInput& e) {
+    throw InputError(child(p, e.what()));
+  }
+}
+
 }  // namespace
 
 json parse_json_text(std::string_view text) {
@@ -116,10 +196,11 @@ SceneInput scene_from_json(const json& root) {
   SceneInput in;
   Scene& s = in.scene;
   object(root, "");
-  check_keys(root, "",
-             {"beacons", "range", "angle_error_arcsec", "odometry_error", "model_noise",
-              "sensor_in_vehicle", "tracked", "epsilon", "stops"},
-             &in.warnings);
+  check_keys(
+      root, "",
+      {"beacons", "range", "angle_error_arcsec", "odometry_error", "model_noise",
+       "sensor_in_vehicle", "tracked", "epsilon", "stops", "angles", "angle_sigma", "bound_sigmas"},
+      &in.warnings);
 
   const json& beacons = array_of(member(root, "beacons", ""), 3, "beacons", "beacons");
   for (std::size_t k = 0; k < 3; ++k) s.beacons[k] = vector3(beacons[k], index("beacons", k));
@@ -128,12 +209,7 @@ SceneInput scene_from_json(const json& root) {
   s.range_min = number(range[0], "range[0]");
   s.range_max = number(range[1], "range[1]");
 
-  const json& err = object(member(root, "angle_error_arcsec", ""), "angle_error_arcsec");
-  check_keys(err, "angle_error_arcsec", {"azimuth", "elevation"}, &in.warnings);
-  s.azimuth_error_arcsec =
-      number(member(err, "azimuth", "angle_error_arcsec"), "angle_error_arcsec.azimuth");
-  s.elevation_error_arcsec =
-      number(member(err, "elevation", "angle_error_arcsec"), "angle_error_arcsec.elevation");
+  read_angles(root, &s, &in.warnings);
 
   s.odometry_error = number(member(root, "odometry_error", ""), "odometry_error");
   if (root.contains("model_noise")) s.model_noise = number(root["model_noise"], "model_noise");
@@ -160,19 +236,14 @@ SceneInput scene_from_json(const json& root) {
   for (std::size_t i = 0; i < stops.size(); ++i) {
     const std::string path = index("stops", i);
     const json& st = object(stops[i], path);
-    check_keys(st, path, {"odometry", "measurements"}, &in.warnings);
+    check_keys(st, path, {"odometry", "measurements", "station"}, &in.warnings);
     Stop stop;
     if (st.contains("odometry")) stop.odometry = number(st["odometry"], child(path, "odometry"));
     const std::string mpath = child(path, "measurements");
     const json& ms = array_of(member(st, "measurements", path), 3, mpath, "measurements");
     for (std::size_t m = 0; m < 3; ++m) {
       const std::string p = index(mpath, m);
-      const json& mj = object(ms[m], p);
-      check_keys(mj, p, {"azimuth_deg", "elevation_deg"}, &in.warnings);
-      stop.measurements[m].azimuth_deg =
-          number(member(mj, "azimuth_deg", p), child(p, "azimuth_deg"));
-      stop.measurements[m].elevation_deg =
-          number(member(mj, "elevation_deg", p), child(p, "elevation_deg"));
+      stop.measurements[m] = measurement_of(object(ms[m], p), p, s, &in.warnings);
     }
     s.stops.push_back(stop);
   }

@@ -1,0 +1,329 @@
+// `setloc import` and `setloc locate --site`: recordings written by the test's
+// own GSI and CSV writers from seeded scenes come back as the same angles
+// within the format's resolution; the pose found from the recording holds the
+// truth; every malformed word or row is named FILE:LINE:COLUMN with exit 2.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/gsi.hpp"
+#include "cli/recording_csv.hpp"
+#include "cli/scene_json.hpp"
+#include "run_command.hpp"
+#include "setloc/simulation.hpp"
+
+namespace setloc::testing {
+namespace {
+
+using nlohmann::json;
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+struct GsiUnit {
+  char code;
+  AngleUnit unit;
+  double turn;        // in the unit (degrees for dms)
+  double resolution;  // of the last digit, in the unit (dms: 0.1 arc second, in degrees)
+};
+const GsiUnit kGsiUnits[] = {{'2', AngleUnit::kGon, 400.0, 1e-5},
+                             {'3', AngleUnit::kDeg, 360.0, 1e-5},
+                             {'4', AngleUnit::kDms, 360.0, 0.1 / 3600.0},
+                             {'5', AngleUnit::kMil, 6400.0, 1e-4}};
+
+// The instrument's reading of a direction: clockwise from hz_zero, zenith angle, in the unit.
+struct Instrument {
+  double hz_zero_deg = 0.0;  // hz_zero, in degrees (a whole number of the unit's digits)
+};
+double hz_of(const Direction& d, const Instrument& in) {
+  return std::fmod(std::fmod(in.hz_zero_deg - d.azimuth_deg, 360.0) + 720.0, 360.0);
+}
+double v_of(const Direction& d) { return 90.0 - d.elevation_deg; }
+
+// The data digits of an angle in degrees, for a unit code and a word length.
+std::string angle_digits(double deg, const GsiUnit& u, int width) {
+  char buf[40];
+  if (u.unit == AngleUnit::kDms) {
+    const long long t = std::llround(deg * 36000.0);  // tenths of arc seconds
+    std::snprintf(buf, sizeof buf, "%0*lld%02lld%03lld", width - 5, t / 36000, (t % 36000) / 600,
+                  t % 600);
+  } else {
+    const double x = deg * u.turn / 360.0;
+    std::snprintf(buf, sizeof buf, "%0*lld", width,
+                  std::llround(x / u.resolution));
+  }
+  return buf;
+}
+
+// Writes a scene's stops as a GSI file: a code block (41) with the odometry
+// (42) before every stop but the first, and one block per measurement.
+std::string write_gsi(const Scene& s, const GsiUnit& u, bool gsi16, const Instrument& in) {
+  const int width = gsi16 ? 16 : 8;
+  const std::string star = gsi16 ? "*" : "";
+  std::string out;
+  int block = 1, point = 1;
+  char buf[64];
+  for (std::size_t i = 0; i < s.stops.size(); ++i) {
+    if (i > 0) {
+      std::snprintf(buf, sizeof buf, "41%04d+%0*d", block++ % 10000, width, static_cast<int>(i));
+      out += star + buf;
+      std::snprintf(buf, sizeof buf, " 42....+%0*.3f", width, *s.stops[i].odometry);
+      out += std::string(buf) + "\n";
+    }
+    for (const Direction& d : s.stops[i].measurements) {
+      std::snprintf(buf, sizeof buf, "11%04d+%0*d", block++ % 10000, width, point++);
+      out += star + buf;
+      out += " 21.10" + std::string(1, u.code) + "+" + angle_digits(hz_of(d, in), u, width);
+      out += " 22.10" + std::string(1, u.code) + "+" + angle_digits(v_of(d), u, width) + "\n";
+    }
+  }
+  return out;
+}
+
+json site_of(const Scene& s, const std::string& unit, double hz_zero) {
+  json site = {{"beacons", json::array()},
+               {"range", {s.range_min, s.range_max}},
+               {"angle_error_arcsec", {{"azimuth", 100}, {"elevation", 100}}},
+               {"odometry_error", s.odometry_error},
+               {"angles", {{"horizontal", "cw"}, {"vertical", "zenith"}, {"hz_zero", hz_zero}}}};
+  if (!unit.empty()) site["angles"]["unit"] = unit;
+  for (const auto& b : s.beacons) site["beacons"].push_back({b[0], b[1], b[2]});
+  return site;
+}
+
+// The imported scene's directions, back in degrees, against the originals.
+void expect_same_angles(const std::string& scene_text, const Scene& s, double resolution_deg) {
+  const cli::SceneInput in = cli::scene_from_json(cli::parse_json_text(scene_text));
+  ASSERT_EQ(in.scene.stops.size(), s.stops.size());
+  for (std::size_t i = 0; i < s.stops.size(); ++i) {
+    for (int m = 0; m < 3; ++m) {
+      const Direction& got = in.scene.stops[i].measurements[m];
+      const Direction& want = s.stops[i].measurements[m];
+      ASSERT_TRUE(got.reading.has_value());
+      EXPECT_LE(std::fabs(std::remainder(got.azimuth_deg - want.azimuth_deg, 360.0)),
+                resolution_deg * 0.5 + 1e-9);
+      EXPECT_LE(std::fabs(got.elevation_deg - want.elevation_deg), resolution_deg * 0.5 + 1e-9);
+    }
+    if (i > 0) {
+      ASSERT_TRUE(in.scene.stops[i].odometry.has_value());
+      EXPECT_NEAR(*in.scene.stops[i].odometry, *s.stops[i].odometry, 0.0005 + 1e-12);
+    }
+  }
+}
+
+bool truth_covered(const json& result, const SimulatedScene& sim) {
+  for (std::size_t i = 0; i < result["stops"].size(); ++i) {
+    bool found = false;
+    for (const json& c : result["stops"][i]["candidates"]) {
+      bool in = true;
+      for (int k = 0; k < 3; ++k) {
+        in = in && c["association"][k].get<int>() == sim.association[i][k] &&
+             c["r_hull"][k][0].get<double>() <= sim.r[i][k] &&
+             sim.r[i][k] <= c["r_hull"][k][1].get<double>();
+      }
+      found = found || in;
+    }
+    if (!found) return false;
+  }
+  return true;
+}
+
+TEST(Import, GsiRecordingsInEveryUnitAndWordLengthComeBackWithinTheirResolution) {
+  std::mt19937_64 rng(1616);
+  SimulationOptions o;
+  o.stops = 3;
+  o.azimuth_error_arcsec = o.elevation_error_arcsec = 90.0;
+  int runs = 0;
+  for (const GsiUnit& u : kGsiUnits) {
+    for (bool gsi16 : {false, true}) {
+      const SimulatedScene sim = simulate_scene(o, &rng);
+      Scene s = sim.scene;
+      for (auto& st : s.stops) {
+        if (st.odometry) st.odometry = std::round(*st.odometry * 1000.0) / 1000.0;
+      }
+      const Instrument instrument{u.unit == AngleUnit::kMil ? 22.5 : 45.0};
+      const double hz_zero = u.unit == AngleUnit::kDms ? 45.0 : instrument.hz_zero_deg * u.turn / 360.0;
+      const std::string gsi = scratch_path("rec.gsi"), site = scratch_path("site.json");
+      write_file(gsi, write_gsi(s, u, gsi16, instrument));
+      write_file(site, site_of(s, "", hz_zero).dump());
+      const auto r = run_setloc("import --site " + site + " " + gsi);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_TRUE(has(r.out, std::string("\"unit\": \"") + to_string(u.unit) + "\""));
+      expect_same_angles(r.out, s, u.resolution * 360.0 / u.turn);
+      // One command from the file to the pose; the truth is in a candidate at every stop.
+      const auto l = run_setloc("locate --all-stops --json --site " + site + " " + gsi);
+      ASSERT_EQ(l.exit_code, 0) << l.err;
+      EXPECT_TRUE(truth_covered(json::parse(l.out), sim)) << to_string(u.unit) << gsi16;
+      ++runs;
+    }
+  }
+  EXPECT_EQ(runs, 8);
+}
+
+TEST(Import, CsvRecordingsComeBackAsWrittenAndLocateInOneCommand) {
+  std::mt19937_64 rng(2016);
+  SimulationOptions o;
+  o.stops = 3;
+  o.azimuth_error_arcsec = o.elevation_error_arcsec = 90.0;
+  const SimulatedScene sim = simulate_scene(o, &rng);
+  const Scene& s = sim.scene;
+  std::string csv = "time,stop,point,hz,v,odometry\n";
+  char buf[160];
+  for (std::size_t i = 0; i < s.stops.size(); ++i) {
+    for (int m = 0; m < 3; ++m) {
+      const Direction& d = s.stops[i].measurements[m];
+      const double hz = hz_of(d, Instrument{90.0}) * 400.0 / 360.0;
+      const double v = v_of(d) * 400.0 / 360.0;
+      std::snprintf(buf, sizeof buf, "12:00:%02d,%zu,\"P %d\",%.6f,%.6f,", static_cast<int>(i * 3 + m),
+                    i + 1, m, hz, v);
+      csv += buf;
+      if (i > 0) csv += std::to_string(*s.stops[i].odometry);
+      csv += "\n";
+    }
+  }
+  const std::string rec = scratch_path("rec.csv"), site = scratch_path("site.json");
+  write_file(rec, csv);
+  write_file(site, site_of(s, "gon", 100.0).dump());
+  const auto r = run_setloc("import --site " + site + " " + rec);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_same_angles(r.out, s, 1e-6 * 0.9 * 2);
+  const json scene = json::parse(r.out);
+  EXPECT_EQ(scene["stops"][0]["measurements"][1]["point"], "P 1");
+  EXPECT_EQ(scene["stops"][2]["measurements"][2]["time"], "12:00:08");
+  const auto l = run_setloc("locate --all-stops --json --site " + site + " " + rec);
+  ASSERT_EQ(l.exit_code, 0) << l.err;
+  EXPECT_TRUE(truth_covered(json::parse(l.out), sim));
+  // the same as importing, then locating
+  const std::string imported = scratch_path("scene.json");
+  write_file(imported, r.out);
+  const auto two_step = run_setloc("locate --all-stops --json " + imported);
+  json a = json::parse(l.out), b = json::parse(two_step.out);
+  a.erase("stats");
+  b.erase("stats");
+  EXPECT_EQ(a, b);
+}
+
+TEST(Import, StopsAreCodeBlocksStationBlocksOrAFixedCount) {
+  const std::string site = scratch_path("site.json");
+  Scene s;
+  s.beacons = {Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(32, 6, 2.5), Eigen::Vector3d(9, 27, 1.2)};
+  s.odometry_error = 0.01;
+  write_file(site, site_of(s, "gon", 0.0).dump());
+  const std::string m3 =
+      "110001+00000001 21.102+33184202 22.102+10085188 31..00+00023456\n"
+      "110002+00000002 21.102+29681645 22.102+10364692\n"
+      "110003+00000003 21.102+37984612 22.102+09854122\n";
+  const std::string gsi = scratch_path("rec.gsi");
+  // a station block (84-86) begins a stop; --odometry gives the distances
+  write_file(gsi, "110100+0000STN1 84..10+00001000 85..10-00002000 86..10+00000100\n" + m3 +
+                      "110101+0000STN2 84..10+00002000 85..10-00002000 86..10+00000100\n" + m3);
+  auto r = run_setloc("import --odometry 1.0 --site " + site + " " + gsi);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  json scene = json::parse(r.out);
+  ASSERT_EQ(scene["stops"].size(), 2u);
+  EXPECT_EQ(scene["stops"][1]["odometry"], 1.0);
+  EXPECT_EQ(scene["stops"][0]["station"], json::array({1.0, -2.0, 0.1}));
+  EXPECT_EQ(scene["stops"][0]["measurements"][0]["slope_distance"], 23.456);
+  EXPECT_EQ(scene["stops"][0]["measurements"][0]["hz"], 331.84202);
+  EXPECT_EQ(scene["stops"][0]["measurements"][0]["point"], "1");
+  // a fixed count per stop
+  write_file(gsi, m3 + m3 + m3);
+  r = run_setloc("import --per-stop 3 --odometry 1,2 --site " + site + " " + gsi);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  scene = json::parse(r.out);
+  ASSERT_EQ(scene["stops"].size(), 3u);
+  EXPECT_EQ(scene["stops"][2]["odometry"], 2.0);
+  // a count that does not divide the recording
+  r = run_setloc("import --per-stop 2 --odometry 1,2,3,4 --site " + site + " " + gsi);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, gsi + ":9:1: 1 measurements left over")) << r.err;
+  // a stop of other than three
+  r = run_setloc("import --per-stop 9 --site " + site + " " + gsi);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, gsi + ":1:1: stop 0 has 9 measurements")) << r.err;
+}
+
+struct BadCase {
+  std::string text;
+  std::string where;  // LINE:COLUMN
+  std::string why;
+};
+
+TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
+  const std::string good = "110001+00000001 21.102+33184202 22.102+10085188\n";
+  const BadCase cases[] = {
+      {good + "110002+00000002 21.102*29681645 22.102+10364692\n", "2:23", "expected the sign"},
+      {good + "110002+00000002 21.109+29681645 22.102+10364692\n", "2:22", "angle unit code '9'"},
+      {good + "110002+00000002 21.103+29681645 22.103+10364692\n", "2:22", "angle unit deg after gon"},
+      {good + "110002+00000002 21.102+2968164 22.102+10364692\n", "2:17", "15 characters"},
+      {good + "110002+00000002 21.102+29681x45 22.102+10364692\n", "2:29", "expected digits"},
+      {good + "110002+00000002 21.102+29681645\n", "2:1", "Hz (word 21) without V"},
+      {good + "1x0002+00000002 21.102+29681645 22.102+10364692\n", "2:1", "word index"},
+      {"110001+00000001 21.104+33160202 22.104+10085188\n", "1:27", "60 minutes"},
+      {good + "110002+00000002 21.102+29681645 22.102+10364692 31..04+00001000\n", "2:54",
+       "distance unit code '4'"},
+      {good + "110002+00000002 21.102+29681645 21.102+10364692\n", "2:33", "twice in one block"},
+  };
+  const std::string site = scratch_path("site.json"), gsi = scratch_path("bad.gsi");
+  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
+                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
+                      "odometry_error": 0.01})");
+  for (const BadCase& c : cases) {
+    write_file(gsi, c.text);
+    for (const char* cmd : {"import", "locate"}) {
+      const auto r = run_setloc(std::string(cmd) + " --site " + site + " " + gsi);
+      EXPECT_EQ(r.exit_code, 2) << c.text;
+      EXPECT_TRUE(r.out.empty());
+      EXPECT_EQ(r.err.rfind(gsi + ":" + c.where + ": ", 0), 0u) << r.err;
+      EXPECT_TRUE(has(r.err, c.why)) << r.err;
+    }
+  }
+}
+
+TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
+  const std::string head = "stop,hz,v,odometry\n";
+  const std::string stop0 = "0,331.8,100.8,\n0,296.8,103.6,\n0,379.8,98.5,\n";
+  const BadCase cases[] = {
+      {head + "0,331.8,abc,\n", "2:9", "v: expected a finite number"},
+      {head + stop0 + "1,331.8,100.8,\n", "5:15", "odometry: missing"},
+      {head + "0,331.8,100.8,1.0\n", "2:15", "must be empty at the first stop"},
+      {head + stop0 + "1,331.8,100.8,1\n1,296.8,103.6,2\n", "6:15", "differs from the stop's first"},
+      {head + "0,331.8,100.8,\n1,1,1,1\n0,1,1,\n", "4:1", "again after another stop"},
+      {head + "0,331.8\n", "2:8", "2 fields, the header has 4"},
+      {"stop,hz\n0,1\n", "1:1", "missing column v"},
+      {head + "0,331.8,100.8,\n0,296.8,103.6,\n", "2:1", "stop 0 has 2 measurements"},
+      {head + "0,\"331.8,100.8,\n", "2:16", "unterminated quoted field"},
+  };
+  const std::string site = scratch_path("site.json"), csv = scratch_path("bad.csv");
+  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
+                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
+                      "odometry_error": 0.01})");
+  for (const BadCase& c : cases) {
+    write_file(csv, c.text);
+    const auto r = run_setloc("import --site " + site + " " + csv);
+    EXPECT_EQ(r.exit_code, 2) << c.text;
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_EQ(r.err.rfind(csv + ":" + c.where + ": ", 0), 0u) << r.err;
+    EXPECT_TRUE(has(r.err, c.why)) << r.err;
+  }
+}
+
+TEST(Import, TheSitesUnitMustAgreeWithTheRecordings) {
+  const std::string site = scratch_path("site.json"), gsi = scratch_path("rec.gsi");
+  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
+                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
+                      "odometry_error": 0.01, "angles": {"unit": "deg"}})");
+  write_file(gsi, "110001+00000001 21.102+33184202 22.102+10085188\n");
+  const auto r = run_setloc("import --site " + site + " " + gsi);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, "the recording's angles are in gon")) << r.err;
+}
+
+}  // namespace
+}  // namespace setloc::testing

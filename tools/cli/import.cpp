@@ -1,0 +1,133 @@
+#include "cli/import.hpp"
+
+#include <cstdio>
+#include <string_view>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "cli/choice.hpp"
+#include "cli/common.hpp"
+#include "cli/exit_codes.hpp"
+#include "cli/gsi.hpp"
+#include "cli/recording_csv.hpp"
+#include "cli/scene_json.hpp"
+#include "setloc/error.hpp"
+
+namespace setloc::cli {
+namespace {
+
+constexpr std::size_t kMaxBytes = std::size_t{64} << 20;
+
+std::string read_all(const std::string& name) {
+  FilePtr in = open_input(name);
+  std::string text;
+  char buf[1 << 16];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, in.get())) > 0) {
+    text.append(buf, n);
+    if (text.size() > kMaxBytes) throw InputError(display_name(name) + ": larger than 64 MiB");
+  }
+  return text;
+}
+
+std::string lower_extension(const std::string& name) {
+  const std::size_t dot = name.rfind('.');
+  if (dot == std::string::npos || name.find('/', dot) != std::string::npos) return "";
+  std::string e = name.substr(dot + 1);
+  for (char& c : e) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  return e;
+}
+
+}  // namespace
+
+void add_recording_options(CLI::App* cmd, RecordingOptions* o, bool site_required) {
+  auto* site = cmd->add_option("--site", o->site,
+                               "Site file (JSON): every scene key but stops: beacons, range, "
+                               "angles, angle_sigma or angle_error_arcsec, odometry_error, ...");
+  if (site_required) site->required();
+  add_choice(cmd, "--format", &o->format,
+             {{"gsi", RecordingFormat::kGsi}, {"csv", RecordingFormat::kCsv}},
+             "gsi (Leica GSI-8/GSI-16) or csv; default: from the recording's extension (.gsi, "
+             ".gsi8, .gsi16, .csv)");
+  cmd->add_option("--per-stop", o->per_stop,
+                  "GSI: this many measurements make a stop (default: a stop begins at each code "
+                  "block 41 and each station block 84-86)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--odometry", o->odometry,
+                  "D1,D2,...: the distance travelled before stop 1, 2, ... (metres), when the "
+                  "recording does not give it");
+}
+
+nlohmann::json import_recording(const RecordingOptions& o, const std::string& input,
+                                std::vector<std::string>* warnings) {
+  const std::string name = display_name(input);
+  RecordingFormat format = o.format;
+  if (format == RecordingFormat::kFromName) {
+    const std::string e = lower_extension(input);
+    if (e == "gsi" || e == "gsi8" || e == "gsi16") {
+      format = RecordingFormat::kGsi;
+    } else if (e == "csv") {
+      format = RecordingFormat::kCsv;
+    } else {
+      throw InputError(name + ": cannot tell the format from the name; give --format gsi|csv");
+    }
+  }
+  if (o.per_stop > 0 && format != RecordingFormat::kGsi) throw InputError("--per-stop: only for GSI recordings");
+  nlohmann::json site;
+  try {
+    site = parse_json_text(read_all(o.site));
+  } catch (const InputError& e) {
+    throw InputError(display_name(o.site) + ": " + e.what());
+  }
+  const std::string text = read_all(input);
+  const Recording rec = format == RecordingFormat::kGsi ? read_gsi(text, name, GsiOptions{o.per_stop})
+                                        : read_csv_recording(text, name);
+  for (const auto& w : rec.warnings) warnings->push_back("warning: " + w);
+  std::vector<double> odometry;
+  if (!o.odometry.empty()) odometry = parse_number_list(o.odometry, "--odometry");
+  nlohmann::json scene;
+  try {
+    scene = scene_of_recording(site, rec, name, o.odometry.empty() ? nullptr : &odometry);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    throw InputError(what.rfind("site: ", 0) == 0 ? display_name(o.site) + what.substr(4) : what);
+  }
+  try {
+    const SceneInput in = scene_from_json(scene);
+    for (const auto& w : in.warnings) warnings->push_back("warning: " + display_name(o.site) + ": " + w);
+  } catch (const InputError& e) {
+    throw InputError(display_name(o.site) + " with " + name + ": " + e.what());
+  }
+  return scene;
+}
+
+CLI::App* add_import_command(CLI::App& app, ImportOptions* o) {
+  auto* cmd = app.add_subcommand(
+      "import",
+      "Turn an instrument's recording into a scene: a Leica GSI-8/GSI-16 file (words 11, 21,\n"
+      "22, 31, 41-42, 81-86; angle unit codes 2 gon, 3 degrees, 4 DDD.MMSSs, 5 mil) or a CSV\n"
+      "log (stop,hz,v and optional odometry,point,time), with a site file for the rest.\n"
+      "The scene goes to standard output; malformed input: FILE:LINE:COLUMN: reason, exit 2.\n"
+      "Full description: docs/cli.md (setloc import).");
+  add_recording_options(cmd, &o->recording, true);
+  cmd->add_option("input", o->input, "The recording (.gsi or .csv), or - for standard input");
+  return cmd;
+}
+
+int run_import(const ImportOptions& o) {
+  std::vector<std::string> warnings;
+  nlohmann::json scene;
+  try {
+    scene = import_recording(o.recording, o.input, &warnings);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", e.what());  // FILE:LINE:COLUMN: reason, as the contract has it
+    return kExitBadInput;
+  }
+  for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+  const std::string out = scene.dump(2) + "\n";
+  std::fwrite(out.data(), 1, out.size(), stdout);
+  return kExitOk;
+}
+
+}  // namespace setloc::cli

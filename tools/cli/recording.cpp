@@ -1,0 +1,88 @@
+#include "cli/recording.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "cli/exit_codes.hpp"
+
+namespace setloc::cli {
+
+using nlohmann::json;
+
+bool next_line(std::string_view* text, std::size_t* number, std::string_view* line) {
+  if (text->empty()) return false;
+  ++*number;
+  const std::size_t nl = text->find('\n');
+  *line = text->substr(0, nl);
+  text->remove_prefix(nl == std::string_view::npos ? text->size() : nl + 1);
+  if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
+  if (*number == 1 && line->substr(0, 3) == "\xEF\xBB\xBF") line->remove_prefix(3);
+  return true;
+}
+
+void fail_at(const std::string& file, std::size_t line, std::size_t column,
+             const std::string& why) {
+  throw InputError(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + why);
+}
+
+json scene_of_recording(const json& site, const Recording& recording, const std::string& file,
+                        const std::vector<double>* odometry) {
+  if (!site.is_object()) throw InputError("site: expected an object of scene keys");
+  if (site.contains("stops")) throw InputError("site: stops: belong to the recording, not the site");
+  json scene = site;
+  if (recording.unit) {
+    const std::string unit = to_string(*recording.unit);
+    json& angles = scene["angles"];
+    if (!angles.is_object()) {
+      if (!angles.is_null()) throw InputError("site: angles: expected an object");
+      angles = json::object();
+    }
+    if (angles.contains("unit") && angles["unit"] != unit) {
+      throw InputError(file + ": the recording's angles are in " + unit +
+                       " and the site's angles.unit says " + angles["unit"].dump() +
+                       "; make them agree (hz_zero is in the site's unit)");
+    }
+    angles["unit"] = unit;
+  }
+  if (recording.stops.empty()) throw InputError(file + ": no measurements");
+  if (odometry && odometry->size() + 1 != recording.stops.size()) {
+    throw InputError("--odometry: " + std::to_string(odometry->size()) + " distances for " +
+                     std::to_string(recording.stops.size()) + " stops (one per stop after the first)");
+  }
+  json stops = json::array();
+  for (std::size_t i = 0; i < recording.stops.size(); ++i) {
+    const RecordedStop& s = recording.stops[i];
+    const std::string stop_name = "stop " + std::to_string(i);
+    if (s.readings.size() != 3) {
+      throw InputError(s.where + ": " + stop_name + " has " + std::to_string(s.readings.size()) +
+                       " measurements; a stop needs 3 (one per beacon)");
+    }
+    json js = json::object();
+    if (odometry) {
+      if (s.odometry)
+        throw InputError(s.odometry_where + ": odometry given in the recording and by --odometry");
+      if (i > 0) js["odometry"] = (*odometry)[i - 1];
+    } else if (i == 0 && s.odometry) {
+      throw InputError(s.odometry_where + ": the first stop has no travelled distance");
+    } else if (i > 0 && !s.odometry) {
+      throw InputError(s.where + ": " + stop_name +
+                       " has no odometry (the distance from the previous stop)");
+    } else if (s.odometry) {
+      js["odometry"] = *s.odometry;
+    }
+    if (s.station) js["station"] = {(*s.station)[0], (*s.station)[1], (*s.station)[2]};
+    json ms = json::array();
+    for (const RecordedReading& r : s.readings) {
+      json m = {{"hz", r.hz}, {"v", r.v}};
+      if (!r.point.empty()) m["point"] = r.point;
+      if (r.slope_distance) m["slope_distance"] = *r.slope_distance;
+      if (!r.time.empty()) m["time"] = r.time;
+      ms.push_back(m);
+    }
+    js["measurements"] = ms;
+    stops.push_back(js);
+  }
+  scene["stops"] = stops;
+  return scene;
+}
+
+}  // namespace setloc::cli
