@@ -24,6 +24,7 @@ add_library(setloc
   locate/pose.cpp
   locate/scene.cpp
   locate/set_observer.cpp
+  locate/target_error.cpp
   p3p/p3p.cpp
   planar/covariance.cpp
   planar/fix.cpp

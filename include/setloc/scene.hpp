@@ -46,7 +46,12 @@ struct Scene {
   // When set, the bounds are bound_sigmas * sigma instead of the two above.
   std::optional<AngleSigma> angle_sigma;
   double bound_sigmas = 3.0;
-  AngleConventions angles;       // of the readings (Direction::reading)
+  AngleConventions angles;  // of the readings (Direction::reading)
+  // Bound on the distance from the sighted point to its beacon (centring and pointing of a
+  // target, metres): a direction at distance r is off by up to asin(target_error / r).
+  double target_error = 0.0;
+  // Bound on the error of each coordinate of beacon k (a survey's), metres.
+  std::array<double, 3> beacon_error{};
   double odometry_error = 0.01;  // bound on |error| of each travelled distance
   double model_noise = 0.0;      // bound on the prediction model noise (alpha)
   Mounting sensor_in_vehicle;

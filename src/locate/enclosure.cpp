@@ -1,5 +1,7 @@
 #include "setloc/locate/enclosure.hpp"
 
+#include "setloc/locate/target_error.hpp"
+
 namespace setloc {
 namespace {
 
@@ -61,11 +63,10 @@ Interval det(const IVec3& a, const IVec3& b, const IVec3& c) { return dot(a, cro
 // r1^2 - x^2 - y^2 with the sign opposite to det[u_m0, u_m1, u_m2] (the
 // tetrahedron keeps its orientation under a rotation). Intersected with
 // *from_rotation; empty when the box holds no real sensor position.
-IVec3 trilaterate(const std::array<Eigen::Vector3d, 3>& beacons,
-                  const std::array<DirectionBox, 3>& directions, const Association& m,
+IVec3 trilaterate(const std::array<IVec3, 3>& beacons, const std::array<IVec3, 3>& u,
                   const IVec3& r, const IVec3& from_rotation) {
-  const IVec3 b1 = point(beacons[0]);
-  const IVec3 v2 = sub(point(beacons[1]), b1), v3 = sub(point(beacons[2]), b1);
+  const IVec3 b1 = beacons[0];
+  const IVec3 v2 = sub(beacons[1], b1), v3 = sub(beacons[2], b1);
   const Interval d12sq = dot(v2, v2), d12 = sqrt(d12sq);
   const IVec3 e1 = normalized(v2);
   const IVec3 e3 = normalized(cross(e1, v3));
@@ -82,8 +83,7 @@ IVec3 trilaterate(const std::array<Eigen::Vector3d, 3>& beacons,
   const Interval z2 = r1sq - sqr(x) - sqr(y);
   if (z2.hi() < 0.0) return {Interval::empty(), Interval::empty(), Interval::empty()};
   const Interval zabs = sqrt(z2);
-  const Interval orientation = det(unit_vector(directions[m[0]]), unit_vector(directions[m[1]]),
-                                   unit_vector(directions[m[2]]));
+  const Interval orientation = det(u[0], u[1], u[2]);
   Interval z = hull(zabs, -zabs);
   if (orientation.lo() > 0.0) z = -zabs;
   if (orientation.hi() < 0.0) z = zabs;
@@ -100,14 +100,31 @@ Interval to_deg(const Interval& rad) { return rad * (Interval(180.0) / pi()); }
 
 PoseEnclosure enclose_pose(const std::array<Eigen::Vector3d, 3>& beacons,
                            const std::array<DirectionBox, 3>& directions, const Association& m,
-                           const IVec3& r, const Mounting& mounting) {
-  std::array<IVec3, 3> p;
-  for (int k = 0; k < 3; ++k) p[k] = scale(r[k], unit_vector(directions[m[k]]));
-  const IMat3 world_R_beacons = frame(point(beacons[0]), point(beacons[1]), point(beacons[2]));
+                           const IVec3& r, const Mounting& mounting,
+                           const BeaconUncertainty& uncertainty) {
+  // A beacon's box: each coordinate within beacon_error of the decimal written.
+  std::array<IVec3, 3> b;
+  for (int k = 0; k < 3; ++k) {
+    b[k] = point(beacons[k]);
+    if (uncertainty.beacon_error[k] != 0.0) {
+      for (auto& x : b[k]) x += decimal_bound(uncertainty.beacon_error[k]);
+    }
+  }
+  // The direction to beacon k: within target_angle of the measured one, so each component of the
+  // unit vector within 2 sin(t / 2) <= t of it.
+  std::array<IVec3, 3> u, p;
+  for (int k = 0; k < 3; ++k) {
+    u[k] = unit_vector(directions[m[k]]);
+    if (uncertainty.target_error != 0.0) {
+      const double t = target_angle(uncertainty.target_error, r[k]);
+      for (auto& x : u[k]) x = intersect(x + Interval(-t, t), Interval(-1.0, 1.0));
+    }
+    p[k] = scale(r[k], u[k]);
+  }
+  const IMat3 world_R_beacons = frame(b[0], b[1], b[2]);
   const IMat3 sensor_R_beacons = frame(p[0], p[1], p[2]);
   const IMat3 world_R_sensor = multiply(world_R_beacons, transpose(sensor_R_beacons));
-  const IVec3 sensor_position =
-      trilaterate(beacons, directions, m, r, sub(point(beacons[0]), times(world_R_sensor, p[0])));
+  const IVec3 sensor_position = trilaterate(b, u, r, sub(b[0], times(world_R_sensor, p[0])));
   // sensor_T_vehicle = (vehicle_T_sensor)^-1: R_sv = R_vs^T, t_sv = -R_vs^T t_vs.
   const IMat3 sensor_R_vehicle = transpose(rotation_rpy(mounting.rpy_deg));
   const IVec3 t_sv = times(sensor_R_vehicle, point(-mounting.translation));

@@ -8,6 +8,7 @@
 #include "distance_problem.hpp"
 #include "setloc/error.hpp"
 #include "setloc/locate/set_observer.hpp"
+#include "setloc/locate/target_error.hpp"
 
 namespace setloc {
 
@@ -60,7 +61,8 @@ void certify(const Scene& scene, int stop, const Box3& domain, std::vector<Candi
   const StopIntervals intervals = stop_intervals(scene.stops[stop], scene);
   const std::array<Interval, 3> d2 = squared_beacon_distances(scene);
   for (auto& c : *candidates) {
-    const auto a = intervals.for_association(c.association);
+    auto a = intervals.for_association(c.association);
+    if (scene.target_error != 0.0) a = target_widened(a, c.r_hull, scene.target_error);
     c.uniqueness = krawczyk_distances(c.r_hull, a, d2);
     if (c.uniqueness != Uniqueness::kUnproven) continue;
     Box3 wide;
@@ -75,6 +77,10 @@ void certify(const Scene& scene, int stop, const Box3& domain, std::vector<Candi
         alone = false;
     }
     if (!alone) continue;
+    if (scene.target_error != 0.0) {
+      a = target_widened(intervals.for_association(c.association), wide.intervals(),
+                         scene.target_error);
+    }
     if (krawczyk_distances(wide.intervals(), a, d2) == Uniqueness::kProven)
       c.uniqueness = Uniqueness::kProven;
   }

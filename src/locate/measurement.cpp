@@ -67,8 +67,16 @@ std::array<Interval, 3> squared_beacon_distances(const Scene& scene) {
   for (int p = 0; p < 3; ++p) {
     const auto& bi = scene.beacons[kBeaconPairs[p][0]];
     const auto& bj = scene.beacons[kBeaconPairs[p][1]];
+    // With beacon_error each coordinate lies in decimal(b) + [-e, e]; every coordinate appears
+    // once in the sum of squares, so its interval evaluation is the range over the boxes.
+    const double ei = scene.beacon_error[kBeaconPairs[p][0]];
+    const double ej = scene.beacon_error[kBeaconPairs[p][1]];
     Interval s(0.0);
-    for (int c = 0; c < 3; ++c) s += sqr(decimal(bi[c]) - decimal(bj[c]));
+    for (int c = 0; c < 3; ++c) {
+      Interval diff = decimal(bi[c]) - decimal(bj[c]);
+      if (ei != 0.0 || ej != 0.0) diff = diff + decimal_bound(ei) - decimal_bound(ej);
+      s += sqr(diff);
+    }
     d2[p] = s;
   }
   return d2;

@@ -7,6 +7,7 @@
 
 #include "setloc/error.hpp"
 #include "setloc/interval.hpp"
+#include "setloc/measurement.hpp"
 
 namespace setloc {
 namespace {
@@ -113,6 +114,21 @@ void validate(const Scene& scene) {
     angle_to_rad(scene.angles.hz_zero, scene.angles.unit);
   } catch (const InvalidInput& e) {
     throw InvalidInput("angles.hz_zero", std::string(e.what()).substr(e.where().size() + 2));
+  }
+  require_non_negative(scene.target_error, "target_error");
+  require_length(scene.target_error, "target_error");
+  for (int k = 0; k < 3; ++k) {
+    require_non_negative(scene.beacon_error[k], "beacon_error[" + std::to_string(k) + "]");
+    require_length(scene.beacon_error[k], "beacon_error[" + std::to_string(k) + "]");
+  }
+  if (scene.beacon_error != std::array<double, 3>{}) {
+    for (const Interval& d2 : squared_beacon_distances(scene)) {
+      if (!(d2.lo() > 0.0)) {
+        throw InvalidInput("beacon_error",
+                           "two beacons may coincide within their bounds; the distance equations "
+                           "need them apart");
+      }
+    }
   }
   require_non_negative(scene.odometry_error, "odometry_error");
   require_length(scene.odometry_error, "odometry_error");

@@ -7,6 +7,7 @@
 
 #include "distance_problem.hpp"
 #include "setloc/locate/distance_set.hpp"
+#include "setloc/locate/target_error.hpp"
 #include "setloc/p3p.hpp"
 #include "setloc/planar/ggt.hpp"
 #include "sivia/components.hpp"
@@ -111,17 +112,29 @@ PavedSet pave_association(const StopContext& ctx, const Association& m, const Bo
   const DistanceSet set(ctx.intervals.for_association(m), ctx.d2);
   const sivia::PaverOptions po = budget->paver_options(options);
   sivia::Paving<3> paving;
-  switch (options.method) {
-    case PavingMethod::kContract:
-      paving = pave_set(set, x0, predicted, true, po);
-      break;
-    case PavingMethod::kBisect:
-      paving = pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false, po);
-      break;
-    case PavingMethod::kHc4: {
-      const sivia::Hc4<3> hc4 = distance_hc4(set);
-      paving = pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
-      break;
+  if (ctx.scene->target_error != 0.0) {
+    // Each box against [a] widened for its own distances (target_error.hpp); hc4 has no
+    // per-box form and takes the contract method's separator.
+    const TargetDistanceSet target(ctx.intervals.for_association(m), ctx.d2,
+                                   ctx.scene->target_error);
+    if (options.method == PavingMethod::kBisect) {
+      paving = pave_set(sivia::test_only<3>(TargetNaturalTest(target)), x0, predicted, false, po);
+    } else {
+      paving = pave_set(target, x0, predicted, true, po);
+    }
+  } else {
+    switch (options.method) {
+      case PavingMethod::kContract:
+        paving = pave_set(set, x0, predicted, true, po);
+        break;
+      case PavingMethod::kBisect:
+        paving = pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false, po);
+        break;
+      case PavingMethod::kHc4: {
+        const sivia::Hc4<3> hc4 = distance_hc4(set);
+        paving = pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
+        break;
+      }
     }
   }
   stats->boxes_evaluated += paving.stats.boxes_evaluated;
@@ -171,7 +184,8 @@ Candidate make_candidate(const StopContext& ctx, const Association& m,
     }
   }
   c.enclosure = enclose_pose(ctx.scene->beacons, ctx.intervals.directions, m, c.r_hull,
-                             ctx.scene->sensor_in_vehicle);
+                             ctx.scene->sensor_in_vehicle,
+                             {ctx.scene->beacon_error, ctx.scene->target_error});
   // Newton-Raphson on the measured (central) a, from the root or the hull's centre.
   Eigen::Vector3d a;
   for (int p = 0; p < 3; ++p) {
@@ -411,8 +425,19 @@ void SetObserver::predict(const Interval& delta, const Interval& alpha) {
     p.parent = static_cast<int>(ci);
     p.boxes.reserve(cand.box_list.size());
     p.hull = Box3::empty();
+    const double target_error = s.ctx.scene->target_error;
     for (const RBox& b : cand.box_list) {
-      p.boxes.push_back(locate_detail::predict(Box3(b), c, delta, alpha));
+      if (target_error != 0.0) {
+        // the x-component of the direction to the beacon is within target_angle of the measured
+        std::array<Interval, 3> ct;
+        for (int k = 0; k < 3; ++k) {
+          const double t = target_angle(target_error, b[k]);
+          ct[k] = intersect(c[k] + Interval(-t, t), Interval(-1.0, 1.0));
+        }
+        p.boxes.push_back(locate_detail::predict(Box3(b), ct, delta, alpha));
+      } else {
+        p.boxes.push_back(locate_detail::predict(Box3(b), c, delta, alpha));
+      }
       p.hull = hull(p.hull, p.boxes.back());
     }
     // The range bounds the initial box only (Bouvet & Garcia 2001, eq. 12):

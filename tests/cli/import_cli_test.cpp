@@ -55,8 +55,7 @@ std::string angle_digits(double deg, const GsiUnit& u, int width) {
                   t % 600);
   } else {
     const double x = deg * u.turn / 360.0;
-    std::snprintf(buf, sizeof buf, "%0*lld", width,
-                  std::llround(x / u.resolution));
+    std::snprintf(buf, sizeof buf, "%0*lld", width, std::llround(x / u.resolution));
   }
   return buf;
 }
@@ -148,7 +147,8 @@ TEST(Import, GsiRecordingsInEveryUnitAndWordLengthComeBackWithinTheirResolution)
         if (st.odometry) st.odometry = std::round(*st.odometry * 1000.0) / 1000.0;
       }
       const Instrument instrument{u.unit == AngleUnit::kMil ? 22.5 : 45.0};
-      const double hz_zero = u.unit == AngleUnit::kDms ? 45.0 : instrument.hz_zero_deg * u.turn / 360.0;
+      const double hz_zero =
+          u.unit == AngleUnit::kDms ? 45.0 : instrument.hz_zero_deg * u.turn / 360.0;
       const std::string gsi = scratch_path("rec.gsi"), site = scratch_path("site.json");
       write_file(gsi, write_gsi(s, u, gsi16, instrument));
       write_file(site, site_of(s, "", hz_zero).dump());
@@ -180,8 +180,8 @@ TEST(Import, CsvRecordingsComeBackAsWrittenAndLocateInOneCommand) {
       const Direction& d = s.stops[i].measurements[m];
       const double hz = hz_of(d, Instrument{90.0}) * 400.0 / 360.0;
       const double v = v_of(d) * 400.0 / 360.0;
-      std::snprintf(buf, sizeof buf, "12:00:%02d,%zu,\"P %d\",%.6f,%.6f,", static_cast<int>(i * 3 + m),
-                    i + 1, m, hz, v);
+      std::snprintf(buf, sizeof buf, "12:00:%02d,%zu,\"P %d\",%.6f,%.6f,",
+                    static_cast<int>(i * 3 + m), i + 1, m, hz, v);
       csv += buf;
       if (i > 0) csv += std::to_string(*s.stops[i].odometry);
       csv += "\n";
@@ -212,7 +212,8 @@ TEST(Import, CsvRecordingsComeBackAsWrittenAndLocateInOneCommand) {
 TEST(Import, StopsAreCodeBlocksStationBlocksOrAFixedCount) {
   const std::string site = scratch_path("site.json");
   Scene s;
-  s.beacons = {Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(32, 6, 2.5), Eigen::Vector3d(9, 27, 1.2)};
+  s.beacons = {Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(32, 6, 2.5),
+               Eigen::Vector3d(9, 27, 1.2)};
   s.odometry_error = 0.01;
   write_file(site, site_of(s, "gon", 0.0).dump());
   const std::string m3 =
@@ -260,7 +261,8 @@ TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
   const BadCase cases[] = {
       {good + "110002+00000002 21.102*29681645 22.102+10364692\n", "2:23", "expected the sign"},
       {good + "110002+00000002 21.109+29681645 22.102+10364692\n", "2:22", "angle unit code '9'"},
-      {good + "110002+00000002 21.103+29681645 22.103+10364692\n", "2:22", "angle unit deg after gon"},
+      {good + "110002+00000002 21.103+29681645 22.103+10364692\n", "2:22",
+       "angle unit deg after gon"},
       {good + "110002+00000002 21.102+2968164 22.102+10364692\n", "2:17", "15 characters"},
       {good + "110002+00000002 21.102+29681x45 22.102+10364692\n", "2:29", "expected digits"},
       {good + "110002+00000002 21.102+29681645\n", "2:1", "Hz (word 21) without V"},
@@ -293,7 +295,8 @@ TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
       {head + "0,331.8,abc,\n", "2:9", "v: expected a finite number"},
       {head + stop0 + "1,331.8,100.8,\n", "5:15", "odometry: missing"},
       {head + "0,331.8,100.8,1.0\n", "2:15", "must be empty at the first stop"},
-      {head + stop0 + "1,331.8,100.8,1\n1,296.8,103.6,2\n", "6:15", "differs from the stop's first"},
+      {head + stop0 + "1,331.8,100.8,1\n1,296.8,103.6,2\n", "6:15",
+       "differs from the stop's first"},
       {head + "0,331.8,100.8,\n1,1,1,1\n0,1,1,\n", "4:1", "again after another stop"},
       {head + "0,331.8\n", "2:8", "2 fields, the header has 4"},
       {"stop,hz\n0,1\n", "1:1", "missing column v"},
@@ -323,6 +326,44 @@ TEST(Import, TheSitesUnitMustAgreeWithTheRecordings) {
   const auto r = run_setloc("import --site " + site + " " + gsi);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(has(r.err, "the recording's angles are in gon")) << r.err;
+}
+
+}  // namespace
+}  // namespace setloc::testing
+
+namespace setloc::testing {
+namespace {
+
+TEST(SurveyKeys, TargetAndBeaconErrorsAreReadAndStatedInTheOutput) {
+  const std::string scene =
+      read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/paper001_scene.json");
+  json j = json::parse(scene);
+  j["target_error"] = 0.002;
+  j["beacon_error"] = {0.005, 0.01, 0.0};
+  auto r = run_setloc("locate --json -", j.dump());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  json out = json::parse(r.out);
+  EXPECT_EQ(out["beacon_error"], json::array({0.005, 0.01, 0.0}));
+  EXPECT_EQ(out["angle_bounds"]["target_error"], 0.002);
+  EXPECT_EQ(out["status"], "unique");
+  j["beacon_error"] = 0.005;
+  j.erase("angle_error_arcsec");
+  j["angle_sigma"] = {{"hz", 0.3}, {"v", 0.3}, {"unit", "mgon"}};
+  r = run_setloc("locate --json -", j.dump());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  out = json::parse(r.out);
+  EXPECT_EQ(out["beacon_error"], json::array({0.005, 0.005, 0.005}));
+  EXPECT_EQ(out["angle_bounds"]["from"], "angle_sigma");
+  EXPECT_EQ(out["angle_bounds"]["bound_sigmas"], 3.0);
+  EXPECT_NEAR(out["angle_bounds"]["hz_arcsec"].get<double>(), 3 * 0.3 * 3.24, 1e-9);
+  j["beacon_error"] = {0.005, 0.01};
+  r = run_setloc("locate --json -", j.dump());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, "beacon_error: expected 3 numbers")) << r.err;
+  j["beacon_error"] = -1;
+  r = run_setloc("locate --json -", j.dump());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, "beacon_error[0]: must be >= 0")) << r.err;
 }
 
 }  // namespace

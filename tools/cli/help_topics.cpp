@@ -52,6 +52,16 @@ More: setloc help scene, setloc help output, setloc locate --help, docs/cli.md.
   stops               [{"measurements": [3 x {"azimuth_deg": a,
                         "elevation_deg": e}]}, {"odometry": d, ...}, ...]
 
+Instruments (all optional; docs/cli.md, "Instruments and recordings"):
+  angles              {"unit": deg|gon|rad|mil|dms, "horizontal": ccw|cw,
+                       "vertical": elevation|zenith, "hz_zero": h}: the
+                      conventions of measurements written {"hz": h, "v": v}
+  angle_sigma         {"hz": s, "v": s, "unit": arcsec|mgon|mrad}: datasheet
+                      sigmas; bound = bound_sigmas (default 3) * sigma, used
+                      when angle_error_arcsec is absent
+  target_error        metres: bound on the sighted point's distance to its beacon
+  beacon_error        metres: bound on each beacon coordinate (or one per beacon)
+
 azimuth = atan2(yS, xS) and elevation = atan(zS / hypot(xS, yS)), in degrees,
 of the beacon in the sensor frame. Between two stops the vehicle moves
 `odometry` metres along the sensor's xS axis of the previous stop. rpy_deg:

@@ -76,6 +76,7 @@ json angle_bounds_json(const Scene& s) {
             {"hz_arcsec", b.azimuth.hi() * kArcsecPerRad},
             {"v_arcsec", b.elevation.hi() * kArcsecPerRad},
             {"from", s.angle_sigma ? "angle_sigma" : "angle_error_arcsec"}};
+  if (s.target_error != 0.0) j["target_error"] = s.target_error;
   if (s.angle_sigma) {
     j["bound_sigmas"] = s.bound_sigmas;
     j["sigma"] = {{"hz", s.angle_sigma->hz},
@@ -83,6 +84,33 @@ json angle_bounds_json(const Scene& s) {
                   {"unit", to_string(s.angle_sigma->unit)}};
   }
   return j;
+}
+
+// For the summary: the bounds used, when they are not the plain arc-second bounds.
+std::string bounds_line(const json& result) {
+  if (!result.contains("angle_bounds")) return "";
+  const json& b = result["angle_bounds"];
+  std::string line;
+  char buf[160];
+  if (b["from"] == "angle_sigma") {
+    std::snprintf(buf, sizeof buf, "angle bounds hz %.4g\", v %.4g\" (%g x sigma %g, %g %s)",
+                  b["hz_arcsec"].get<double>(), b["v_arcsec"].get<double>(),
+                  b["bound_sigmas"].get<double>(), b["sigma"]["hz"].get<double>(),
+                  b["sigma"]["v"].get<double>(), b["sigma"]["unit"].get<std::string>().c_str());
+    line += buf;
+  }
+  if (b.contains("target_error")) {
+    std::snprintf(buf, sizeof buf, "%starget error %g m", line.empty() ? "" : "; ",
+                  b["target_error"].get<double>());
+    line += buf;
+  }
+  if (result.contains("beacon_error")) {
+    const json& e = result["beacon_error"];
+    std::snprintf(buf, sizeof buf, "%sbeacon error %g, %g, %g m", line.empty() ? "" : "; ",
+                  e[0].get<double>(), e[1].get<double>(), e[2].get<double>());
+    line += buf;
+  }
+  return line.empty() ? "" : line + "\n";
 }
 
 struct Outcome {
@@ -105,6 +133,10 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     const LocateResult r = locate(in.scene, engine);
     out.result = result_to_json(r);
     out.result["angle_bounds"] = angle_bounds_json(in.scene);
+    if (in.scene.beacon_error != std::array<double, 3>{}) {
+      const auto& e = in.scene.beacon_error;
+      out.result["beacon_error"] = json::array({e[0], e[1], e[2]});
+    }
     out.located = r;
     if (!options.picture.empty()) {
       write_locate_picture(options.picture, format_of(options.picture, FigureFormat::kSvg),
@@ -178,7 +210,10 @@ int run_text(const LocateCommandOptions& options, const std::string& text,
   Outcome o = solve_text(text, options, name + ": ");
   print_messages(o);
   if (o.exit_code == kExitBadInput) return kExitBadInput;  // nothing to print but the message
-  if (where.summary_on_stdout) write_text(locate_summary(*o.located), stdout);
+  if (where.summary_on_stdout) {
+    write_text(locate_summary(*o.located), stdout);
+    write_text(bounds_line(o.result), stdout);
+  }
   if (where.json_on_stdout || !options.output.empty()) {
     write_text((options.compact ? o.result.dump() : o.result.dump(2)) + "\n", sink.get());
   }

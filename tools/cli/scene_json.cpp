@@ -196,11 +196,11 @@ SceneInput scene_from_json(const json& root) {
   SceneInput in;
   Scene& s = in.scene;
   object(root, "");
-  check_keys(
-      root, "",
-      {"beacons", "range", "angle_error_arcsec", "odometry_error", "model_noise",
-       "sensor_in_vehicle", "tracked", "epsilon", "stops", "angles", "angle_sigma", "bound_sigmas"},
-      &in.warnings);
+  check_keys(root, "",
+             {"beacons", "range", "angle_error_arcsec", "odometry_error", "model_noise",
+              "sensor_in_vehicle", "tracked", "epsilon", "stops", "angles", "angle_sigma",
+              "bound_sigmas", "target_error", "beacon_error"},
+             &in.warnings);
 
   const json& beacons = array_of(member(root, "beacons", ""), 3, "beacons", "beacons");
   for (std::size_t k = 0; k < 3; ++k) s.beacons[k] = vector3(beacons[k], index("beacons", k));
@@ -212,6 +212,17 @@ SceneInput scene_from_json(const json& root) {
   read_angles(root, &s, &in.warnings);
 
   s.odometry_error = number(member(root, "odometry_error", ""), "odometry_error");
+  if (root.contains("target_error")) s.target_error = number(root["target_error"], "target_error");
+  if (root.contains("beacon_error")) {
+    const json& e = root["beacon_error"];
+    if (e.is_number()) {
+      s.beacon_error.fill(number(e, "beacon_error"));
+    } else {
+      const json& per = array_of(e, 3, "beacon_error", "numbers (one per beacon) or one number");
+      for (std::size_t k = 0; k < 3; ++k)
+        s.beacon_error[k] = number(per[k], index("beacon_error", k));
+    }
+  }
   if (root.contains("model_noise")) s.model_noise = number(root["model_noise"], "model_noise");
 
   if (root.contains("sensor_in_vehicle")) {

@@ -21,9 +21,16 @@ struct PoseEnclosure {
   IVec3 rpy_deg;   // roll, pitch, yaw (each within [-180, 180])
 };
 
+// Survey and target errors (Scene::beacon_error, Scene::target_error) the enclosure holds too.
+struct BeaconUncertainty {
+  std::array<double, 3> beacon_error{};  // bound on each coordinate of beacon k, metres
+  double target_error = 0.0;             // bound on the sighted point's distance to its beacon
+};
+
 PoseEnclosure enclose_pose(const std::array<Eigen::Vector3d, 3>& beacons,
                            const std::array<DirectionBox, 3>& directions, const Association& m,
-                           const IVec3& r, const Mounting& mounting);
+                           const IVec3& r, const Mounting& mounting,
+                           const BeaconUncertainty& uncertainty = {});
 
 // Hull of two enclosures (component of several boxes).
 PoseEnclosure hull(const PoseEnclosure& a, const PoseEnclosure& b);
