@@ -37,9 +37,10 @@ if [ "${SETLOC_SKIP_FUZZ:-0}" != 1 ]; then
   CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSETLOC_FUZZ=ON \
         -DSETLOC_BUILD_TESTS=OFF -DSETLOC_BUILD_BENCHMARKS=OFF -DSETLOC_INSTALL=OFF \
         -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address,undefined" >/dev/null
-  cmake --build build-fuzz -j "$jobs" --target fuzz_csv fuzz_scene fuzz_solvers
+  cmake --build build-fuzz -j "$jobs" --target fuzz_csv fuzz_scene fuzz_solvers fuzz_gsi \
+    fuzz_recording_csv
   total=0
-  for target in csv scene solvers; do
+  for target in csv scene solvers gsi recording_csv; do
     corpus=$(mktemp -d)
     cp tests/fuzz/corpus/"$target"/* "$corpus"/
     build-fuzz/tests/fuzz/fuzz_"$target" -max_total_time=15 -timeout=10 -rss_limit_mb=2048 \

@@ -8,8 +8,8 @@ namespace setloc {
 namespace {
 
 struct UnitDomain {
-  Interval turn;    // a full turn, in the unit (degrees for dms)
-  Interval to_rad;  // radians in one unit
+  Interval turn;            // a full turn, in the unit (degrees for dms)
+  Interval to_rad;          // radians in one unit
   double exact_turn = 0.0;  // the turn as a double when it is one (0 for rad and dms)
 };
 
@@ -43,7 +43,8 @@ Interval dms_to_deg(double x, const char* what) {
   if (minutes >= 60.0) throw InvalidInput(what, "not a DDD.MMSS angle: 60 minutes or more");
   m = intersect(m, Interval(minutes, m.hi()));
   const Interval s = (m - Interval(minutes)) * Interval(100.0);
-  if (!(s.mid() < 60.0 - 1e-6)) throw InvalidInput(what, "not a DDD.MMSS angle: 60 seconds or more");
+  if (!(s.mid() < 60.0 - 1e-6))
+    throw InvalidInput(what, "not a DDD.MMSS angle: 60 seconds or more");
   const Interval deg = Interval(degrees) + Interval(minutes) / Interval(60.0) +
                        intersect(s, Interval(0.0, 60.0)) / Interval(3600.0);
   return x < 0.0 ? -deg : deg;
@@ -63,7 +64,9 @@ Interval wrap(const Interval& v, const UnitDomain& d, double lo) {
 
 }  // namespace
 
-Interval angle_to_rad(double x, AngleUnit unit) { return in_unit(x, unit, "angle") * domain(unit).to_rad; }
+Interval angle_to_rad(double x, AngleUnit unit) {
+  return in_unit(x, unit, "angle") * domain(unit).to_rad;
+}
 
 ReadingBox reading_box(const Reading& r, const AngleConventions& c) {
   const UnitDomain d = domain(c.unit);

@@ -302,6 +302,8 @@ TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
       {"stop,hz\n0,1\n", "1:1", "missing column v"},
       {head + "0,331.8,100.8,\n0,296.8,103.6,\n", "2:1", "stop 0 has 2 measurements"},
       {head + "0,\"331.8,100.8,\n", "2:16", "unterminated quoted field"},
+      {head + "0,331.8,100.8,\n0,1,1,\xfe\n", "3:7", "not valid UTF-8"},
+      {head + "0,331.8,100.8,\n0,1,1,\xc3\n", "3:7", "not valid UTF-8"},
   };
   const std::string site = scratch_path("site.json"), csv = scratch_path("bad.csv");
   write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],

@@ -65,7 +65,8 @@ TEST(AngleConventions, BeaconsAroundALevelSensorReadAsHandComputedInEveryUnitSen
               for (bool face_two : {false, true}) {
                 const ReadingBox b = reading_box(reading_of(u, c, k, el, face_two), c);
                 EXPECT_TRUE(holds_quarter_turns(b.azimuth, k))
-                    << to_string(u.unit) << " k=" << k << " face II " << face_two << " " << b.azimuth;
+                    << to_string(u.unit) << " k=" << k << " face II " << face_two << " "
+                    << b.azimuth;
                 const Interval want_el = Interval(el) * half_pi();
                 EXPECT_TRUE(b.elevation.intersects(want_el)) << b.elevation;
                 EXPECT_LT(b.azimuth.width(), 1e-12);
@@ -211,7 +212,8 @@ struct Rewritten {
   bool exact;  // the same real angles in the same arithmetic: bit for bit
 };
 
-Rewritten rewrite(const Scene& base, const std::vector<std::array<std::array<long long, 2>, 3>>& counts,
+Rewritten rewrite(const Scene& base,
+                  const std::vector<std::array<std::array<long long, 2>, 3>>& counts,
                   const AngleConventions& c, long long zero_counts, bool face_two) {
   Rewritten out{base, false};
   out.scene.angles = c;
@@ -224,7 +226,8 @@ Rewritten rewrite(const Scene& base, const std::vector<std::array<std::array<lon
       long long v = c.vertical == VerticalAngle::kZenith ? quarter - el : el;
       if (face_two) {
         hz += 2 * quarter;
-        v = c.vertical == VerticalAngle::kZenith ? 4 * quarter - v : (v >= 0 ? 2 : -2) * quarter - v;
+        v = c.vertical == VerticalAngle::kZenith ? 4 * quarter - v
+                                                 : (v >= 0 ? 2 : -2) * quarter - v;
       }
       out.scene.stops[i].measurements[m] =
           measured_direction({written(hz, c.unit), written(v, c.unit)}, out.scene.angles);
@@ -253,7 +256,8 @@ TEST(AngleConventions, TheSameSceneInEveryConventionGivesTheSameCandidates) {
     for (std::size_t i = 0; i < base.stops.size(); ++i) {
       for (int m = 0; m < 3; ++m) {
         Direction& d = base.stops[i].measurements[m];
-        counts[i][m] = {std::llround(d.azimuth_deg / 0.00225), std::llround(d.elevation_deg / 0.00225)};
+        counts[i][m] = {std::llround(d.azimuth_deg / 0.00225),
+                        std::llround(d.elevation_deg / 0.00225)};
         d.azimuth_deg = written(counts[i][m][0], AngleUnit::kDeg);
         d.elevation_deg = written(counts[i][m][1], AngleUnit::kDeg);
       }
@@ -261,8 +265,8 @@ TEST(AngleConventions, TheSameSceneInEveryConventionGivesTheSameCandidates) {
     const LocateResult want = locate(base, lo);
     ASSERT_EQ(want.stops.size(), base.stops.size());
     const AngleBounds bounds = angle_bounds(base);
-    for (AngleUnit u : {AngleUnit::kDeg, AngleUnit::kGon, AngleUnit::kMil, AngleUnit::kDms,
-                        AngleUnit::kRad}) {
+    for (AngleUnit u :
+         {AngleUnit::kDeg, AngleUnit::kGon, AngleUnit::kMil, AngleUnit::kDms, AngleUnit::kRad}) {
       for (HorizontalSense h : {HorizontalSense::kCcw, HorizontalSense::kCw}) {
         for (VerticalAngle va : {VerticalAngle::kElevation, VerticalAngle::kZenith}) {
           for (long long zero : {0LL, 12345LL}) {

@@ -123,8 +123,7 @@ class Reader {
     if (!is_digit(t[0]) || !is_digit(t[1])) fail(pos, "word index: expected two digits");
     w.index = (t[0] - '0') * 10 + (t[1] - '0');
     for (std::size_t i = 2; i < 6; ++i) {
-      if (!is_digit(t[i]) && t[i] != '.')
-        fail(pos + i, "information characters are digits or '.'");
+      if (!is_digit(t[i]) && t[i] != '.') fail(pos + i, "information characters are digits or '.'");
     }
     w.unit = t[5];
     if (t[6] != '+' && t[6] != '-') fail(pos + 6, "expected the sign, + or -");
@@ -141,8 +140,8 @@ class Reader {
     for (std::size_t i = 0; i < w.data.size(); ++i) {
       if (!is_digit(w.data[i])) fail(w.column + 7 + i, "data: expected digits");
     }
-    std::string text = w.data.substr(0, w.data.size() - decimals) + "." +
-                       w.data.substr(w.data.size() - decimals);
+    std::string text =
+        w.data.substr(0, w.data.size() - decimals) + "." + w.data.substr(w.data.size() - decimals);
     const auto v = parse_number(text);
     return w.sign == '-' ? -*v : *v;
   }
@@ -217,12 +216,14 @@ class Reader {
     }
     if (station && !hz) {
       begin_stop(col0);
-      if (options_.per_stop == 0) current_.station = std::array<double, 3>{distance(words.at(84)), distance(words.at(85)),
-                                               distance(words.at(86))};
+      if (options_.per_stop == 0)
+        current_.station = std::array<double, 3>{distance(words.at(84)), distance(words.at(85)),
+                                                 distance(words.at(86))};
       return;
     }
     if (!hz) {
-      recording_.warnings.push_back(where(col0) + ": block without Hz and V (words 21, 22): not a measurement, not used");
+      recording_.warnings.push_back(
+          where(col0) + ": block without Hz and V (words 21, 22): not a measurement, not used");
       return;
     }
     RecordedReading r;

@@ -73,7 +73,8 @@ nlohmann::json import_recording(const RecordingOptions& o, const std::string& in
       throw InputError(name + ": cannot tell the format from the name; give --format gsi|csv");
     }
   }
-  if (o.per_stop > 0 && format != RecordingFormat::kGsi) throw InputError("--per-stop: only for GSI recordings");
+  if (o.per_stop > 0 && format != RecordingFormat::kGsi)
+    throw InputError("--per-stop: only for GSI recordings");
   nlohmann::json site;
   try {
     site = parse_json_text(read_all(o.site));
@@ -81,8 +82,9 @@ nlohmann::json import_recording(const RecordingOptions& o, const std::string& in
     throw InputError(display_name(o.site) + ": " + e.what());
   }
   const std::string text = read_all(input);
-  const Recording rec = format == RecordingFormat::kGsi ? read_gsi(text, name, GsiOptions{o.per_stop})
-                                        : read_csv_recording(text, name);
+  const Recording rec = format == RecordingFormat::kGsi
+                            ? read_gsi(text, name, GsiOptions{o.per_stop})
+                            : read_csv_recording(text, name);
   for (const auto& w : rec.warnings) warnings->push_back("warning: " + w);
   std::vector<double> odometry;
   if (!o.odometry.empty()) odometry = parse_number_list(o.odometry, "--odometry");
@@ -95,7 +97,8 @@ nlohmann::json import_recording(const RecordingOptions& o, const std::string& in
   }
   try {
     const SceneInput in = scene_from_json(scene);
-    for (const auto& w : in.warnings) warnings->push_back("warning: " + display_name(o.site) + ": " + w);
+    for (const auto& w : in.warnings)
+      warnings->push_back("warning: " + display_name(o.site) + ": " + w);
   } catch (const InputError& e) {
     throw InputError(display_name(o.site) + " with " + name + ": " + e.what());
   }

@@ -19,6 +19,38 @@ bool next_line(std::string_view* text, std::size_t* number, std::string_view* li
   return true;
 }
 
+std::size_t invalid_utf8_at(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + n >= s.size()) return i;  // cut short
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto b = static_cast<unsigned char>(s[i + k]);
+      if (k == 1 ? (b < lo || b > hi) : (b < 0x80 || b > 0xBF)) return i;
+    }
+    i += n + 1;
+  }
+  return std::string_view::npos;
+}
+
 void fail_at(const std::string& file, std::size_t line, std::size_t column,
              const std::string& why) {
   throw InputError(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + why);
@@ -27,7 +59,8 @@ void fail_at(const std::string& file, std::size_t line, std::size_t column,
 json scene_of_recording(const json& site, const Recording& recording, const std::string& file,
                         const std::vector<double>* odometry) {
   if (!site.is_object()) throw InputError("site: expected an object of scene keys");
-  if (site.contains("stops")) throw InputError("site: stops: belong to the recording, not the site");
+  if (site.contains("stops"))
+    throw InputError("site: stops: belong to the recording, not the site");
   json scene = site;
   if (recording.unit) {
     const std::string unit = to_string(*recording.unit);
@@ -46,7 +79,8 @@ json scene_of_recording(const json& site, const Recording& recording, const std:
   if (recording.stops.empty()) throw InputError(file + ": no measurements");
   if (odometry && odometry->size() + 1 != recording.stops.size()) {
     throw InputError("--odometry: " + std::to_string(odometry->size()) + " distances for " +
-                     std::to_string(recording.stops.size()) + " stops (one per stop after the first)");
+                     std::to_string(recording.stops.size()) +
+                     " stops (one per stop after the first)");
   }
   json stops = json::array();
   for (std::size_t i = 0; i < recording.stops.size(); ++i) {

@@ -26,8 +26,8 @@ struct RecordedReading {
 };
 
 struct RecordedStop {
-  std::optional<double> odometry;  // metres from the previous stop
-  std::string odometry_where;      // FILE:LINE:COLUMN of the odometry, if any
+  std::optional<double> odometry;                // metres from the previous stop
+  std::string odometry_where;                    // FILE:LINE:COLUMN of the odometry, if any
   std::optional<std::array<double, 3>> station;  // GSI words 84-86, metres
   std::vector<RecordedReading> readings;
   std::string where;  // FILE:LINE:COLUMN where the stop begins
@@ -42,6 +42,9 @@ struct Recording {
 // Takes the next line off *text, without its end, a '\r' before it and, on
 // line 1, a UTF-8 byte-order mark; counts it in *number. False at the end.
 bool next_line(std::string_view* text, std::size_t* number, std::string_view* line);
+
+// The offset of the first byte of text that is not well-formed UTF-8, or npos.
+std::size_t invalid_utf8_at(std::string_view text);
 
 // "FILE:LINE:COLUMN: why" as an InputError.
 [[noreturn]] void fail_at(const std::string& file, std::size_t line, std::size_t column,

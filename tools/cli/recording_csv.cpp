@@ -11,7 +11,9 @@
 namespace setloc::cli {
 namespace {
 
-bool blank(std::string_view line) { return line.find_first_not_of(" \t") == std::string_view::npos; }
+bool blank(std::string_view line) {
+  return line.find_first_not_of(" \t") == std::string_view::npos;
+}
 
 }  // namespace
 
@@ -27,6 +29,8 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
   std::string_view line;
   while (next_line(&text, &n, &line)) {
     if (blank(line)) continue;
+    if (const std::size_t bad = invalid_utf8_at(line); bad != std::string_view::npos)
+      fail_at(file, n, bad + 1, "not valid UTF-8");
     if (!split_csv_line(line, &fields, &error)) fail_at(file, n, line.size() + 1, error);
     auto col = [&](std::size_t i) {
       return static_cast<std::size_t>(fields[i].data() - line.data()) + 1;
@@ -44,7 +48,8 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
       }
       for (const char* required : {"stop", "hz", "v"}) {
         if (!column.count(required))
-          fail_at(file, n, 1, std::string("missing column ") + required + " (stop,hz,v are needed)");
+          fail_at(file, n, 1,
+                  std::string("missing column ") + required + " (stop,hz,v are needed)");
       }
       continue;
     }
