@@ -3,8 +3,6 @@
 // whose stated beacons are off the true ones by up to e in each coordinate;
 // the truth lies in a candidate of its association at every stop, and its
 // position in that candidate's position box, for every method.
-#include "setloc/locate/target_error.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +14,7 @@
 #include "locate_testing.hpp"
 #include "setloc/error.hpp"
 #include "setloc/locate/locate.hpp"
+#include "setloc/locate/target_error.hpp"
 #include "setloc/simulation.hpp"
 
 namespace setloc {
@@ -65,10 +64,8 @@ TEST(TargetError, WidenedCosinesHoldEveryPairOfDirectionsWithinTheirAngles) {
     const Interval w = widen_two_cos(a, ti + tj);
     // directions rotated away from d1, d2 by at most ti, tj
     Eigen::Vector3d axis1(u(rng), u(rng), u(rng)), axis2(u(rng), u(rng), u(rng));
-    const Eigen::Vector3d e1 =
-        Eigen::AngleAxisd(ti * std::fabs(u(rng)), axis1.normalized()) * d1;
-    const Eigen::Vector3d e2 =
-        Eigen::AngleAxisd(tj * std::fabs(u(rng)), axis2.normalized()) * d2;
+    const Eigen::Vector3d e1 = Eigen::AngleAxisd(ti * std::fabs(u(rng)), axis1.normalized()) * d1;
+    const Eigen::Vector3d e2 = Eigen::AngleAxisd(tj * std::fabs(u(rng)), axis2.normalized()) * d2;
     if (!w.contains(2.0 * e1.dot(e2))) ++failures;
   }
   EXPECT_EQ(failures, 0);
@@ -88,9 +85,9 @@ void tally(const SimulatedScene& sim, const LocateResult& r, Tally* t) {
       if (c.association != sim.association[s] || !c.contains(sim.r[s])) continue;
       in = true;
       const Eigen::Vector3d p = sim.world_T_vehicle[s].translation();
-      enclosed = enclosed || (c.enclosure.position[0].contains(p[0]) &&
-                              c.enclosure.position[1].contains(p[1]) &&
-                              c.enclosure.position[2].contains(p[2]));
+      enclosed = enclosed ||
+                 (c.enclosure.position[0].contains(p[0]) &&
+                  c.enclosure.position[1].contains(p[1]) && c.enclosure.position[2].contains(p[2]));
     }
     if (!in) ++t->missed;
     if (in && !enclosed) ++t->not_enclosed;

@@ -4,7 +4,8 @@
 // to the ball of radius e; atan(e / r) holds only for an offset across the line of sight), and for
 // r <= e it may be any. With r_k >= lo_k on a box, the angle between the directions to beacons i
 // and j lies within t_i + t_j of the measured pair's (the triangle inequality on the sphere), so
-// [a_ij] = 2 cos([acos(a/2).lo - t, acos(a/2).hi + t] within [0, pi]) holds every distance of the box.
+// [a_ij] = 2 cos([acos(a/2).lo - t, acos(a/2).hi + t] within [0, pi]) holds every distance of the
+// box.
 #pragma once
 
 #include <array>
