@@ -3,6 +3,7 @@ add_library(setloc
   core/se3.cpp
   core/version.cpp
   gdop/gdop.cpp
+  locate/angles.cpp
   locate/certificate.cpp
   locate/distance_constraint.cpp
   locate/prediction.cpp
@@ -13,6 +14,7 @@ add_library(setloc
   locate/pose.cpp
   locate/scene.cpp
   locate/set_observer.cpp
+  locate/target_error.cpp
   p3p/p3p.cpp
   planar/covariance.cpp
   planar/fix.cpp

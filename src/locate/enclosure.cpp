@@ -1,5 +1,7 @@
 #include "setloc/locate/enclosure.hpp"
 
+#include "setloc/locate/target_error.hpp"
+
 namespace setloc {
 namespace {
 
@@ -28,8 +30,8 @@ IMatrix3 rotation_rpy(const Eigen::Vector3d& rpy_deg) {
 // squares, z from r1^2 - x^2 - y^2 with the sign opposite to det[u_m0, u_m1, u_m2] (the
 // tetrahedron keeps its orientation under a rotation). Intersected with *from_rotation; empty
 // when the box holds no real sensor position.
-IVector3 trilaterate(const EnclosureFrames& f, const std::array<DirectionBox, 3>& directions,
-                     const Association& m, const DistanceBox& r, const IVector3& from_rotation) {
+IVector3 trilaterate(const EnclosureFrames& f, const std::array<IVector3, 3>& u,
+                     const DistanceBox& r, const IVector3& from_rotation) {
   const Interval r1sq = sqr(r[0]);
   const Interval x = (r1sq - sqr(r[1]) + f.d12sq) / (Interval(2.0) * f.d12);
   // y = (r1^2 - r3^2 + |v3|^2 - 2 p x) / (2q) with x substituted, so that each
@@ -41,9 +43,7 @@ IVector3 trilaterate(const EnclosureFrames& f, const std::array<DirectionBox, 3>
   const Interval z2 = r1sq - sqr(x) - sqr(y);
   if (z2.hi() < 0.0) return IVector3::Constant(Interval::empty());
   const Interval zabs = sqrt(z2);
-  const Interval orientation = unit_vector(directions[m[0]])
-                                   .cross(unit_vector(directions[m[1]]))
-                                   .dot(unit_vector(directions[m[2]]));
+  const Interval orientation = u[0].cross(u[1]).dot(u[2]);
   Interval z = hull(zabs, -zabs);
   if (orientation.lo() > 0.0) z = -zabs;
   if (orientation.hi() < 0.0) z = zabs;
@@ -57,10 +57,20 @@ Interval to_deg(const Interval& rad) { return rad * (Interval(180.0) / pi()); }
 }  // namespace
 
 EnclosureFrames enclosure_frames(const std::array<Eigen::Vector3d, 3>& beacons,
-                                 const Mounting& mounting) {
+                                 const Mounting& mounting, const BeaconUncertainty& uncertainty) {
+  // A beacon's box: each coordinate within beacon_error of the decimal written.
+  std::array<IVector3, 3> b;
+  for (int k = 0; k < 3; ++k) {
+    b[k] = decimal_vector(beacons[k]);
+    if (uncertainty.beacon_error[k] != 0.0) {
+      b[k] = b[k] + IVector3::Constant(decimal_bound(uncertainty.beacon_error[k]));
+    }
+  }
   EnclosureFrames f;
-  f.b1 = decimal_vector(beacons[0]);
-  const IVector3 b2 = decimal_vector(beacons[1]), b3 = decimal_vector(beacons[2]);
+  f.target_error = uncertainty.target_error;
+  f.b1 = b[0];
+  const IVector3& b2 = b[1];
+  const IVector3& b3 = b[2];
   f.world_R_beacons = triangle_frame(f.b1, b2, b3);
   const IVector3 v2 = b2 - f.b1, v3 = b3 - f.b1;
   f.d12sq = squared_norm(v2);
@@ -76,11 +86,20 @@ EnclosureFrames enclosure_frames(const std::array<Eigen::Vector3d, 3>& beacons,
 
 PoseEnclosure enclose_pose(const EnclosureFrames& f, const std::array<DirectionBox, 3>& directions,
                            const Association& m, const DistanceBox& r) {
-  std::array<IVector3, 3> p;
-  for (int k = 0; k < 3; ++k) p[k] = r[k] * unit_vector(directions[m[k]]);
+  // The direction to beacon k: within target_angle of the measured one, so each component of the
+  // unit vector within 2 sin(t / 2) <= t of it.
+  std::array<IVector3, 3> u, p;
+  for (int k = 0; k < 3; ++k) {
+    u[k] = unit_vector(directions[m[k]]);
+    if (f.target_error != 0.0) {
+      const double t = target_angle(f.target_error, r[k]);
+      for (Interval& x : u[k]) x = intersect(x + Interval(-t, t), Interval(-1.0, 1.0));
+    }
+    p[k] = r[k] * u[k];
+  }
   const IMatrix3 sensor_R_beacons = triangle_frame(p[0], p[1], p[2]);
   const IMatrix3 world_R_sensor = f.world_R_beacons * sensor_R_beacons.transpose();
-  const IVector3 sensor_position = trilaterate(f, directions, m, r, f.b1 - world_R_sensor * p[0]);
+  const IVector3 sensor_position = trilaterate(f, u, r, f.b1 - world_R_sensor * p[0]);
   PoseEnclosure e;
   const Interval unit(-1.0, 1.0);
   e.rotation = (world_R_sensor * f.sensor_R_vehicle).unaryExpr([&unit](const Interval& v) {

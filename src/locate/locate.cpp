@@ -8,6 +8,7 @@
 #include "prediction.hpp"
 #include "setloc/error.hpp"
 #include "setloc/locate/set_observer.hpp"
+#include "setloc/locate/target_error.hpp"
 
 namespace setloc {
 
@@ -65,7 +66,8 @@ void certify(const Scene& scene, int stop, const DistanceBox& domain,
   const StopIntervals intervals = stop_intervals(scene.stops[stop], scene);
   const IVector3 d2 = squared_beacon_distances(scene);
   for (auto& c : *candidates) {
-    const auto a = intervals.for_association(c.association);
+    auto a = intervals.for_association(c.association);
+    if (scene.target_error != 0.0) a = target_widened(a, c.r_hull, scene.target_error);
     c.uniqueness = krawczyk_distances(c.r_hull, a, d2);
     if (c.uniqueness != Uniqueness::kUnproven) continue;
     DistanceBox wide;
@@ -79,6 +81,9 @@ void certify(const Scene& scene, int stop, const DistanceBox& domain,
       if (&o != &c && o.association == c.association && wide.intersects(o.r_hull)) alone = false;
     }
     if (!alone) continue;
+    if (scene.target_error != 0.0) {
+      a = target_widened(intervals.for_association(c.association), wide, scene.target_error);
+    }
     if (krawczyk_distances(wide, a, d2) == Uniqueness::kProven) c.uniqueness = Uniqueness::kProven;
   }
 }

@@ -7,6 +7,7 @@
 
 #include "prediction.hpp"
 #include "setloc/locate/distance_set.hpp"
+#include "setloc/locate/target_error.hpp"
 #include "setloc/p3p.hpp"
 #include "setloc/planar/ggt.hpp"
 #include "sivia/components.hpp"
@@ -41,7 +42,8 @@ StopContext stop_context(const Scene& scene, int stop) {
   for (int m = 0; m < 3; ++m) c.directions[m] = unit_vector(scene.stops[stop].measurements[m]);
   c.d2 = squared_beacon_distances(scene);
   for (int p = 0; p < 3; ++p) c.d2_mid[p] = c.d2[p].mid();
-  c.frames = enclosure_frames(scene.beacons, scene.sensor_in_vehicle);
+  c.frames = enclosure_frames(scene.beacons, scene.sensor_in_vehicle,
+                              {scene.beacon_error, scene.target_error});
   return c;
 }
 
@@ -111,17 +113,29 @@ PavedSet pave_association(const StopContext& ctx, const Association& m, const Di
   const DistanceSet set(ctx.intervals.for_association(m), ctx.d2);
   const sivia::PaverOptions po = budget->paver_options(options);
   sivia::Paving<3> paving;
-  switch (options.method) {
-    case PavingMethod::kContract:
-      paving = pave_set(set, x0, predicted, true, po);
-      break;
-    case PavingMethod::kBisect:
-      paving = pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false, po);
-      break;
-    case PavingMethod::kHc4: {
-      const sivia::Hc4<3> hc4 = distance_hc4(set);
-      paving = pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
-      break;
+  if (ctx.scene->target_error != 0.0) {
+    // Each box against [a] widened for its own distances (target_error.hpp); hc4 has no
+    // per-box form and takes the contract method's separator.
+    const TargetDistanceSet target(ctx.intervals.for_association(m), ctx.d2,
+                                   ctx.scene->target_error);
+    if (options.method == PavingMethod::kBisect) {
+      paving = pave_set(sivia::test_only<3>(TargetNaturalTest(target)), x0, predicted, false, po);
+    } else {
+      paving = pave_set(target, x0, predicted, true, po);
+    }
+  } else {
+    switch (options.method) {
+      case PavingMethod::kContract:
+        paving = pave_set(set, x0, predicted, true, po);
+        break;
+      case PavingMethod::kBisect:
+        paving = pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false, po);
+        break;
+      case PavingMethod::kHc4: {
+        const sivia::Hc4<3> hc4 = distance_hc4(set);
+        paving = pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
+        break;
+      }
     }
   }
   stats->boxes_evaluated += paving.stats.boxes_evaluated;
@@ -408,8 +422,19 @@ void SetObserver::predict(const Interval& delta, const Interval& alpha) {
     p.parent = static_cast<int>(ci);
     p.boxes.reserve(cand.box_list.size());
     p.hull = DistanceBox::empty();
+    const double target_error = s.ctx.scene->target_error;
     for (const DistanceBox& b : cand.box_list) {
-      p.boxes.push_back(locate_detail::predict(b, c, delta, alpha));
+      if (target_error != 0.0) {
+        // the x-component of the direction to the beacon is within target_angle of the measured
+        IVector3 ct;
+        for (int k = 0; k < 3; ++k) {
+          const double t = target_angle(target_error, b[k]);
+          ct[k] = intersect(c[k] + Interval(-t, t), Interval(-1.0, 1.0));
+        }
+        p.boxes.push_back(locate_detail::predict(b, ct, delta, alpha));
+      } else {
+        p.boxes.push_back(locate_detail::predict(b, c, delta, alpha));
+      }
       p.hull = hull(p.hull, p.boxes.back());
     }
     // The range bounds the initial box only (Bouvet & Garcia 2001, eq. 12):

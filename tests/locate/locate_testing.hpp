@@ -22,4 +22,21 @@ inline bool covered(const StopResult& stop, const Association& m, const Eigen::V
   return false;
 }
 
+// The truth at one stop against its candidates: whether a candidate of the true association
+// holds the true distances, and whether one of those also holds the true position in its box.
+struct Coverage {
+  bool in = false;
+  bool enclosed = false;
+};
+inline Coverage coverage(const StopResult& stop, const Association& m, const Eigen::Vector3d& r,
+                         const Eigen::Vector3d& position) {
+  Coverage out;
+  for (const Candidate& c : stop.candidates) {
+    if (c.association != m || !c.contains(r)) continue;
+    out.in = true;
+    out.enclosed = out.enclosed || contains(c.enclosure.position, position);
+  }
+  return out;
+}
+
 }  // namespace setloc::testing

@@ -92,17 +92,10 @@ void tally(const SimulatedScene& sim, const LocateResult& r, Tally* t, bool coun
     if (!count_stops) continue;
     ++t->stops;
     if (sim.r[s].minCoeff() < sim.scene.range_min) ++t->below_range;
-    bool in = false, enclosed = false;
-    for (const Candidate& c : r.stops[s].candidates) {
-      if (c.association != sim.association[s] || !c.contains(sim.r[s])) continue;
-      in = true;
-      const Eigen::Vector3d p = sim.world_T_vehicle[s].translation();
-      enclosed = enclosed ||
-                 (c.enclosure.position[0].contains(p[0]) &&
-                  c.enclosure.position[1].contains(p[1]) && c.enclosure.position[2].contains(p[2]));
-    }
-    if (!in) ++t->missed;
-    if (in && !enclosed) ++t->not_enclosed;
+    const testing::Coverage cov = testing::coverage(r.stops[s], sim.association[s], sim.r[s],
+                                                    sim.world_T_vehicle[s].translation());
+    if (!cov.in) ++t->missed;
+    if (cov.in && !cov.enclosed) ++t->not_enclosed;
   }
 }
 

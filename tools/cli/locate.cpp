@@ -74,6 +74,52 @@ json candidate_json(const Candidate& c) {
   return j;
 }
 
+// The bounds the run used, as the contract asks the output to state them.
+json angle_bounds_json(const Scene& s) {
+  const AngleBounds b = angle_bounds(s);
+  constexpr double kArcsecPerRad = 648000.0 / 3.14159265358979323846;
+  json j = {{"hz_rad", b.azimuth.hi()},
+            {"v_rad", b.elevation.hi()},
+            {"hz_arcsec", b.azimuth.hi() * kArcsecPerRad},
+            {"v_arcsec", b.elevation.hi() * kArcsecPerRad},
+            {"from", s.angle_sigma ? "angle_sigma" : "angle_error_arcsec"}};
+  if (s.target_error != 0.0) j["target_error"] = s.target_error;
+  if (s.angle_sigma) {
+    j["bound_sigmas"] = s.bound_sigmas;
+    j["sigma"] = {{"hz", s.angle_sigma->hz},
+                  {"v", s.angle_sigma->v},
+                  {"unit", to_string(s.angle_sigma->unit)}};
+  }
+  return j;
+}
+
+// For the summary: the bounds used, when they are not the plain arc-second bounds.
+std::string bounds_line(const json& result) {
+  if (!result.contains("angle_bounds")) return "";
+  const json& b = result["angle_bounds"];
+  std::string line;
+  char buf[160];
+  if (b["from"] == "angle_sigma") {
+    std::snprintf(buf, sizeof buf, "angle bounds hz %.4g\", v %.4g\" (%g x sigma %g, %g %s)",
+                  b["hz_arcsec"].get<double>(), b["v_arcsec"].get<double>(),
+                  b["bound_sigmas"].get<double>(), b["sigma"]["hz"].get<double>(),
+                  b["sigma"]["v"].get<double>(), b["sigma"]["unit"].get<std::string>().c_str());
+    line += buf;
+  }
+  if (b.contains("target_error")) {
+    std::snprintf(buf, sizeof buf, "%starget error %g m", line.empty() ? "" : "; ",
+                  b["target_error"].get<double>());
+    line += buf;
+  }
+  if (result.contains("beacon_error")) {
+    const json& e = result["beacon_error"];
+    std::snprintf(buf, sizeof buf, "%sbeacon error %g, %g, %g m", line.empty() ? "" : "; ",
+                  e[0].get<double>(), e[1].get<double>(), e[2].get<double>());
+    line += buf;
+  }
+  return line.empty() ? "" : line + "\n";
+}
+
 struct Outcome {
   json result;
   std::optional<LocateResult> located;  // absent for unusable input
@@ -93,6 +139,11 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     engine.keep_boxes = !options.picture.empty();
     const LocateResult r = locate(in.scene, engine);
     out.result = result_to_json(r);
+    out.result["angle_bounds"] = angle_bounds_json(in.scene);
+    if (in.scene.beacon_error != std::array<double, 3>{}) {
+      const auto& e = in.scene.beacon_error;
+      out.result["beacon_error"] = json::array({e[0], e[1], e[2]});
+    }
     out.located = r;
     if (!options.picture.empty()) {
       write_locate_picture(options.picture, format_of(options.picture, FigureFormat::kSvg),
@@ -155,6 +206,24 @@ class JsonSink {
 
 void write_text(const std::string& s, std::FILE* out) { std::fwrite(s.data(), 1, s.size(), out); }
 
+int run_text(const LocateCommandOptions& options, const std::string& text,
+             const std::string& name) {
+  const LocateOutput where = choose_output(options, isatty(fileno(stdout)) != 0);
+  JsonSink sink(options.output);
+  Outcome o = solve_text(text, options, name + ": ");
+  print_messages(o);
+  if (o.exit_code == kExitBadInput) return kExitBadInput;  // nothing to print but the message
+  if (where.summary_on_stdout) {
+    write_text(locate_summary(*o.located), stdout);
+    write_text(bounds_line(o.result), stdout);
+  }
+  if (where.json_on_stdout || !options.output.empty()) {
+    write_text((options.compact ? o.result.dump() : o.result.dump(2)) + "\n", sink.get());
+  }
+  sink.close();
+  return o.exit_code;
+}
+
 int run_single(const LocateCommandOptions& options, std::FILE* in, const std::string& name) {
   std::string text;
   char buf[1 << 16];
@@ -166,17 +235,7 @@ int run_single(const LocateCommandOptions& options, std::FILE* in, const std::st
   }
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InvalidInput(name + ": empty input, expected a scene object");
-  const LocateOutput where = choose_output(options, isatty(fileno(stdout)) != 0);
-  JsonSink sink(options.output);
-  Outcome o = solve_text(text, options, name + ": ");
-  print_messages(o);
-  if (o.exit_code == kExitBadInput) return kExitBadInput;  // nothing to print but the message
-  if (where.summary_on_stdout) write_text(locate_summary(*o.located), stdout);
-  if (where.json_on_stdout || !options.output.empty()) {
-    write_text((options.compact ? o.result.dump() : o.result.dump(2)) + "\n", sink.get());
-  }
-  sink.close();
-  return o.exit_code;
+  return run_text(options, text, name);
 }
 
 struct Line {
@@ -359,13 +418,32 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       "a top view of the beacons, the candidates' position boxes stop by stop, the path "
       "and the final pose with its heading and box; per stop, the subpaving on (r0,r1), "
       "(r0,r2), (r1,r2) coloured by candidate (not with --jsonl)");
+  add_recording_options(cmd, &o->recording, false);
   cmd->add_option("input", o->input,
-                  "Scene file (JSON, or JSON lines with --jsonl), or - for standard input");
+                  "Scene file (JSON, or JSON lines with --jsonl), or with --site a GSI or CSV "
+                  "recording; - for standard input");
   return cmd;
 }
 
 int run_locate(const LocateCommandOptions& options) {
   const ThreadLimit limit(options.engine.threads);
+  if (!options.recording.site.empty()) {
+    if (options.jsonl) throw InvalidInput("--site: reads one recording, not with --jsonl");
+    std::vector<std::string> warnings;
+    nlohmann::json scene;
+    try {
+      scene = import_recording(options.recording, options.input, &warnings);
+    } catch (const InvalidInput& e) {
+      std::fprintf(stderr, "%s\n", e.what());  // FILE:LINE:COLUMN: reason, as the contract has it
+      return kExitBadInput;
+    }
+    for (const auto& w : warnings) std::fprintf(stderr, "%s\n", w.c_str());
+    return run_text(options, scene.dump(), display_name(options.input));
+  }
+  if (options.recording.per_stop > 0 || options.recording.format != RecordingFormat::kFromName ||
+      !options.recording.odometry.empty()) {
+    throw InvalidInput("--format, --per-stop, --odometry: only with --site (a recording)");
+  }
   FilePtr in = open_input(options.input);
   const std::string name = display_name(options.input);
   if (options.jsonl) {

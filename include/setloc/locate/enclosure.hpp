@@ -20,9 +20,16 @@ struct PoseEnclosure {
   IVector3 rpy_deg;   // roll, pitch, yaw (each within [-180, 180])
 };
 
+// Survey and target errors (Scene::beacon_error, Scene::target_error) the enclosure holds too.
+struct BeaconUncertainty {
+  std::array<double, 3> beacon_error{};  // bound on each coordinate of beacon k, metres
+  double target_error = 0.0;             // bound on the sighted point's distance to its beacon
+};
+
 // What every enclosure of a scene shares, built once: the beacons' triangle frame F_B (origin
 // B1, e1 towards B2, e3 normal to the beacon plane, e2 = e3 x e1; world_R_beacons has the
-// columns e1, e2, e3) with the trilateration constants in it, and the mounting.
+// columns e1, e2, e3) with the trilateration constants in it, over every beacon position within
+// beacon_error, and the mounting.
 struct EnclosureFrames {
   IVector3 b1;
   IMatrix3 world_R_beacons;
@@ -31,10 +38,12 @@ struct EnclosureFrames {
   Interval v3sq;        // |B3 - B1|^2
   IMatrix3 sensor_R_vehicle;
   IVector3 sensor_t_vehicle;  // origin of F_M in F_S
+  double target_error = 0.0;
 };
 
 EnclosureFrames enclosure_frames(const std::array<Eigen::Vector3d, 3>& beacons,
-                                 const Mounting& mounting);
+                                 const Mounting& mounting,
+                                 const BeaconUncertainty& uncertainty = {});
 
 PoseEnclosure enclose_pose(const EnclosureFrames& frames,
                            const std::array<DirectionBox, 3>& directions, const Association& m,
