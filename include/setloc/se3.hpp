@@ -49,8 +49,8 @@ class Pose {
   }
   // a_T_c = a_T_b * b_T_c.
   friend Pose operator*(const Pose& a_T_b, const Pose& b_T_c) {
-    return {a_T_b.rotation_ * b_T_c.rotation_, a_T_b.rotation_ * b_T_c.translation_ +
-                                                   a_T_b.translation_};
+    return {a_T_b.rotation_ * b_T_c.rotation_,
+            a_T_b.rotation_ * b_T_c.translation_ + a_T_b.translation_};
   }
   // x_a from x_b.
   Eigen::Vector3d operator*(const Eigen::Vector3d& x_b) const {

@@ -30,7 +30,9 @@ Sampled sampled(std::mt19937_64& rng, int kind) {
   if (kind == 0) b = a;  // a point interval
   std::uniform_int_distribution<int> pick(0, 2);
   const int where = pick(rng);
-  const double p = where == 0 ? a : where == 1 ? b : std::ldexp(std::round(std::ldexp(0.5 * (a + b), 20)), -20);
+  const double p = where == 0   ? a
+                   : where == 1 ? b
+                                : std::ldexp(std::round(std::ldexp(0.5 * (a + b), 20)), -20);
   return {Interval(a, b), std::fmin(std::fmax(p, a), b)};
 }
 
