@@ -9,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libpng-dev libcairo2-dev fonts-dejavu-core
   clang libclang-rt-14-dev clang-format
+  python3-dev pybind11-dev python3-numpy
 )
 
 missing=()

@@ -15,6 +15,7 @@ add_library(setloc
   core/version.cpp
   gdop/gdop.cpp
   locate/certificate.cpp
+  locate/covariance.cpp
   locate/distance_constraint.cpp
   locate/prediction.cpp
   locate/distance_set.cpp

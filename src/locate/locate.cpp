@@ -27,6 +27,16 @@ const Candidate* LocateResult::unique_candidate() const {
   return &stops[stop].candidates[index];
 }
 
+std::optional<PoseWithCovariance> Candidate::pose_with_covariance() const {
+  if (!world_T_vehicle || !covariance) return std::nullopt;
+  return PoseWithCovariance{*world_T_vehicle, *covariance};
+}
+
+std::optional<PoseWithCovariance> LocateResult::pose_with_covariance() const {
+  const Candidate* c = unique_candidate();
+  return c ? c->pose_with_covariance() : std::nullopt;
+}
+
 const char* to_string(LocateStatus s) {
   switch (s) {
     case LocateStatus::kUnique:
@@ -46,6 +56,7 @@ std::string LocateOptions::invalid_reason() const {
   if (threads < 0) return "threads: must be >= 0";
   if (max_boxes < 1) return "max_boxes: must be >= 1";
   if (!(deadline_seconds > 0.0)) return "deadline_seconds: must be > 0";
+  if (std::string why = covariance.invalid_reason(); !why.empty()) return "covariance." + why;
   return {};
 }
 
@@ -100,8 +111,12 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   SetObserver observer(scene, options, start);
   // The observer keeps the boxes it predicts from; the result only when asked.
   const auto report = [&](StopResult s) {
-    if (!options.keep_boxes) {
-      for (auto& c : s.candidates) c.box_list = {};
+    const auto stop = static_cast<int>(result.stops.size());
+    for (auto& c : s.candidates) {
+      if (!options.keep_boxes) c.box_list = {};
+      if (c.world_T_vehicle) {
+        c.covariance = pose_covariance(scene, stop, c.association, c.r, options.covariance);
+      }
     }
     result.stops.push_back(std::move(s));
   };

@@ -14,6 +14,7 @@
 
 #include "setloc/interval.hpp"
 #include "setloc/locate/certificate.hpp"
+#include "setloc/locate/covariance.hpp"
 #include "setloc/locate/distance_box.hpp"
 #include "setloc/locate/enclosure.hpp"
 #include "setloc/locate/pose.hpp"
@@ -43,6 +44,7 @@ struct LocateOptions {
   double deadline_seconds = 120.0;    // whole run; beyond: incomplete
   bool all_stops = false;             // go on after a unique candidate
   bool keep_boxes = false;            // return each candidate's boxes (pictures)
+  CovarianceOptions covariance;       // the angle and beacon sigmas of each pose's covariance
 
   // Empty when valid; else what is wrong ("epsilon: must be > 0").
   std::string invalid_reason() const;
@@ -63,11 +65,16 @@ struct Candidate {
   // Newton-Raphson from inside the component, and the distances it was computed from.
   std::optional<Pose> world_T_vehicle;
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
-  bool newton_converged = false;      // false: the pose is that of the hull's centre
+  bool newton_converged = false;  // false: the pose is that of the hull's centre
+  // First order (covariance.hpp), at the root of this stop's measured angles that Newton
+  // reaches from r: r itself with newton_converged, else the root nearest the hull's centre.
+  std::optional<PoseCovariance> covariance;
   std::vector<DistanceBox> box_list;  // only with LocateOptions::keep_boxes
 
   // Whether the distances r lie in one of its (closed) boxes; without box_list, in its hull.
   bool contains(const Eigen::Vector3d& r) const;
+  // The pose and its covariance together, when both exist.
+  std::optional<PoseWithCovariance> pose_with_covariance() const;
 };
 
 // The planar fast path (docs/locate.md): when every elevation is within its
@@ -118,6 +125,8 @@ struct LocateResult {
   int pose_candidate = -1;
   // That candidate; null without a pose or when the indices are out of range.
   const Candidate* unique_candidate() const;
+  // That candidate's pose with its covariance.
+  std::optional<PoseWithCovariance> pose_with_covariance() const;
   std::string message;  // why empty / incomplete, in words
 };
 
