@@ -50,6 +50,44 @@ TEST(LocateCli, TheBundledSceneEndsWithOneCandidateAndItsPose) {
   for (const char* key : {"association", "r_hull", "boxes"}) EXPECT_TRUE(c.contains(key)) << key;
 }
 
+TEST(LocateCli, ThePoseAndEveryCandidatePoseCarryTheHandOffFields) {
+  const auto r = run_setloc("locate " + kScene);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json out = json::parse(r.out);
+  const auto check = [](const json& pose) {
+    ASSERT_TRUE(pose.contains("covariance")) << pose.dump();
+    const json& C = pose["covariance"];
+    ASSERT_EQ(C.size(), 6u);
+    for (int i = 0; i < 6; ++i) {
+      ASSERT_EQ(C[i].size(), 6u);
+      EXPECT_GT(C[i][i].get<double>(), 0.0);
+      for (int k = 0; k < 6; ++k) EXPECT_EQ(C[i][k], C[k][i]);
+    }
+    // The scene gives bounds only.
+    EXPECT_EQ(pose["covariance_from"], "bound/sqrt(3)");
+    const json& ros = pose["ros"];
+    EXPECT_EQ(ros["frame"], "world");
+    EXPECT_EQ(ros["position"], pose["position"]);
+    // x, y, z, w beside the contract's w, x, y, z.
+    const json& q = pose["quaternion"];
+    EXPECT_EQ(ros["orientation_xyzw"], json::array({q[1], q[2], q[3], q[0]}));
+    ASSERT_EQ(ros["covariance"].size(), 36u);
+    for (int i = 0; i < 36; ++i) EXPECT_EQ(ros["covariance"][i], C[i / 6][i % 6]);
+  };
+  check(out["pose"]);
+  for (const json& stop : out["stops"]) {
+    for (const json& c : stop["candidates"]) {
+      if (c.contains("pose")) check(c["pose"]);
+    }
+  }
+  // The position's standard deviations lie within the guaranteed box's half-widths.
+  const json& box = out["stops"][out["pose"]["stop"].get<int>()]["candidates"][0]["position_box"];
+  for (int i = 0; i < 3; ++i) {
+    const double half = 0.5 * (box[i][1].get<double>() - box[i][0].get<double>());
+    EXPECT_LT(std::sqrt(out["pose"]["covariance"][i][i].get<double>()), half) << i;
+  }
+}
+
 TEST(LocateCli, AllStopsGoesOnAfterAUniqueCandidate) {
   const auto r = run_setloc("locate --all-stops " + kScene);
   ASSERT_EQ(r.exit_code, 0) << r.err;

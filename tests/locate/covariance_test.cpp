@@ -156,8 +156,8 @@ TEST(PoseCovariance, DiagonalMatchesTheSampleCovarianceOfPerturbedMeasurements) 
       EXPECT_NEAR(ratio, 1.0, 0.10) << "seed " << seed << ", term " << d;
     }
   }
-  std::printf("covariance vs sample covariance (%d poses each): worst |ratio - 1| %.3f\n",
-              samples, worst);
+  std::printf("covariance vs sample covariance (%d poses each): worst |ratio - 1| %.3f\n", samples,
+              worst);
   ::testing::Test::RecordProperty("worst_diagonal_deviation", std::to_string(worst));
 }
 

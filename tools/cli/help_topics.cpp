@@ -73,7 +73,12 @@ The JSON: "status" (unique, ambiguous, empty, incomplete); "stops", per stop
 measurement of beacon k, "r_hull" in metres, "position_box", "rpy_deg_box");
 "stats" (boxes evaluated, times in ms); with status unique, "pose": "stop",
 "position" (metres, world frame), "rotation" (world_R_vehicle, row by row),
-"rpy_deg" [roll, pitch, yaw], "quaternion" [w,x,y,z], "r", "association".
+"rpy_deg" [roll, pitch, yaw], "quaternion" [w,x,y,z], "r", "association",
+"covariance" (6x6 over x, y, z, rotation about world X, Y, Z; first order),
+"covariance_from" (sigma or bound/sqrt(3)) and "ros" (frame, position,
+orientation_xyzw, covariance: 36 numbers row-major, as in
+geometry_msgs/PoseWithCovariance); each candidate's "pose" has the same.
+The boxes are the guarantee; the covariance is a linearisation (docs/handoff.md).
 Messages and warnings go to standard error.
 
 More: docs/cli.md, "setloc locate: output".

@@ -45,18 +45,40 @@ json association_json(const Association& m) { return json::array({m[0], m[1], m[
 
 json vec_json(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
 
-// world_T_vehicle with the distances and the association it was computed for.
-json pose_json(const Pose& world_T_vehicle, const Eigen::Vector3d& r, const Association& m) {
+// The hand-off fields (docs/handoff.md): the covariance as 6 rows and, for a
+// geometry_msgs/PoseWithCovariance, position, orientation x, y, z, w and the 36 numbers.
+void add_covariance(const PoseWithCovariance& p, json* pose) {
+  const PoseMatrix6& C = p.covariance.matrix;
+  json rows = json::array();
+  for (int i = 0; i < 6; ++i) {
+    json row = json::array();
+    for (int k = 0; k < 6; ++k) row.push_back(C(i, k));
+    rows.push_back(row);
+  }
+  (*pose)["covariance"] = rows;
+  (*pose)["covariance_from"] = to_string(p.covariance.from);
+  (*pose)["ros"] = {{"frame", "world"},
+                    {"position", vec_json(p.world_T_vehicle.translation())},
+                    {"orientation_xyzw", p.orientation_xyzw()},
+                    {"covariance", p.ros_covariance()}};
+}
+
+// world_T_vehicle with the distances and the association it was computed for, and its
+// covariance when there is one.
+json pose_json(const Pose& world_T_vehicle, const Eigen::Vector3d& r, const Association& m,
+               const std::optional<PoseCovariance>& covariance = std::nullopt) {
   const Eigen::Matrix3d& R = world_T_vehicle.rotation();
   const Eigen::Quaterniond q = world_T_vehicle.quaternion();
   json rot = json::array();
   for (int i = 0; i < 3; ++i) rot.push_back(json::array({R(i, 0), R(i, 1), R(i, 2)}));
-  return {{"position", vec_json(world_T_vehicle.translation())},
-          {"rotation", rot},
-          {"rpy_deg", vec_json(world_T_vehicle.rpy_deg())},
-          {"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})},
-          {"r", vec_json(r)},
-          {"association", association_json(m)}};
+  json j = {{"position", vec_json(world_T_vehicle.translation())},
+            {"rotation", rot},
+            {"rpy_deg", vec_json(world_T_vehicle.rpy_deg())},
+            {"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})},
+            {"r", vec_json(r)},
+            {"association", association_json(m)}};
+  if (covariance) add_covariance({world_T_vehicle, *covariance}, &j);
+  return j;
 }
 
 json candidate_json(const Candidate& c) {
@@ -70,7 +92,9 @@ json candidate_json(const Candidate& c) {
             {"position_box", ivec_json(c.enclosure.position)},
             {"rpy_deg_box", ivec_json(c.enclosure.rpy_deg)}};
   if (c.parent >= 0) j["parent"] = c.parent;
-  if (c.world_T_vehicle) j["pose"] = pose_json(*c.world_T_vehicle, c.r, c.association);
+  if (c.world_T_vehicle) {
+    j["pose"] = pose_json(*c.world_T_vehicle, c.r, c.association, c.covariance);
+  }
   return j;
 }
 
@@ -294,7 +318,7 @@ json result_to_json(const LocateResult& r) {
               {"paving_ms", r.stats.paving_ms},
               {"total_ms", r.stats.total_ms}}}};
   if (const Candidate* c = r.unique_candidate()) {
-    j["pose"] = pose_json(*r.world_T_vehicle, c->r, c->association);
+    j["pose"] = pose_json(*r.world_T_vehicle, c->r, c->association, c->covariance);
     j["pose"]["stop"] = r.pose_stop;
   }
   if (!r.message.empty()) j["message"] = r.message;
