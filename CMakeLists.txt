@@ -23,6 +23,27 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(SetlocWarnings)
 
+# The Python module needs pybind11 and the command's library; it is on when
+# both are there, and off under the sanitizers (an interpreter cannot load it).
+# The interpreter is Debian's python3, for which scripts/bootstrap.sh installs
+# python3-dev and python3-numpy, even when another python3 comes first on PATH;
+# -DPython_EXECUTABLE=... picks another.
+if(NOT DEFINED Python_EXECUTABLE)
+  find_program(SETLOC_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(SETLOC_DEBIAN_PYTHON)
+    set(Python_EXECUTABLE ${SETLOC_DEBIAN_PYTHON})
+  endif()
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+set(setloc_python_default OFF)
+if(pybind11_FOUND AND SETLOC_BUILD_TOOLS AND NOT SETLOC_SANITIZE AND NOT SETLOC_FUZZ)
+  set(setloc_python_default ON)
+endif()
+option(SETLOC_PYTHON "Build the Python module (pybind11)" ${setloc_python_default})
+
 find_package(Boost 1.74 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
@@ -32,6 +53,12 @@ add_subdirectory(sivia)
 
 if(SETLOC_BUILD_TOOLS AND EXISTS ${PROJECT_SOURCE_DIR}/tools/CMakeLists.txt)
   add_subdirectory(tools)
+endif()
+if(SETLOC_PYTHON)
+  if(NOT pybind11_FOUND OR NOT TARGET setloc_cli)
+    message(FATAL_ERROR "SETLOC_PYTHON needs pybind11 (pybind11-dev) and SETLOC_BUILD_TOOLS")
+  endif()
+  add_subdirectory(python)
 endif()
 if(SETLOC_BUILD_TESTS)
   enable_testing()

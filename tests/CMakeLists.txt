@@ -11,7 +11,7 @@ function(setloc_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-set(SETLOC_TEST_AREAS "interval;planar;sivia;p3p;locate;gdop;cli;package" CACHE STRING
+set(SETLOC_TEST_AREAS "interval;planar;sivia;p3p;locate;gdop;cli;package;python" CACHE STRING
     "Test folders to build (all by default)")
 foreach(area IN LISTS SETLOC_TEST_AREAS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

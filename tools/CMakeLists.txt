@@ -22,6 +22,8 @@ add_library(setloc_cli STATIC
   cli/simulate2d.cpp
   cli/study3d.cpp
   cli/triangulate.cpp)
+# Position independent: the Python module links it into a shared object.
+set_target_properties(setloc_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(setloc_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(setloc_cli PUBLIC setloc::setloc CLI11::CLI11 nlohmann_json::nlohmann_json
                       PNG::PNG)

@@ -80,6 +80,30 @@ double wrap_degrees(double deg) {
   return deg;
 }
 
+}  // namespace
+
+planar::Bearings bearings_from_degrees(const std::array<double, 3>& degrees) {
+  planar::Bearings b{};
+  for (std::size_t k = 0; k < 3; ++k)
+    b[k] = std::fmod(degrees[k], 360.0) * (std::numbers::pi / 180.0);
+  return b;
+}
+
+double heading_degrees(const planar::Fix& fix) {
+  return wrap_degrees(fix.theta * (180.0 / std::numbers::pi));
+}
+
+void solve_fixes(PlanarMethod method, const planar::Beacons& beacons,
+                 std::span<const planar::Bearings> bearings, std::span<planar::Fix> fixes) {
+  if (method == PlanarMethod::kGgt) {
+    planar::ggt_batch(beacons, bearings, fixes);
+  } else {
+    planar::total_batch(beacons, bearings, fixes);
+  }
+}
+
+namespace {
+
 // A chunk of rows in three passes: parse each row, staging its passthrough
 // columns; solve the rows that parsed in one batch (four fixes per vector);
 // then write every row, in order, with its fix or its reason.
@@ -144,11 +168,7 @@ class RowSolver {
       }
     }
     s->fixes.resize(s->bearings.size());
-    if (options_.method == PlanarMethod::kGgt) {
-      planar::ggt_batch(options_.beacons, s->bearings, s->fixes);
-    } else {
-      planar::total_batch(options_.beacons, s->bearings, s->fixes);
-    }
+    solve_fixes(options_.method, options_.beacons, s->bearings, s->fixes);
     write_rows(*s, w);
   }
 
@@ -169,7 +189,7 @@ class RowSolver {
                          std::to_string(fields->size()));
       return;
     }
-    planar::Bearings bearings{};
+    std::array<double, 3> degrees{};
     for (std::size_t k = 0; k < 3; ++k) {
       const std::string_view field = (*fields)[layout_.bearing[k]];
       const auto v = parse_number(field);
@@ -187,11 +207,11 @@ class RowSolver {
             std::string(kBearingColumns[k]) + " is not finite: '" + std::string(field) + "'");
         return;
       }
-      bearings[k] = std::fmod(*v, 360.0) * (std::numbers::pi / 180.0);
+      degrees[k] = *v;
     }
     append_passthrough(&s->staged, *fields);
     s->rows.push_back({s->staged.size(), line_no, s->bearings.size(), 0});
-    s->bearings.push_back(bearings);
+    s->bearings.push_back(bearings_from_degrees(degrees));
   }
 
   // A row that has no fix to compute: "invalid", with its reason.
@@ -224,7 +244,7 @@ class RowSolver {
       w->out.push_back(',');
       append_number(&w->out, fix.y);
       w->out.push_back(',');
-      append_number(&w->out, wrap_degrees(fix.theta * (180.0 / std::numbers::pi)));
+      append_number(&w->out, heading_degrees(fix));
       w->out.append(",ok\n");
     }
   }

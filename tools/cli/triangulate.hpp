@@ -3,7 +3,9 @@
 // rows, output rows in input order, one per input row.
 #pragma once
 
+#include <array>
 #include <cstdio>
+#include <span>
 #include <string>
 
 #include "setloc/planar/fix.hpp"
@@ -22,6 +24,15 @@ struct TriangulateOptions {
   int threads = 0;          // 0: all cores
   std::string input = "-";  // file name, or "-" for standard input
 };
+
+// The command's conventions for one row: bearings in degrees (any finite value, taken modulo
+// 360) to radians, and a fix's heading back to degrees in (-180, 180].
+planar::Bearings bearings_from_degrees(const std::array<double, 3>& degrees);
+double heading_degrees(const planar::Fix& fix);
+
+// Fixes for every row of bearings, by the chosen method.
+void solve_fixes(PlanarMethod method, const planar::Beacons& beacons,
+                 std::span<const planar::Bearings> bearings, std::span<planar::Fix> fixes);
 
 // Adds the subcommand; the returned App is parsed into *options.
 CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options);

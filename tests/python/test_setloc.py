@@ -1,0 +1,192 @@
+"""The Python module against the command: the same JSON content, the same fixes.
+
+Run by ctest (tests/python/CMakeLists.txt) with PYTHONPATH at the built module,
+SETLOC_BINARY the command and SETLOC_SOURCE_DIR the repository.
+"""
+
+import csv
+import io
+import json
+import math
+import os
+import subprocess
+import unittest
+
+import numpy as np
+
+import setloc
+
+SOURCE = os.environ.get("SETLOC_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY = os.environ.get("SETLOC_BINARY", "setloc")
+EXAMPLES = os.path.join(SOURCE, "examples")
+BUNDLED_SCENES = ["paper001_scene.json", "paper001_stop0.json"]
+
+
+def run_cli(*args, stdin=None):
+    return subprocess.run([BINARY, *args], input=stdin, capture_output=True, text=True, check=False)
+
+
+def without_times(result):
+    """The result without its timings, which differ from run to run."""
+    out = json.loads(json.dumps(result))
+    for key in ("paving_ms", "total_ms"):
+        out["stats"].pop(key, None)
+    return out
+
+
+def read_scene(name):
+    with open(os.path.join(EXAMPLES, name), encoding="utf-8") as f:
+        return f.read()
+
+
+class LocateGivesTheCommandsJson(unittest.TestCase):
+    def test_bundled_scenes_match_the_command_field_for_field(self):
+        for name in BUNDLED_SCENES:
+            with self.subTest(scene=name):
+                cli = run_cli("locate", "--json", "--threads", "1", os.path.join(EXAMPLES, name))
+                self.assertEqual(cli.returncode, 0, cli.stderr)
+                ours = setloc.locate(read_scene(name), threads=1)
+                self.assertEqual(without_times(ours), without_times(json.loads(cli.stdout)))
+
+    def test_a_dict_and_json_text_give_the_same_result(self):
+        text = read_scene("paper001_scene.json")
+        from_text = setloc.locate(text)
+        from_dict = setloc.locate(json.loads(text))
+        self.assertEqual(without_times(from_text), without_times(from_dict))
+
+    def test_the_unique_pose_carries_the_hand_off_fields(self):
+        pose = setloc.locate(read_scene("paper001_scene.json"))["pose"]
+        self.assertEqual(pose["covariance_from"], "bound/sqrt(3)")
+        cov = np.array(pose["covariance"])
+        self.assertEqual(cov.shape, (6, 6))
+        np.testing.assert_array_equal(cov, cov.T)
+        self.assertGreater(np.linalg.eigvalsh(cov).min(), 0.0)
+        ros = pose["ros"]
+        self.assertEqual(ros["frame"], "world")
+        w, x, y, z = pose["quaternion"]
+        self.assertEqual(ros["orientation_xyzw"], [x, y, z, w])
+        np.testing.assert_array_equal(np.array(ros["covariance"]).reshape(6, 6), cov)
+        self.assertTrue(math.isclose(np.linalg.norm(ros["orientation_xyzw"]), 1.0, rel_tol=1e-12))
+
+    def test_numpy_values_in_a_dict_are_accepted(self):
+        scene = json.loads(read_scene("paper001_scene.json"))
+        scene["beacons"] = np.array(scene["beacons"])
+        self.assertEqual(setloc.locate(scene)["status"], "unique")
+
+    def test_epsilon_and_all_stops_are_passed_on(self):
+        text = read_scene("paper001_scene.json")
+        result = setloc.locate(text, all_stops=True)
+        self.assertEqual(len(result["stops"]), len(json.loads(text)["stops"]))
+        with self.assertRaisesRegex(ValueError, "^options: epsilon"):
+            setloc.locate(text, epsilon=-1.0)
+
+
+class BadInputRaisesValueErrorWithThePath(unittest.TestCase):
+    def scene(self):
+        return json.loads(read_scene("paper001_scene.json"))
+
+    def test_a_wrong_type_names_its_json_path(self):
+        scene = self.scene()
+        scene["stops"][1]["measurements"][2]["azimuth_deg"] = "north"
+        with self.assertRaisesRegex(ValueError, r"^stops\[1\]\.measurements\[2\]\.azimuth_deg: "):
+            setloc.locate(scene)
+
+    def test_a_non_finite_number_names_its_json_path(self):
+        scene = self.scene()
+        scene["beacons"][1][2] = float("nan")
+        with self.assertRaisesRegex(ValueError, r"^beacons\[1\]\[2\]: "):
+            setloc.locate(scene)
+
+    def test_a_missing_key_is_named(self):
+        scene = self.scene()
+        del scene["stops"]
+        with self.assertRaisesRegex(ValueError, "^stops: "):
+            setloc.locate(scene)
+
+    def test_the_command_and_the_module_name_the_same_place(self):
+        scene = self.scene()
+        scene["stops"][0]["odometry"] = 1.0
+        cli = run_cli("locate", "-", stdin=json.dumps(scene))
+        self.assertEqual(cli.returncode, 2)
+        with self.assertRaises(ValueError) as caught:
+            setloc.locate(scene)
+        self.assertIn(str(caught.exception), cli.stderr)
+
+    def test_malformed_json_text_gives_line_and_column(self):
+        with self.assertRaisesRegex(ValueError, "^line 1, column"):
+            setloc.locate('{"beacons": [1, 2,')
+
+    def test_something_not_json_is_named(self):
+        scene = self.scene()
+        scene["range"] = object()
+        with self.assertRaisesRegex(ValueError, "^range: expected a JSON value"):
+            setloc.locate(scene)
+
+
+class TriangulateIsTheCommandVectorised(unittest.TestCase):
+    BEACONS = [0.0, 0.0, 30.0, 0.0, 15.0, 20.0]
+
+    def cli_rows(self, method):
+        cli = run_cli("triangulate", "--beacons", ",".join(map(str, self.BEACONS)), "--method",
+                      method, os.path.join(EXAMPLES, "triangulate.csv"))
+        self.assertEqual(cli.returncode, 0, cli.stderr)
+        return list(csv.DictReader(io.StringIO(cli.stdout)))
+
+    def bearings(self):
+        with open(os.path.join(EXAMPLES, "triangulate.csv"), encoding="utf-8") as f:
+            rows = list(csv.DictReader(f))
+        return np.array([[float(r[k]) for k in ("lambda1", "lambda2", "lambda3")] for r in rows])
+
+    def test_shape_dtype_and_values_match_the_command(self):
+        for method in ("ggt", "total"):
+            with self.subTest(method=method):
+                out = setloc.triangulate(self.BEACONS, self.bearings(), method=method)
+                self.assertEqual(out.dtype, np.float64)
+                self.assertEqual(out.shape, (len(self.bearings()), 4))
+                for row, ref in zip(out, self.cli_rows(method)):
+                    if ref["status"] == "ok":
+                        self.assertEqual(row[3], setloc.STATUS_OK)
+                        for k, name in enumerate(("x", "y", "theta")):
+                            self.assertTrue(math.isclose(row[k], float(ref[name]), rel_tol=1e-12,
+                                                         abs_tol=1e-12), (row, ref))
+                    else:
+                        self.assertNotEqual(row[3], setloc.STATUS_OK)
+
+    def test_a_fix_recovers_the_pose_it_was_made_from(self):
+        beacons = np.array(self.BEACONS).reshape(3, 2)
+        rng = np.random.default_rng(17)
+        n = 1000
+        truth = np.column_stack([rng.uniform(2, 28, n), rng.uniform(-20, -2, n),
+                                 rng.uniform(-180, 180, n)])
+        bearings = np.degrees(np.arctan2(beacons[None, :, 1] - truth[:, None, 1],
+                                         beacons[None, :, 0] - truth[:, None, 0])) - truth[:, 2:3]
+        out = setloc.triangulate(beacons, bearings)
+        self.assertTrue((out[:, 3] == setloc.STATUS_OK).all())
+        np.testing.assert_allclose(out[:, :2], truth[:, :2], atol=1e-8)
+        dtheta = (out[:, 2] - truth[:, 2] + 180.0) % 360.0 - 180.0
+        np.testing.assert_allclose(dtheta, 0.0, atol=1e-8)
+
+    def test_singular_and_invalid_rows_are_marked_not_dropped(self):
+        # Three equal bearings have no fix; NaN and infinity are invalid.
+        bearings = np.array([[0.0, 0.0, 0.0], [np.nan, 10.0, 20.0], [np.inf, 1.0, 2.0]])
+        out = setloc.triangulate(self.BEACONS, bearings)
+        self.assertEqual(out.shape, (3, 4))
+        self.assertEqual(out[1, 3], setloc.STATUS_INVALID)
+        self.assertEqual(out[2, 3], setloc.STATUS_INVALID)
+        self.assertTrue(np.isnan(out[1:, :3]).all())
+        self.assertNotEqual(out[0, 3], setloc.STATUS_OK)
+
+    def test_an_empty_array_gives_an_empty_result(self):
+        self.assertEqual(setloc.triangulate(self.BEACONS, np.zeros((0, 3))).shape, (0, 4))
+
+    def test_wrong_shapes_and_methods_raise_value_error(self):
+        with self.assertRaisesRegex(ValueError, "^bearings: "):
+            setloc.triangulate(self.BEACONS, np.zeros((4, 2)))
+        with self.assertRaisesRegex(ValueError, "^beacons: "):
+            setloc.triangulate([0.0, 1.0], np.zeros((4, 3)))
+        with self.assertRaisesRegex(ValueError, "^method: "):
+            setloc.triangulate(self.BEACONS, np.zeros((4, 3)), method="best")
+
+
+if __name__ == "__main__":
+    unittest.main()
