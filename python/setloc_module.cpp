@@ -2,14 +2,13 @@
 // objects, from the command's own scene reader and JSON writer (tools/cli); triangulate() runs
 // the planar batch solvers over an (n, 3) array of bearings. Bad input raises ValueError whose
 // message starts with the JSON path (or the argument) of the problem.
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
-
 #include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
 #include <string>
 #include <vector>
 
@@ -64,14 +63,13 @@ json to_json(const py::handle& v, const std::string& path, int depth = 0) {
     return out;
   }
   if (py::hasattr(v, "tolist")) return to_json(v.attr("tolist")(), path, depth);
-  throw setloc::InvalidInput(path.empty() ? "scene" : path,
-                             "expected a JSON value, got a Python " +
-                                 std::string(py::str(v.get_type().attr("__name__"))));
+  throw setloc::InvalidInput(
+      path.empty() ? "scene" : path,
+      "expected a JSON value, got a Python " + std::string(py::str(v.get_type().attr("__name__"))));
 }
 
-py::object locate(const py::object& scene, std::optional<double> epsilon,
-                  const std::string& method, bool all_stops, std::size_t max_boxes,
-                  double deadline_seconds, int threads) {
+py::object locate(const py::object& scene, std::optional<double> epsilon, const std::string& method,
+                  bool all_stops, std::size_t max_boxes, double deadline_seconds, int threads) {
   const json j = py::isinstance<py::str>(scene)
                      ? setloc::cli::parse_json_text(scene.cast<std::string>())
                      : to_json(scene, "");
@@ -112,12 +110,14 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
     throw setloc::InvalidInput("beacons", "expected 6 numbers X1,Y1,X2,Y2,X3,Y3 (or a 3x2 array)");
   }
   setloc::planar::Beacons beacons{};
-  for (int k = 0; k < 3; ++k) beacons[k] = {beacons_array.data()[2 * k], beacons_array.data()[2 * k + 1]};
+  for (int k = 0; k < 3; ++k)
+    beacons[k] = {beacons_array.data()[2 * k], beacons_array.data()[2 * k + 1]};
   const auto bearings =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(bearings_in);
   if (!bearings || bearings.ndim() != 2 || bearings.shape(1) != 3) {
-    throw setloc::InvalidInput("bearings", "expected an (n, 3) array of lambda1, lambda2, "
-                                           "lambda3 in degrees");
+    throw setloc::InvalidInput("bearings",
+                               "expected an (n, 3) array of lambda1, lambda2, "
+                               "lambda3 in degrees");
   }
   setloc::cli::PlanarMethod m = setloc::cli::PlanarMethod::kGgt;
   if (method == "total") {
@@ -156,8 +156,8 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
         row[2] = setloc::cli::heading_degrees(f);
         row[3] = kStatusOk;
       } else {
-        row[3] = f.status == setloc::planar::FixStatus::kSingular ? kStatusSingular
-                                                                   : kStatusInvalid;
+        row[3] =
+            f.status == setloc::planar::FixStatus::kSingular ? kStatusSingular : kStatusInvalid;
       }
     }
   }
@@ -190,8 +190,8 @@ Returns the same content as `setloc locate`'s JSON, as Python objects: "status",
 orientation_xyzw, 36 covariance numbers in geometry_msgs/PoseWithCovariance order).
 An "incomplete" result (a limit was hit) is returned, not raised.
 Raises ValueError, its message starting with the JSON path, for unusable input.)");
-  m.def("triangulate", &triangulate, py::arg("beacons"), py::arg("bearings"),
-        py::kw_only(), py::arg("method") = "ggt",
+  m.def("triangulate", &triangulate, py::arg("beacons"), py::arg("bearings"), py::kw_only(),
+        py::arg("method") = "ggt",
         R"(Planar three-beacon fixes, one per row, as `setloc triangulate` computes them.
 
 beacons: 6 numbers X1, Y1, X2, Y2, X3, Y3 (or a 3x2 array); bearings: an (n, 3) array of

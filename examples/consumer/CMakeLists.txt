@@ -11,3 +11,6 @@ target_link_libraries(consumer PRIVATE setloc::setloc)
 
 add_executable(locate_example locate_main.cpp)
 target_link_libraries(locate_example PRIVATE setloc::setloc)
+
+add_executable(handoff_example handoff_main.cpp)
+target_link_libraries(handoff_example PRIVATE setloc::setloc)

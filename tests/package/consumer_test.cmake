@@ -16,3 +16,8 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${WORK_DIR}/build -G 
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
 run(${WORK_DIR}/build/locate_example)
+run(${WORK_DIR}/build/handoff_example)
+if(PYTHON)
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${PYTHON} -c
+      "import setloc; assert setloc.triangulate([0,0,30,0,15,20], [[10,100,200]]).shape == (1, 4)")
+endif()
