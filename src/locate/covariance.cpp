@@ -11,7 +11,8 @@
 namespace setloc {
 namespace {
 
-constexpr double kArcsec = std::numbers::pi / (180.0 * 3600.0);
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kArcsec = kDeg / 3600.0;
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d s;
@@ -59,7 +60,6 @@ std::optional<PoseJacobian> pose_jacobian(const std::array<Eigen::Vector3d, 3>& 
                                           const Eigen::Vector3d& r, const Mounting& mounting) {
   // Unit directions and their derivatives with respect to their own azimuth and elevation.
   std::array<Eigen::Vector3d, 3> u, du_daz, du_del;
-  constexpr double kDeg = std::numbers::pi / 180.0;
   for (int n = 0; n < 3; ++n) {
     const double az = stop.measurements[n].azimuth_deg * kDeg;
     const double el = stop.measurements[n].elevation_deg * kDeg;
@@ -112,8 +112,8 @@ std::optional<PoseJacobian> pose_jacobian(const std::array<Eigen::Vector3d, 3>& 
 
   // world_T_vehicle = world_T_sensor * (vehicle_T_sensor)^-1: the same rotation error, and the
   // vehicle origin w away from the sensor turns with it.
-  const Pose wTv = world_T_vehicle(world_T_sensor, mounting);
-  const Eigen::Vector3d w = wTv.translation() - world_T_sensor.translation();
+  const Eigen::Vector3d w =
+      world_T_vehicle(world_T_sensor, mounting).translation() - world_T_sensor.translation();
   J.topRows<3>() -= skew(w) * J.bottomRows<3>();
   if (!J.allFinite()) return std::nullopt;
   return J;
