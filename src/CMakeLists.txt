@@ -5,6 +5,7 @@ add_library(setloc
   gdop/gdop.cpp
   locate/angles.cpp
   locate/certificate.cpp
+  locate/covariance.cpp
   locate/distance_constraint.cpp
   locate/prediction.cpp
   locate/distance_set.cpp

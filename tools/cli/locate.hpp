@@ -43,6 +43,8 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* options);
 
 // The contract's output object.
 nlohmann::json result_to_json(const LocateResult& result);
+// The same with what the output says of the scene: the angle bounds used, the beacon errors.
+nlohmann::json result_to_json(const Scene& scene, const LocateResult& result);
 
 int run_locate(const LocateCommandOptions& options);
 
