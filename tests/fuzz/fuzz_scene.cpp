@@ -24,8 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     o.epsilon = in.epsilon.value_or(0.1);
     if (o.epsilon < 1e-3) o.epsilon = 1e-3;
     const setloc::LocateResult r = setloc::locate(in.scene, o);
-    (void)setloc::cli::result_to_json(r).dump();
-  } catch (const setloc::InvalidInput&) {
+    (void)setloc::cli::result_to_json(in.scene, r).dump();
   } catch (const setloc::InvalidInput&) {
   }
   return 0;
