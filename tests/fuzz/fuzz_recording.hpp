@@ -30,7 +30,7 @@ inline void scene_of(const cli::Recording& recording, int variant) {
   try {
     const nlohmann::json scene = cli::scene_of_recording(site, recording, "fuzz");
     cli::scene_from_json(cli::parse_json_text(scene.dump()));
-  } catch (const cli::InvalidInput&) {
+  } catch (const InvalidInput&) {
   } catch (const InvalidInput&) {
   }
 }
