@@ -31,7 +31,6 @@ inline void scene_of(const cli::Recording& recording, int variant) {
     const nlohmann::json scene = cli::scene_of_recording(site, recording, "fuzz");
     cli::scene_from_json(cli::parse_json_text(scene.dump()));
   } catch (const InvalidInput&) {
-  } catch (const InvalidInput&) {
   }
 }
 
