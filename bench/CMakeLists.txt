@@ -6,7 +6,7 @@ function(setloc_add_benchmark name)
   setloc_target_defaults(${name})
 endfunction()
 
-foreach(area IN ITEMS planar sivia p3p locate)
+foreach(area IN ITEMS planar sivia p3p locate sites)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}_bench.cpp)
     setloc_add_benchmark(bench_${area} ${area}_bench.cpp)
   endif()

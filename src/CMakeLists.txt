@@ -11,6 +11,7 @@ add_library(setloc
   locate/distance_set.cpp
   locate/enclosure.cpp
   locate/locate.cpp
+  locate/many_beacons.cpp
   locate/measurement.cpp
   locate/pose.cpp
   locate/scene.cpp

@@ -29,7 +29,9 @@ struct Stop {
   // Distance travelled from the previous stop along its sensor axis xS, on a
   // plane to which zS is normal; absent at the first stop.
   std::optional<double> odometry;
-  std::array<Direction, 3> measurements{};
+  // M >= 3 directions, in the instrument's order; with Scene::outliers = q, up to q of them may be
+  // of no beacon.
+  std::vector<Direction> measurements;
 };
 
 struct Mounting {  // vehicle_T_sensor (M_T_S): x_vehicle = R x_sensor + t
@@ -37,9 +39,15 @@ struct Mounting {  // vehicle_T_sensor (M_T_S): x_vehicle = R x_sensor + t
   Eigen::Vector3d rpy_deg = Eigen::Vector3d::Zero();  // R = Rz(yaw) Ry(pitch) Rx(roll)
 };
 
+// Limits of a scene (validate()): the combinatorics grow with them (docs/locate.md).
+inline constexpr int kMaxBeacons = 64;
+inline constexpr int kMaxMeasurements = 16;
+
 struct Scene {
-  std::array<Eigen::Vector3d, 3> beacons{};  // world frame F0
-  double range_min = 1.0;                    // initial box [range_min, range_max] for every r_k
+  std::vector<Eigen::Vector3d> beacons;  // N >= 3, world frame F0
+  // q: at most this many measurements of each stop are of no beacon (spurious).
+  int outliers = 0;
+  double range_min = 1.0;  // initial box [range_min, range_max] for every r_k
   double range_max = 200.0;
   double azimuth_error_arcsec = 100.0;    // bound on |error| of each azimuth
   double elevation_error_arcsec = 100.0;  // bound on |error| of each elevation
@@ -50,14 +58,24 @@ struct Scene {
   // Bound on the distance from the sighted point to its beacon (centring and pointing of a
   // target, metres): a direction at distance r is off by up to asin(target_error / r).
   double target_error = 0.0;
-  // Bound on the error of each coordinate of beacon k (a survey's), metres.
-  std::array<double, 3> beacon_error{};
+  // Bound on the error of each coordinate of beacon k (a survey's), metres; empty: none.
+  std::vector<double> beacon_error;
   double odometry_error = 0.01;  // bound on |error| of each travelled distance
   double model_noise = 0.0;      // bound on the prediction model noise (alpha)
   Mounting sensor_in_vehicle;
   bool tracked = true;  // measurement m is of the same beacon at every stop
   std::vector<Stop> stops;
+
+  double beacon_error_at(std::size_t k) const {
+    return k < beacon_error.size() ? beacon_error[k] : 0.0;
+  }
+  // Three beacons, three measurements per stop, no outliers: the three-beacon engine's scene.
+  bool is_three_beacon() const;
 };
+
+// The beacons k[0], k[1], k[2] of the scene.
+std::array<Eigen::Vector3d, 3> beacon_triple(const Scene& scene,
+                                             const std::array<int, 3>& k = {0, 1, 2});
 
 // The direction of a reading: the reading itself, and its approximate
 // azimuth and elevation in degrees. Throws InvalidInput as reading_box does.

@@ -69,6 +69,37 @@ SimulatedScene simulate_scene(const SimulationOptions& options, std::mt19937_64*
 Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons, const Pose& world_T_sensor,
                     double bound_arcsec, ErrorDraw how, std::mt19937_64* rng);
 
+// A site of many beacons (docs/locate.md, "Many beacons"): beacons on a square, a sensor that
+// sees those within `visibility`, of which it measures some, plus spurious directions.
+struct SiteOptions {
+  int beacons = 8;
+  int measured = 4;          // beacons measured at each stop (at least 3)
+  int spurious = 1;          // directions of no beacon at each stop, uniform on the sphere
+  int outliers = -1;         // the scene's q; -1: spurious
+  double site_size = 200.0;  // metres, square
+  double beacon_max_height = 10.0;
+  double visibility = 120.0;  // beacons farther are not seen; also the range's upper end
+  double bound_arcsec = 20.0;
+  ErrorDraw angle_errors = ErrorDraw::kUniform;
+  int stops = 1;
+  double step = 2.0;
+  double odometry_error = 0.01;
+  double max_turn_deg = 20.0;
+  bool tracked = true;  // the same beacons in the same slots at every stop
+  // A near pass when > 0: the path, level at a measured beacon's height, passes this close to it
+  // halfway; the range's lower end is then 0.1 m and holds at stop 0 only.
+  double pass_distance = 0.0;
+};
+
+struct SimulatedSite {
+  Scene scene;
+  std::vector<Pose> world_T_sensor;        // per stop
+  std::vector<std::vector<int>> matching;  // per stop: the measurement of beacon k, or -1
+  std::vector<std::vector<int>> spurious;  // per stop: the spurious measurements
+};
+
+SimulatedSite simulate_site(const SiteOptions& options, std::mt19937_64* rng);
+
 // The direction (azimuth, elevation in degrees) of a point in the sensor frame.
 Direction direction_of(const Eigen::Vector3d& p_sensor);
 

@@ -136,7 +136,7 @@ std::optional<PoseCovariance> pose_covariance(const Scene& scene, int stop, cons
   }
   const auto root = newton_distances(a, d2, r);
   if (!root) return std::nullopt;
-  const auto J = pose_jacobian(scene.beacons, s, m, *root, scene.sensor_in_vehicle);
+  const auto J = pose_jacobian(beacon_triple(scene), s, m, *root, scene.sensor_in_vehicle);
   if (!J) return std::nullopt;
   PoseCovariance out;
   double s_az = scene.azimuth_error_arcsec / std::sqrt(3.0);
@@ -156,8 +156,8 @@ std::optional<PoseCovariance> pose_covariance(const Scene& scene, int stop, cons
   var.segment<3>(kAzimuth).setConstant(s_az * s_az * kArcsec * kArcsec);
   var.segment<3>(kElevation).setConstant(s_el * s_el * kArcsec * kArcsec);
   for (int k = 0; k < 3; ++k) {
-    const double sb =
-        options.beacon_sigma > 0.0 ? options.beacon_sigma : scene.beacon_error[k] / std::sqrt(3.0);
+    const double sb = options.beacon_sigma > 0.0 ? options.beacon_sigma
+                                                 : scene.beacon_error_at(k) / std::sqrt(3.0);
     var.segment<3>(kBeacon + 3 * k).setConstant(sb * sb);
   }
   out.matrix = *J * var.asDiagonal() * J->transpose();

@@ -106,6 +106,9 @@ PoseEnclosure enclose_pose(const EnclosureFrames& f, const std::array<DirectionB
     return intersect(v, unit);
   });
   e.position = sensor_position + world_R_sensor * f.sensor_t_vehicle;
+  e.sensor_position = sensor_position;
+  e.world_R_sensor =
+      world_R_sensor.unaryExpr([&unit](const Interval& v) { return intersect(v, unit); });
   const IMatrix3& R = e.rotation;
   e.rpy_deg = {to_deg(atan2(R(2, 1), R(2, 2))), to_deg(asin(-R(2, 0))),
                to_deg(atan2(R(1, 0), R(0, 0)))};
@@ -115,7 +118,8 @@ PoseEnclosure enclose_pose(const EnclosureFrames& f, const std::array<DirectionB
 PoseEnclosure hull(const PoseEnclosure& a, const PoseEnclosure& b) {
   const auto h = [](const Interval& x, const Interval& y) { return hull(x, y); };
   return {a.position.binaryExpr(b.position, h), a.rotation.binaryExpr(b.rotation, h),
-          a.rpy_deg.binaryExpr(b.rpy_deg, h)};
+          a.rpy_deg.binaryExpr(b.rpy_deg, h), a.sensor_position.binaryExpr(b.sensor_position, h),
+          a.world_R_sensor.binaryExpr(b.world_R_sensor, h)};
 }
 
 }  // namespace setloc

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "many_beacons.hpp"
 #include "prediction.hpp"
 #include "setloc/error.hpp"
 #include "setloc/locate/set_observer.hpp"
@@ -107,6 +108,11 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   if (const std::string why = options.invalid_reason(); !why.empty()) {
     throw InvalidInput("options", why);
   }
+  if (!scene.is_three_beacon()) {
+    LocateResult many = locate_detail::locate_many(scene, options, start);
+    many.stats.total_ms = ms_since(start);
+    return many;
+  }
   LocateResult result;
   const DistanceBox range = locate_detail::range_box(scene);
 
@@ -122,6 +128,9 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
       if (c.world_T_vehicle) {
         c.covariance = pose_covariance(scene, stop, c.association, c.r, options.covariance);
       }
+      c.matching.assign(c.association.begin(), c.association.end());
+      c.distances = {c.r_hull[0], c.r_hull[1], c.r_hull[2]};
+      c.r_all = c.r;
     }
     result.stops.push_back(std::move(s));
   };

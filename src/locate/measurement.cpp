@@ -69,8 +69,8 @@ IVector3 squared_beacon_distances(const Scene& scene) {
     const auto& bj = scene.beacons[kBeaconPairs[p][1]];
     // With beacon_error each coordinate lies in decimal(b) + [-e, e]; every coordinate appears
     // once in the sum of squares, so its interval evaluation is the range over the boxes.
-    const double ei = scene.beacon_error[kBeaconPairs[p][0]];
-    const double ej = scene.beacon_error[kBeaconPairs[p][1]];
+    const double ei = scene.beacon_error_at(kBeaconPairs[p][0]);
+    const double ej = scene.beacon_error_at(kBeaconPairs[p][1]);
     Interval s(0.0);
     for (int c = 0; c < 3; ++c) {
       Interval diff = decimal(bi[c]) - decimal(bj[c]);

@@ -43,45 +43,80 @@ Direction measured_direction(const Reading& reading, const AngleConventions& con
   return d;
 }
 
+bool Scene::is_three_beacon() const {
+  if (beacons.size() != 3 || outliers != 0) return false;
+  for (const Stop& s : stops)
+    if (s.measurements.size() != 3) return false;
+  return true;
+}
+
+std::array<Eigen::Vector3d, 3> beacon_triple(const Scene& scene, const std::array<int, 3>& k) {
+  return {scene.beacons.at(k[0]), scene.beacons.at(k[1]), scene.beacons.at(k[2])};
+}
+
 void validate(const Scene& scene) {
+  const int n = static_cast<int>(scene.beacons.size());
+  if (n < 3) {
+    throw InvalidInput("beacons", "at least 3 beacons are needed, got " + std::to_string(n));
+  }
+  if (n > kMaxBeacons) {
+    throw InvalidInput("beacons", std::to_string(n) + " beacons: at most " +
+                                      std::to_string(kMaxBeacons) + " are supported");
+  }
   double scale = 0.0;
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < n; ++k) {
     for (int c = 0; c < 3; ++c) {
       require_length(scene.beacons[k][c],
                      "beacons[" + std::to_string(k) + "][" + std::to_string(c) + "]");
     }
   }
-  for (int i = 0; i < 3; ++i) {
-    for (int j = i + 1; j < 3; ++j)
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j)
       scale = std::fmax(scale, (scene.beacons[i] - scene.beacons[j]).norm());
   }
-  for (int i = 0; i < 3; ++i) {
-    for (int j = i + 1; j < 3; ++j) {
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
       if ((scene.beacons[i] - scene.beacons[j]).norm() <= 1e-9 * scale || scale == 0.0) {
         throw InvalidInput(
-            "beacons", "beacons " + std::to_string(i) + " and " + std::to_string(j) + " coincide");
+            "beacons[" + std::to_string(j) + "]",
+            "beacons " + std::to_string(i) + " and " + std::to_string(j) + " coincide");
       }
     }
   }
   // The distance equations need d^2 > 0 in interval arithmetic (no interior
   // critical point of g), with each coordinate the decimal it was written as.
-  for (int i = 0; i < 3; ++i) {
-    for (int j = i + 1; j < 3; ++j) {
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
       Interval d2(0.0);
       for (int c = 0; c < 3; ++c)
         d2 += sqr(decimal(scene.beacons[i][c]) - decimal(scene.beacons[j][c]));
       if (!(d2.lo() > 0.0)) {
-        throw InvalidInput("beacons", "beacons " + std::to_string(i) + " and " + std::to_string(j) +
-                                          " are closer than double precision resolves");
+        throw InvalidInput("beacons[" + std::to_string(j) + "]",
+                           "beacons " + std::to_string(i) + " and " + std::to_string(j) +
+                               " are closer than double precision resolves");
       }
     }
   }
-  const Eigen::Vector3d n =
-      (scene.beacons[1] - scene.beacons[0]).cross(scene.beacons[2] - scene.beacons[0]);
-  if (n.norm() <= 1e-9 * scale * scale) {
-    throw InvalidInput("beacons",
-                       "the three beacons are collinear; the beacon frame needs three "
-                       "non-aligned beacons");
+  // Every three beacons span a plane: the beacon frame of each triple (enclosure.hpp) needs it.
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      for (int k = j + 1; k < n; ++k) {
+        const Eigen::Vector3d nk =
+            (scene.beacons[j] - scene.beacons[i]).cross(scene.beacons[k] - scene.beacons[i]);
+        if (nk.norm() <= 1e-9 * scale * scale) {
+          throw InvalidInput("beacons", "beacons " + std::to_string(i) + ", " + std::to_string(j) +
+                                            " and " + std::to_string(k) +
+                                            " are collinear; every three beacons must span a "
+                                            "plane (the beacon frame of each triple)");
+        }
+      }
+    }
+  }
+  if (scene.outliers < 0) {
+    throw InvalidInput("outliers",
+                       "must be >= 0 (at most q measurements of a stop are "
+                       "spurious), got " +
+                           std::to_string(scene.outliers));
   }
   require_length(scene.range_min, "range[0]");
   require_length(scene.range_max, "range[1]");
@@ -117,16 +152,28 @@ void validate(const Scene& scene) {
   }
   require_non_negative(scene.target_error, "target_error");
   require_length(scene.target_error, "target_error");
-  for (int k = 0; k < 3; ++k) {
+  if (!scene.beacon_error.empty() && scene.beacon_error.size() != scene.beacons.size()) {
+    throw InvalidInput("beacon_error",
+                       "expected " + std::to_string(n) + " numbers (one per beacon) or one number");
+  }
+  for (std::size_t k = 0; k < scene.beacon_error.size(); ++k) {
     require_non_negative(scene.beacon_error[k], "beacon_error[" + std::to_string(k) + "]");
     require_length(scene.beacon_error[k], "beacon_error[" + std::to_string(k) + "]");
   }
-  if (scene.beacon_error != std::array<double, 3>{}) {
-    for (const Interval& d2 : squared_beacon_distances(scene)) {
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double ei = scene.beacon_error_at(i), ej = scene.beacon_error_at(j);
+      if (ei == 0.0 && ej == 0.0) continue;
+      Interval d2(0.0);
+      for (int c = 0; c < 3; ++c) {
+        d2 += sqr(decimal(scene.beacons[i][c]) - decimal(scene.beacons[j][c]) + decimal_bound(ei) -
+                  decimal_bound(ej));
+      }
       if (!(d2.lo() > 0.0)) {
         throw InvalidInput("beacon_error",
-                           "two beacons may coincide within their bounds; the distance equations "
-                           "need them apart");
+                           "beacons " + std::to_string(i) + " and " + std::to_string(j) +
+                               " may coincide within their bounds; the distance equations "
+                               "need them apart");
       }
     }
   }
@@ -157,7 +204,23 @@ void validate(const Scene& scene) {
             "must be >= 0: the distance travelled along the previous sensor axis xS");
       }
     }
-    for (int m = 0; m < 3; ++m) {
+    const int m_count = static_cast<int>(stop.measurements.size());
+    if (m_count < 3) {
+      throw InvalidInput(where + ".measurements",
+                         "at least 3 measurements are needed, got " + std::to_string(m_count));
+    }
+    if (m_count > kMaxMeasurements) {
+      throw InvalidInput(where + ".measurements",
+                         std::to_string(m_count) + " measurements: at most " +
+                             std::to_string(kMaxMeasurements) + " per stop are supported");
+    }
+    if (scene.outliers > m_count - 3) {
+      throw InvalidInput("outliers", "q = " + std::to_string(scene.outliers) + " but " + where +
+                                         " has " + std::to_string(m_count) +
+                                         " measurements: q must be at most M - 3 (three "
+                                         "directions of beacons are needed at every stop)");
+    }
+    for (int m = 0; m < m_count; ++m) {
       const std::string mw = where + ".measurements[" + std::to_string(m) + "]";
       if (const auto& r = stop.measurements[m].reading) {
         try {

@@ -42,8 +42,10 @@ StopContext stop_context(const Scene& scene, int stop) {
   for (int m = 0; m < 3; ++m) c.directions[m] = unit_vector(scene.stops[stop].measurements[m]);
   c.d2 = squared_beacon_distances(scene);
   for (int p = 0; p < 3; ++p) c.d2_mid[p] = c.d2[p].mid();
-  c.frames = enclosure_frames(scene.beacons, scene.sensor_in_vehicle,
-                              {scene.beacon_error, scene.target_error});
+  c.frames = enclosure_frames(
+      beacon_triple(scene), scene.sensor_in_vehicle,
+      {{scene.beacon_error_at(0), scene.beacon_error_at(1), scene.beacon_error_at(2)},
+       scene.target_error});
   return c;
 }
 
@@ -205,9 +207,9 @@ Candidate make_candidate(const StopContext& ctx, const Association& m,
     }
   }
   // Without convergence inside the component the pose is that of its centre.
-  c.world_T_vehicle =
-      world_T_vehicle(world_T_sensor_from_distances(ctx.scene->beacons, ctx.directions, m, r),
-                      ctx.scene->sensor_in_vehicle);
+  c.world_T_vehicle = world_T_vehicle(
+      world_T_sensor_from_distances(beacon_triple(*ctx.scene), ctx.directions, m, r),
+      ctx.scene->sensor_in_vehicle);
   c.r = r;
   // Kept for the next stop's prediction; dropped at the end unless asked for.
   c.box_list.reserve(comp.count);
@@ -219,7 +221,7 @@ Candidate make_candidate(const StopContext& ctx, const Association& m,
 std::array<std::vector<Eigen::Vector3d>, 6> p3p_roots(const StopContext& ctx) {
   std::array<std::vector<Eigen::Vector3d>, 6> out;
   std::vector<P3PAssociatedPose> sols;
-  p3p_all_associations(ctx.directions, ctx.scene->beacons, &sols);
+  p3p_all_associations(ctx.directions, beacon_triple(*ctx.scene), &sols);
   for (const auto& s : sols) {
     for (int a = 0; a < 6; ++a) {
       if (kAssociations[a] == s.association) out[a].push_back(s.pose.lambda);

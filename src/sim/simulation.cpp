@@ -68,7 +68,8 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
   std::uniform_real_distribution<double> u(0.0, 1.0);
   SimulatedScene sim;
   Scene& s = sim.scene;
-  s.beacons = draw_beacons(o, rng);
+  const auto drawn = draw_beacons(o, rng);
+  s.beacons.assign(drawn.begin(), drawn.end());
   s.range_min = o.range_min;
   s.range_max = o.range_max;
   s.azimuth_error_arcsec = o.azimuth_error_arcsec;
@@ -150,6 +151,7 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
     const Eigen::Isometry3d sensor_T_world = world_T_sensor.inverse();
     Association assoc{};
     Eigen::Vector3d r;
+    st.measurements.resize(3);
     for (int m = 0; m < 3; ++m) {
       const int k = beacon_of[m];
       const Eigen::Vector3d p = sensor_T_world * s.beacons[k];
@@ -170,16 +172,140 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
 Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons, const Pose& world_T_sensor,
                     double bound_arcsec, ErrorDraw how, std::mt19937_64* rng) {
   Scene s;
-  s.beacons = beacons;
+  s.beacons.assign(beacons.begin(), beacons.end());
   s.azimuth_error_arcsec = bound_arcsec;
   s.elevation_error_arcsec = bound_arcsec;
   Stop st;
   const Pose sensor_T_world = world_T_sensor.inverse();
+  st.measurements.resize(3);
   for (int k = 0; k < 3; ++k) {
     st.measurements[k] = measure(sensor_T_world * beacons[k], how, bound_arcsec, bound_arcsec, rng);
   }
   s.stops.push_back(st);
   return s;
+}
+
+}  // namespace setloc
+
+namespace setloc {
+
+SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int q = o.outliers >= 0 ? o.outliers : o.spurious;
+  const double reach = (o.stops - 1) * o.step;
+  for (;;) {
+    SimulatedSite sim;
+    Scene& s = sim.scene;
+    // Beacons at least 2 m apart, every triangle of them at least 1 m^2.
+    while (static_cast<int>(s.beacons.size()) < o.beacons) {
+      const Eigen::Vector3d b(o.site_size * u(*rng), o.site_size * u(*rng),
+                              o.beacon_max_height * u(*rng));
+      bool ok = true;
+      for (std::size_t i = 0; i < s.beacons.size() && ok; ++i) {
+        ok = (b - s.beacons[i]).norm() >= 2.0;
+        for (std::size_t j = i + 1; j < s.beacons.size() && ok; ++j)
+          ok = 0.5 * (s.beacons[i] - b).cross(s.beacons[j] - b).norm() >= 1.0;
+      }
+      if (ok) s.beacons.push_back(b);
+    }
+    s.range_min = o.pass_distance > 0.0 ? 0.1 : 1.0;
+    s.range_max = o.visibility;
+    s.azimuth_error_arcsec = s.elevation_error_arcsec = o.bound_arcsec;
+    s.odometry_error = o.odometry_error;
+    s.outliers = q;
+    s.tracked = o.tracked;
+    // The sensor: level within 3 degrees (none on a near pass), at 1-3 m (a beacon's height on a
+    // near pass), where it sees enough beacons at every stop.
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    bool placed = false;
+    for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
+      const double heading = 2 * std::numbers::pi * u(*rng);
+      Eigen::Vector3d pos;
+      Eigen::Matrix3d tilt = Eigen::Matrix3d::Identity();
+      if (o.pass_distance > 0.0) {
+        const Eigen::Vector3d& near = s.beacons[(*rng)() % s.beacons.size()];
+        const Eigen::Vector3d along(std::cos(heading), std::sin(heading), 0.0),
+            side(-along.y(), along.x(), 0.0);
+        const double before = o.step * (0.5 * (o.stops - 1) + (u(*rng) - 0.5));
+        pos = near - before * along + ((*rng)() & 1 ? 1.0 : -1.0) * o.pass_distance * side;
+      } else {
+        pos = Eigen::Vector3d(o.site_size * u(*rng), o.site_size * u(*rng), 1.0 + 2.0 * u(*rng));
+        tilt = rotation_from_rpy_deg({3.0 * (2 * u(*rng) - 1), 3.0 * (2 * u(*rng) - 1), 0.0});
+      }
+      // Beacons seen from everywhere along the path (within visibility - reach of the start),
+      // and at stop 0 within the range.
+      int seen = 0;
+      for (const auto& b : s.beacons) {
+        const double d = (b - pos).norm();
+        if (d + reach < o.visibility && d > s.range_min + (o.pass_distance > 0.0 ? 0.0 : reach))
+          ++seen;
+      }
+      if (seen < o.measured) continue;
+      pose.linear() =
+          tilt * Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      pose.translation() = pos;
+      placed = true;
+    }
+    if (!placed) continue;
+    std::vector<int> visible;
+    for (int k = 0; k < o.beacons; ++k) {
+      const double d = (s.beacons[k] - pose.translation()).norm();
+      if (d + reach < o.visibility && d > s.range_min + (o.pass_distance > 0.0 ? 0.0 : reach))
+        visible.push_back(k);
+    }
+    // The slots: measured beacons and spurious ones; tracked keeps them at every stop.
+    const int m = o.measured + o.spurious;
+    std::vector<int> slot(static_cast<std::size_t>(m), -1);  // beacon of each slot, -1 spurious
+    auto draw_slots = [&] {
+      std::shuffle(visible.begin(), visible.end(), *rng);
+      for (int i = 0; i < m; ++i) slot[i] = i < o.measured ? visible[i] : -1;
+      std::shuffle(slot.begin(), slot.end(), *rng);
+    };
+    draw_slots();
+    for (int stop = 0; stop < o.stops; ++stop) {
+      Stop st;
+      if (stop > 0) {
+        pose.translation() += pose.linear().col(0) * o.step;
+        st.odometry =
+            std::max(0.0, o.step + draw(ErrorDraw::kUniform, 0.999 * o.odometry_error, rng));
+        if (o.pass_distance <= 0.0) {
+          const double turn = o.max_turn_deg * (2 * u(*rng) - 1) * kDeg;
+          pose.linear() =
+              pose.linear() * Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        }
+        if (!o.tracked) draw_slots();
+      }
+      const Pose world_T_sensor(pose.linear(), pose.translation());
+      const Pose sensor_T_world = world_T_sensor.inverse();
+      std::vector<int> matching(static_cast<std::size_t>(o.beacons), -1), spurious;
+      std::vector<Eigen::Vector3d> beacon_dirs;
+      for (const auto& b : s.beacons) beacon_dirs.push_back((sensor_T_world * b).normalized());
+      for (int i = 0; i < m; ++i) {
+        if (slot[i] >= 0) {
+          st.measurements.push_back(measure(sensor_T_world * s.beacons[slot[i]], o.angle_errors,
+                                            0.999 * o.bound_arcsec, 0.999 * o.bound_arcsec, rng));
+          matching[slot[i]] = i;
+        } else {
+          // Uniform on the sphere, at least half a degree from every beacon's direction.
+          Eigen::Vector3d v;
+          for (bool far = false; !far;) {
+            const double z = 2 * u(*rng) - 1, phi = 2 * std::numbers::pi * u(*rng);
+            v = Eigen::Vector3d(std::sqrt(1 - z * z) * std::cos(phi),
+                                std::sqrt(1 - z * z) * std::sin(phi), z);
+            far = true;
+            for (const auto& w : beacon_dirs) far = far && v.dot(w) < std::cos(0.5 * kDeg);
+          }
+          st.measurements.push_back(direction_of(v));
+          spurious.push_back(i);
+        }
+      }
+      s.stops.push_back(std::move(st));
+      sim.world_T_sensor.push_back(world_T_sensor);
+      sim.matching.push_back(std::move(matching));
+      sim.spurious.push_back(std::move(spurious));
+    }
+    return sim;
+  }
 }
 
 }  // namespace setloc

@@ -126,7 +126,8 @@ struct BadCase {
 TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
   const std::vector<BadCase> cases = {
       {"missing beacons", [](json& j) { j.erase("beacons"); }, "beacons: missing"},
-      {"two beacons", [](json& j) { j["beacons"].erase(2); }, "beacons: expected 3 beacons, got 2"},
+      {"two beacons", [](json& j) { j["beacons"].erase(2); },
+       "beacons: expected at least 3 beacons, got 2"},
       {"non-number", [](json& j) { j["beacons"][1][2] = "high"; },
        "beacons[1][2]: expected a number, got a string"},
       {"reversed range",
@@ -143,10 +144,28 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
        "angle_error_arcsec.azimuth: must be >= 0"},
       {"epsilon zero", [](json& j) { j["epsilon"] = 0; }, "epsilon: must be > 0"},
       {"two measurements", [](json& j) { j["stops"][1]["measurements"].erase(0); },
-       "stops[1].measurements: expected 3 measurements, got 2"},
-      {"four measurements",
-       [](json& j) { j["stops"][0]["measurements"].push_back(j["stops"][0]["measurements"][0]); },
-       "stops[0].measurements: expected 3 measurements, got 4"},
+       "stops[1].measurements: expected at least 3 measurements, got 2"},
+      {"seventeen measurements",
+       [](json& j) {
+         for (int i = 0; i < 14; ++i)
+           j["stops"][0]["measurements"].push_back(j["stops"][0]["measurements"][0]);
+       },
+       "stops[0].measurements: expected at most 16 measurements, got 17"},
+      {"negative outliers", [](json& j) { j["outliers"] = -1; }, "outliers: must be >= 0"},
+      {"fractional outliers", [](json& j) { j["outliers"] = 0.5; },
+       "outliers: expected a whole number"},
+      {"outliers above M - 3", [](json& j) { j["outliers"] = 1; },
+       "outliers: q = 1 but stops[0] has 3 measurements: q must be at most M - 3"},
+      {"a fourth beacon on the line of two",
+       [](json& j) {
+         j["beacons"].push_back(json::array(
+             {2 * j["beacons"][1][0].get<double>() - j["beacons"][0][0].get<double>(),
+              2 * j["beacons"][1][1].get<double>() - j["beacons"][0][1].get<double>(),
+              2 * j["beacons"][1][2].get<double>() - j["beacons"][0][2].get<double>()}));
+       },
+       "beacons: beacons 0, 1 and 3 are collinear"},
+      {"a fourth beacon on the first", [](json& j) { j["beacons"].push_back(j["beacons"][0]); },
+       "beacons[3]: beacons 0 and 3 coincide"},
       {"missing azimuth", [](json& j) { j["stops"][2]["measurements"][1].erase("azimuth_deg"); },
        "stops[2].measurements[1].azimuth_deg: missing"},
       {"negative odometry", [](json& j) { j["stops"][1]["odometry"] = -1.0; },
@@ -160,9 +179,9 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
          j["beacons"] =
              json::array({json::array({0, 0, 0}), json::array({1, 1, 1}), json::array({3, 3, 3})});
        },
-       "beacons: the three beacons are collinear"},
+       "beacons: beacons 0, 1 and 2 are collinear"},
       {"duplicate beacons", [](json& j) { j["beacons"][2] = j["beacons"][0]; },
-       "beacons: beacons 0 and 2 coincide"},
+       "beacons[2]: beacons 0 and 2 coincide"},
       {"elevation", [](json& j) { j["stops"][0]["measurements"][0]["elevation_deg"] = 95; },
        "stops[0].measurements[0].elevation_deg: must be within [-90, 90]"},
       {"tracked type", [](json& j) { j["tracked"] = "yes"; }, "tracked: expected true or false"},

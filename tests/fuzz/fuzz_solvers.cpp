@@ -76,8 +76,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!s.pose.lambda.allFinite()) std::abort();
 
   Scene scene;
+
+  scene.beacons.resize(3);
   for (auto& v : scene.beacons) v = {in.next(), in.next(), in.next()};
   Stop stop;
+  stop.measurements.resize(3);
   for (auto& m : stop.measurements) m = {in.next(), in.next()};
   scene.stops.push_back(stop);
   scene.range_max = 50.0;

@@ -86,7 +86,7 @@ TEST(PoseCovariance, JacobianMatchesCentralDifferencesOnSeededScenes) {
   for (int seed = 0; seed < 20; ++seed) {
     std::mt19937_64 rng(1000 + seed);
     const SimulatedScene sim = simulate_scene(scene_options(seed), &rng);
-    const Chain chain{sim.scene.stops[0], sim.scene.beacons, sim.association[0],
+    const Chain chain{sim.scene.stops[0], beacon_triple(sim.scene), sim.association[0],
                       sim.scene.sensor_in_vehicle};
     const Eigen::Vector3d r = root(chain, sim.r[0]);
     const auto J = pose_jacobian(chain.beacons, chain.stop, chain.m, r, chain.mounting);
@@ -119,7 +119,7 @@ TEST(PoseCovariance, DiagonalMatchesTheSampleCovarianceOfPerturbedMeasurements) 
     SimulationOptions o = scene_options(seed);
     o.angle_errors = ErrorDraw::kZero;  // linearise at the truth
     const SimulatedScene sim = simulate_scene(o, &rng);
-    const Chain chain{sim.scene.stops[0], sim.scene.beacons, sim.association[0],
+    const Chain chain{sim.scene.stops[0], beacon_triple(sim.scene), sim.association[0],
                       sim.scene.sensor_in_vehicle};
     // Odd seeds add beacon errors (sigma 5 mm, Gaussian) to the angles' uniform errors.
     CovarianceOptions options;
@@ -164,7 +164,7 @@ TEST(PoseCovariance, DiagonalMatchesTheSampleCovarianceOfPerturbedMeasurements) 
 TEST(PoseCovariance, GivenSigmasAreUsedAndSaidSo) {
   std::mt19937_64 rng(7);
   const SimulatedScene sim = simulate_scene(scene_options(0), &rng);
-  const Chain chain{sim.scene.stops[0], sim.scene.beacons, sim.association[0],
+  const Chain chain{sim.scene.stops[0], beacon_triple(sim.scene), sim.association[0],
                     sim.scene.sensor_in_vehicle};
   const Eigen::Vector3d r = root(chain, sim.r[0]);
   const auto bound = pose_covariance(sim.scene, 0, chain.m, r);
@@ -189,7 +189,7 @@ TEST(PoseCovariance, GivenSigmasAreUsedAndSaidSo) {
 TEST(PoseCovariance, TheScenesSigmasAndBeaconErrorsAreTakenByDefault) {
   std::mt19937_64 rng(9);
   SimulatedScene sim = simulate_scene(scene_options(0), &rng);
-  const Chain chain{sim.scene.stops[0], sim.scene.beacons, sim.association[0],
+  const Chain chain{sim.scene.stops[0], beacon_triple(sim.scene), sim.association[0],
                     sim.scene.sensor_in_vehicle};
   const Eigen::Vector3d r = root(chain, sim.r[0]);
   CovarianceOptions given;

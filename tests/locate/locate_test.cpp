@@ -261,6 +261,7 @@ TEST(Locate, ASensorOnTheDangerCylinderGivesAStatusNotNaN) {
                                  radius * Eigen::Vector3d(std::cos(2.0), std::sin(2.0), 0.0) +
                                  Eigen::Vector3d(0, 0, 1.0);
   Stop st;
+  st.measurements.resize(3);
   for (int k = 0; k < 3; ++k) {
     const Eigen::Vector3d p = s.beacons[k] - sensor;
     st.measurements[k] = {std::atan2(p.y(), p.x()) * 180 / M_PI,

@@ -27,6 +27,7 @@ SimulatedScene drive_past_beacon() {
   Eigen::Vector3d sensor(-3.0, 0.3, 1.5);
   for (int stop = 0; stop < 4; ++stop) {
     Stop st;
+    st.measurements.resize(3);
     if (stop > 0) st.odometry = 1.0;
     Eigen::Vector3d r;
     for (int k = 0; k < 3; ++k) {

@@ -106,6 +106,7 @@ TEST(Observer, DistancesBelowTheInitialRangeAtALaterStopAreKept) {
   Eigen::Vector3d sensor(-3.0, 0.3, 1.5);  // heading +x, passes 0.3 m from beacon 1
   for (int stop = 0; stop < 4; ++stop) {
     Stop st;
+    st.measurements.resize(3);
     if (stop > 0) st.odometry = 1.0;
     for (int k = 0; k < 3; ++k) st.measurements[k] = direction_of(s.beacons[k] - sensor);
     s.stops.push_back(st);

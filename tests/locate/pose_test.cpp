@@ -77,8 +77,8 @@ TEST(Pose, ExactAnglesGiveTheTruePoseWithin1e6) {
     // Newton from a start 5% off the truth
     const auto r = newton_distances(a, squared_distances(s), sim.r[0] * 1.05);
     ASSERT_TRUE(r.has_value());
-    const Pose pose =
-        world_T_vehicle(world_T_sensor_from_distances(s.beacons, dirs, m, *r), s.sensor_in_vehicle);
+    const Pose pose = world_T_vehicle(world_T_sensor_from_distances(beacon_triple(s), dirs, m, *r),
+                                      s.sensor_in_vehicle);
     worst_pos =
         std::fmax(worst_pos, (pose.translation() - sim.world_T_vehicle[0].translation()).norm());
     worst_rot =
@@ -164,7 +164,7 @@ TEST(PoseEnclosure, HoldsTheTruePoseForErrorsAnywhereInTheBounds) {
       const StopIntervals si = stop_intervals(s.stops[0], s);
       DistanceBox r;
       for (int k = 0; k < 3; ++k) r[k] = Interval(sim.r[0][k] - 0.05, sim.r[0][k] + 0.05);
-      const PoseEnclosure e = enclose_pose(enclosure_frames(s.beacons, s.sensor_in_vehicle),
+      const PoseEnclosure e = enclose_pose(enclosure_frames(beacon_triple(s), s.sensor_in_vehicle),
                                            si.directions, sim.association[0], r);
       const Pose& truth = sim.world_T_vehicle[0];
       for (int i = 0; i < 3; ++i) {
@@ -183,7 +183,7 @@ TEST(PoseEnclosure, HoldsTheTruePoseForErrorsAnywhereInTheBounds) {
       for (int smp = 0; smp < 64; ++smp) {
         const Eigen::Vector3d rs = sim.r[0] + Eigen::Vector3d(u(rng), u(rng), u(rng));
         const Eigen::Vector3d c =
-            trilaterate_point(s.beacons, rs, sim.world_T_sensor[0].translation());
+            trilaterate_point(beacon_triple(s), rs, sim.world_T_sensor[0].translation());
         if (!c.allFinite()) continue;
         for (int i = 0; i < 3; ++i) lo[i] = std::fmin(lo[i], c[i]), hi[i] = std::fmax(hi[i], c[i]);
       }

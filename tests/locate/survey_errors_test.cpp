@@ -161,6 +161,7 @@ TEST(BeaconError, TheTruthStaysInACandidateWhenBeaconsArePerturbedWithinTheBound
     const double e = n % 3 == 0 ? 0.001 : n % 3 == 1 ? 0.005 : 0.05;
     // The stated beacons: the true ones moved within +-e in each coordinate, at a corner of the
     // box on every other scene, with per-beacon bounds on every third.
+    sim.scene.beacon_error.assign(3, 0.0);
     for (int k = 0; k < 3; ++k) {
       const double ek = n % 3 == 2 ? e * (k + 1) / 3.0 : e;
       sim.scene.beacon_error[k] = ek;
@@ -176,6 +177,7 @@ TEST(BeaconError, BeaconsThatMayCoincideWithinTheirBoundsAreRejected) {
   Scene s;
   s.beacons = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0, 1, 0)};
   s.stops.resize(1);
+  s.stops[0].measurements.resize(3);
   s.beacon_error = {0.3, 0.3, 0.0};
   EXPECT_THROW(validate(s), InvalidInput);
   s.beacon_error = {0.2, 0.2, 0.0};

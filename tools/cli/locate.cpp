@@ -3,6 +3,7 @@
 #include <tbb/parallel_pipeline.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -37,13 +38,27 @@ json ivec_json(const IVector3& v) {
   return json::array({interval_json(v[0]), interval_json(v[1]), interval_json(v[2])});
 }
 
-json box_json(const DistanceBox& b) {
-  return json::array({interval_json(b[0]), interval_json(b[1]), interval_json(b[2])});
-}
-
 json association_json(const Association& m) { return json::array({m[0], m[1], m[2]}); }
 
 json vec_json(const Eigen::Vector3d& v) { return json::array({v[0], v[1], v[2]}); }
+
+json ints_json(const std::vector<int>& v) {
+  json j = json::array();
+  for (const int x : v) j.push_back(x);
+  return j;
+}
+
+json doubles_json(const Eigen::VectorXd& v) {
+  json j = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v[i]);
+  return j;
+}
+
+json intervals_json(const std::vector<Interval>& v) {
+  json j = json::array();
+  for (const Interval& x : v) j.push_back(interval_json(x));
+  return j;
+}
 
 // The hand-off fields (docs/handoff.md): the covariance as 6 rows and, for a
 // geometry_msgs/PoseWithCovariance, position, orientation x, y, z, w and the 36 numbers.
@@ -65,7 +80,7 @@ void add_covariance(const PoseWithCovariance& p, json* pose) {
 
 // world_T_vehicle with the distances and the association it was computed for, and its
 // covariance when there is one.
-json pose_json(const Pose& world_T_vehicle, const Eigen::Vector3d& r, const Association& m,
+json pose_json(const Pose& world_T_vehicle, const json& r, const json& m,
                const std::optional<PoseCovariance>& covariance = std::nullopt) {
   const Eigen::Matrix3d& R = world_T_vehicle.rotation();
   const Eigen::Quaterniond q = world_T_vehicle.quaternion();
@@ -75,15 +90,16 @@ json pose_json(const Pose& world_T_vehicle, const Eigen::Vector3d& r, const Asso
             {"rotation", rot},
             {"rpy_deg", vec_json(world_T_vehicle.rpy_deg())},
             {"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})},
-            {"r", vec_json(r)},
-            {"association", association_json(m)}};
+            {"r", r},
+            {"association", m}};
   if (covariance) add_covariance({world_T_vehicle, *covariance}, &j);
   return j;
 }
 
 json candidate_json(const Candidate& c) {
-  json j = {{"association", association_json(c.association)},
-            {"r_hull", box_json(c.r_hull)},
+  json j = {{"association", ints_json(c.matching)},
+            {"spurious", ints_json(c.spurious)},
+            {"r_hull", intervals_json(c.distances)},
             {"boxes", c.boxes},
             {"volume", c.volume},
             {"holds_root", c.holds_root},
@@ -93,7 +109,8 @@ json candidate_json(const Candidate& c) {
             {"rpy_deg_box", ivec_json(c.enclosure.rpy_deg)}};
   if (c.parent >= 0) j["parent"] = c.parent;
   if (c.world_T_vehicle) {
-    j["pose"] = pose_json(*c.world_T_vehicle, c.r, c.association, c.covariance);
+    j["pose"] =
+        pose_json(*c.world_T_vehicle, doubles_json(c.r_all), ints_json(c.matching), c.covariance);
   }
   return j;
 }
@@ -352,7 +369,7 @@ json result_to_json(const LocateResult& r) {
         json jf = {{"association", association_json(f.association)},
                    {"status", f.ok ? "ok" : "singular"}};
         if (f.ok) {
-          jf["pose"] = pose_json(f.world_T_vehicle, f.r, f.association);
+          jf["pose"] = pose_json(f.world_T_vehicle, vec_json(f.r), association_json(f.association));
           jf["reliability"] = f.reliability;
         }
         fixes.push_back(jf);
@@ -371,8 +388,14 @@ json result_to_json(const LocateResult& r) {
               {"empty_overturned", r.stats.empty_overturned},
               {"paving_ms", r.stats.paving_ms},
               {"total_ms", r.stats.total_ms}}}};
+  if (r.stats.bases_pruned + r.stats.bases_refuted + r.stats.bases_paved > 0) {
+    j["stats"]["bases"] = {{"pruned", r.stats.bases_pruned},
+                           {"refuted", r.stats.bases_refuted},
+                           {"paved", r.stats.bases_paved}};
+  }
   if (const Candidate* c = r.unique_candidate()) {
-    j["pose"] = pose_json(*r.world_T_vehicle, c->r, c->association, c->covariance);
+    j["pose"] = pose_json(*r.world_T_vehicle, doubles_json(c->r_all), ints_json(c->matching),
+                          c->covariance);
     j["pose"]["stop"] = r.pose_stop;
   }
   if (!r.message.empty()) j["message"] = r.message;
@@ -382,9 +405,9 @@ json result_to_json(const LocateResult& r) {
 json result_to_json(const Scene& scene, const LocateResult& r) {
   json j = result_to_json(r);
   j["angle_bounds"] = angle_bounds_json(scene);
-  if (scene.beacon_error != std::array<double, 3>{}) {
-    const auto& e = scene.beacon_error;
-    j["beacon_error"] = json::array({e[0], e[1], e[2]});
+  if (std::any_of(scene.beacon_error.begin(), scene.beacon_error.end(),
+                  [](double e) { return e != 0.0; })) {
+    j["beacon_error"] = scene.beacon_error;
   }
   return j;
 }

@@ -66,6 +66,22 @@ void check_keys(const json& obj, const std::string& path, const std::set<std::st
   }
 }
 
+// An array of at least `min` and at most `max` entries.
+const json& array_between(const json& v, std::size_t min, std::size_t max, const std::string& path,
+                          const char* what) {
+  if (!v.is_array())
+    fail(path, std::string("expected an array of ") + what + ", got " + type_name(v));
+  if (v.size() < min) {
+    fail(path, "expected at least " + std::to_string(min) + " " + what + ", got " +
+                   std::to_string(v.size()));
+  }
+  if (v.size() > max) {
+    fail(path, "expected at most " + std::to_string(max) + " " + what + ", got " +
+                   std::to_string(v.size()));
+  }
+  return v;
+}
+
 const json& object(const json& v, const std::string& path) {
   if (!v.is_object())
     fail(path.empty() ? "(top level)" : path, "expected an object, got " + type_name(v));
@@ -199,11 +215,28 @@ SceneInput scene_from_json(const json& root) {
   check_keys(root, "",
              {"beacons", "range", "angle_error_arcsec", "odometry_error", "model_noise",
               "sensor_in_vehicle", "tracked", "epsilon", "stops", "angles", "angle_sigma",
-              "bound_sigmas", "target_error", "beacon_error"},
+              "bound_sigmas", "target_error", "beacon_error", "outliers"},
              &in.warnings);
 
-  const json& beacons = array_of(member(root, "beacons", ""), 3, "beacons", "beacons");
-  for (std::size_t k = 0; k < 3; ++k) s.beacons[k] = vector3(beacons[k], index("beacons", k));
+  const json& beacons =
+      array_between(member(root, "beacons", ""), 3, kMaxBeacons, "beacons", "beacons");
+  for (std::size_t k = 0; k < beacons.size(); ++k)
+    s.beacons.push_back(vector3(beacons[k], index("beacons", k)));
+  if (root.contains("outliers")) {
+    const json& q = root["outliers"];
+    if (!q.is_number_integer()) {
+      fail("outliers",
+           "expected a whole number (at most q measurements of a stop are "
+           "spurious), got " +
+               type_name(q));
+    }
+    const auto qv = q.get<std::int64_t>();
+    if (qv < 0) fail("outliers", "must be >= 0, got " + std::to_string(qv));
+    if (qv > kMaxMeasurements) {
+      fail("outliers", "must be at most M - 3, got " + std::to_string(qv));
+    }
+    s.outliers = static_cast<int>(qv);
+  }
 
   const json& range = array_of(member(root, "range", ""), 2, "range", "numbers");
   s.range_min = number(range[0], "range[0]");
@@ -216,11 +249,12 @@ SceneInput scene_from_json(const json& root) {
   if (root.contains("beacon_error")) {
     const json& e = root["beacon_error"];
     if (e.is_number()) {
-      s.beacon_error.fill(number(e, "beacon_error"));
+      s.beacon_error.assign(s.beacons.size(), number(e, "beacon_error"));
     } else {
-      const json& per = array_of(e, 3, "beacon_error", "numbers (one per beacon) or one number");
-      for (std::size_t k = 0; k < 3; ++k)
-        s.beacon_error[k] = number(per[k], index("beacon_error", k));
+      const json& per =
+          array_of(e, s.beacons.size(), "beacon_error", "numbers (one per beacon) or one number");
+      for (std::size_t k = 0; k < per.size(); ++k)
+        s.beacon_error.push_back(number(per[k], index("beacon_error", k)));
     }
   }
   if (root.contains("model_noise")) s.model_noise = number(root["model_noise"], "model_noise");
@@ -251,10 +285,11 @@ SceneInput scene_from_json(const json& root) {
     Stop stop;
     if (st.contains("odometry")) stop.odometry = number(st["odometry"], child(path, "odometry"));
     const std::string mpath = child(path, "measurements");
-    const json& ms = array_of(member(st, "measurements", path), 3, mpath, "measurements");
-    for (std::size_t m = 0; m < 3; ++m) {
+    const json& ms =
+        array_between(member(st, "measurements", path), 3, kMaxMeasurements, mpath, "measurements");
+    for (std::size_t m = 0; m < ms.size(); ++m) {
       const std::string p = index(mpath, m);
-      stop.measurements[m] = measurement_of(object(ms[m], p), p, s, &in.warnings);
+      stop.measurements.push_back(measurement_of(object(ms[m], p), p, s, &in.warnings));
     }
     s.stops.push_back(stop);
   }

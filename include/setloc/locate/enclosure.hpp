@@ -15,9 +15,11 @@
 namespace setloc {
 
 struct PoseEnclosure {
-  IVector3 position;  // origin of F_M in F0
-  IMatrix3 rotation;  // world_R_vehicle
-  IVector3 rpy_deg;   // roll, pitch, yaw (each within [-180, 180])
+  IVector3 position;         // origin of F_M in F0
+  IMatrix3 rotation;         // world_R_vehicle
+  IVector3 rpy_deg;          // roll, pitch, yaw (each within [-180, 180])
+  IVector3 sensor_position;  // origin of F_S in F0
+  IMatrix3 world_R_sensor;
 };
 
 // Survey and target errors (Scene::beacon_error, Scene::target_error) the enclosure holds too.

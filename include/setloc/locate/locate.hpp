@@ -71,6 +71,21 @@ struct Candidate {
   std::optional<PoseCovariance> covariance;
   std::vector<DistanceBox> box_list;  // only with LocateOptions::keep_boxes
 
+  // Every scene, three beacons or many (docs/locate.md, "Many beacons"): beacon k is seen as
+  // measurement matching[k] at this stop (-1: unseen or not matched); `spurious` lists the
+  // measurements taken as of no beacon; `distances` is the hull of the distance to every beacon
+  // and r_all the distance to every beacon at the pose. With three beacons, three measurements
+  // and no outliers they are association, {}, r_hull and r.
+  std::vector<int> matching;
+  std::vector<int> spurious;
+  std::vector<Interval> distances;
+  Eigen::VectorXd r_all;
+  // The beacons and measurements the distance boxes (r_hull, box_list, r) are of: the base
+  // triple the component was paved on. association maps these beacons to these measurements:
+  // beacon base_beacons[i] is measurement base_measurements[association[i]].
+  std::array<int, 3> base_beacons{0, 1, 2};
+  std::array<int, 3> base_measurements{0, 1, 2};
+
   // Whether the distances r lie in one of its (closed) boxes; without box_list, in its hull.
   bool contains(const Eigen::Vector3d& r) const;
   // The pose and its covariance together, when both exist.
@@ -110,6 +125,12 @@ struct LocateStats {
   // unless the fast method lost a solution.
   std::size_t empty_rechecked = 0;
   std::size_t empty_overturned = 0;
+  // Many-beacon scenes (docs/locate.md): base associations skipped because a beacon pair cannot
+  // show its measured angle within the range, refuted by the search box's first evaluation,
+  // and paved.
+  std::size_t bases_pruned = 0;
+  std::size_t bases_refuted = 0;
+  std::size_t bases_paved = 0;
   double paving_ms = 0.0;
   double total_ms = 0.0;
 };

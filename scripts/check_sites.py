@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""Checks `setloc locate --jsonl --compact --all-stops` results on scenes from
+scripts/seeded_sites.py against their truth: at every reported stop of every
+scene, the truth must be COVERED by some candidate.
+
+  scripts/check_sites.py SITES.jsonl TRUTH.jsonl RESULTS.jsonl [--position-only]
+
+A candidate covers stop s when its position_box holds the true position, every
+r_hull[k] holds the true distance to beacon k, its association agrees with
+the truth on every beacon it matches (association[k] >= 0 implies truth
+matching[k] == association[k]) and its spurious list holds every measurement
+the truth says is of no beacon. Bounds are given a slack of 1e-9 relative
+(absolute below 1). --position-only checks the position box alone.
+
+A result may report fewer stops than its scene (locate stops once one
+candidate remains, unless --all-stops); only reported stops are checked.
+Error lines ({"error": ...}) count as failures. Prints a summary (scenes, stops
+checked and covered, up to 20 stops not covered as scene:stop with the
+candidates' associations and the truth, statuses, candidates per stop); exit 0
+when every reported stop is covered and the three files agree line by line, 1
+otherwise, 2 on unreadable input.
+"""
+import argparse
+import collections
+import json
+import math
+import sys
+
+
+def inside(iv, v):
+    lo, hi = (-math.inf if iv[0] is None else iv[0]), (math.inf if iv[1] is None else iv[1])  # null: unbounded
+    return lo - 1e-9 * max(1.0, abs(lo)) <= v <= hi + 1e-9 * max(1.0, abs(hi))
+
+
+def covers(c, t, position_only):
+    """Why candidate c does not cover truth stop t, or None when it does."""
+    box = c.get("position_box")
+    if not box or len(box) != 3 or not all(inside(box[i], t["position"][i]) for i in range(3)):
+        return "position"
+    if position_only:
+        return None
+    r, hull = t["r"], c.get("r_hull") or []
+    if len(hull) != len(r) or not all(inside(hull[k], r[k]) for k in range(len(r))):
+        return "r_hull"
+    assoc = c.get("association") or []
+    if len(assoc) != len(t["matching"]):
+        return "association length"
+    if any(a >= 0 and a != m for a, m in zip(assoc, t["matching"])):
+        return "association"
+    if not set(t["spurious"]) <= set(c.get("spurious") or []):
+        return "spurious"
+    return None
+
+
+def load(path):
+    try:
+        with open(path) as f:
+            return [json.loads(line) for line in f if line.strip()]
+    except (OSError, ValueError) as e:
+        print(f"check_sites.py: {path}: {e}", file=sys.stderr)
+        sys.exit(2)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("sites")
+    ap.add_argument("truth")
+    ap.add_argument("results")
+    ap.add_argument("--position-only", action="store_true", help="check only the position box")
+    a = ap.parse_args()
+    sites, truth, results = load(a.sites), load(a.truth), load(a.results)
+    problems = []
+    if not len(sites) == len(truth) == len(results):
+        problems.append(f"line counts differ: {len(sites)} scenes, {len(truth)} truths, {len(results)} results")
+    statuses = collections.Counter()
+    checked = covered = errors = 0
+    per_stop, uncovered, why = [], [], collections.Counter()
+    for i in range(min(len(sites), len(truth), len(results))):
+        s, t, r = sites[i], truth[i], results[i]
+        if len(t["stops"]) != len(s["stops"]):
+            problems.append(f"scene {i}: {len(s['stops'])} stops, truth has {len(t['stops'])}")
+            continue
+        if not isinstance(r, dict) or "error" in r:
+            errors += 1
+            statuses["error"] += 1
+            problems.append(f"scene {i}: error: {r.get('error') if isinstance(r, dict) else r}")
+            continue
+        statuses[str(r.get("status"))] += 1
+        stops = r.get("stops") or []
+        if len(stops) > len(s["stops"]):
+            problems.append(f"scene {i}: {len(stops)} stops reported, the scene has {len(s['stops'])}")
+        if not stops:
+            problems.append(f"scene {i}: no stop reported (status {r.get('status')})")
+        for j, st in enumerate(stops[:len(s["stops"])]):
+            k = st.get("stop", j) if isinstance(st.get("stop"), int) else j
+            if not 0 <= k < len(t["stops"]):
+                problems.append(f"scene {i}: reported stop {k} out of the scene")
+                continue
+            ts, cands = t["stops"][k], st.get("candidates") or []
+            checked += 1
+            per_stop.append(len(cands))
+            reasons = [covers(c, ts, a.position_only) for c in cands]
+            if None in reasons:
+                covered += 1
+                continue
+            why.update(set(reasons) or {"no candidate"})
+            uncovered.append((i, k, [c.get("association") for c in cands], reasons, ts))
+    print(f"scenes: {len(sites)} (truth {len(truth)}, results {len(results)})")
+    print(f"stops checked: {checked}, covered: {covered}, not covered: {len(uncovered)}"
+          + (" (position only)" if a.position_only else ""))
+    if why:
+        print("  failed checks among the candidates of uncovered stops: "
+              + ", ".join(f"{k} {v}" for k, v in sorted(why.items())))
+    for i, k, assoc, reasons, ts in uncovered[:20]:
+        print(f"  {i}:{k}  truth matching {ts['matching']} spurious {ts['spurious']}")
+        print(f"      position {[round(v, 3) for v in ts['position']]}")
+        for c, reason in list(zip(assoc, reasons))[:8]:
+            print(f"      candidate {c}: {reason}")
+        if len(assoc) > 8:
+            print(f"      ... {len(assoc) - 8} more candidates")
+    if len(uncovered) > 20:
+        print(f"  ... {len(uncovered) - 20} more")
+    print("status: " + ", ".join(f"{k} {v}" for k, v in sorted(statuses.items())))
+    if per_stop:
+        print(f"candidates per stop: mean {sum(per_stop) / len(per_stop):.2f}, max {max(per_stop)}")
+    for p in problems[:20]:
+        print("problem: " + p)
+    if len(problems) > 20:
+        print(f"problem: ... {len(problems) - 20} more")
+    ok = not uncovered and not problems and errors == 0
+    print("OK" if ok else "FAILED")
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()

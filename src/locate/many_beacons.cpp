@@ -1,0 +1,766 @@
+#include "many_beacons.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "prediction.hpp"
+#include "setloc/locate/certificate.hpp"
+#include "setloc/locate/distance_set.hpp"
+#include "setloc/locate/enclosure.hpp"
+#include "setloc/locate/pose.hpp"
+#include "setloc/locate/target_error.hpp"
+#include "sivia/components.hpp"
+#include "sivia/paver.hpp"
+#include "sivia/separator.hpp"
+
+namespace setloc::locate_detail {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// One stop's measurements and the beacons as intervals, shared by every base.
+struct StopData {
+  const Scene* scene = nullptr;
+  int stop = 0;
+  int m = 0;  // measurements
+  int n = 0;  // beacons
+  std::vector<DirectionBox> directions;
+  std::vector<IVector3> units;    // unit vectors of the direction boxes
+  std::vector<IVector3> beacons;  // each coordinate within its beacon_error
+  std::vector<Interval> a;        // 2 cos between measurements i and j: a[i * m + j]
+  std::vector<Interval> d2;       // squared distance of beacons k and l: d2[k * n + l]
+  // Where the distance to each beacon may be if it is matched: the range at stop 0; later,
+  // from the previous stop's candidates moved through the odometry (the range bounds stop 0 only).
+  std::vector<Interval> reach;
+  int need = 0;  // measurements beyond the base that must be of beacons
+};
+
+StopData stop_data(const Scene& scene, int stop, const std::vector<IVector3>* predicted) {
+  StopData d;
+  d.scene = &scene;
+  d.stop = stop;
+  const Stop& st = scene.stops[stop];
+  d.m = static_cast<int>(st.measurements.size());
+  d.n = static_cast<int>(scene.beacons.size());
+  const AngleBounds bounds = angle_bounds(scene);
+  for (const Direction& dir : st.measurements) {
+    d.directions.push_back(direction_box(dir, scene.angles, bounds));
+    d.units.push_back(unit_vector(d.directions.back()));
+  }
+  d.a.assign(static_cast<std::size_t>(d.m * d.m), Interval(2.0));
+  for (int i = 0; i < d.m; ++i) {
+    for (int j = i + 1; j < d.m; ++j) {
+      d.a[i * d.m + j] = d.a[j * d.m + i] = two_cos_between(d.directions[i], d.directions[j]);
+    }
+  }
+  for (int k = 0; k < d.n; ++k) {
+    IVector3 b = decimal_vector(scene.beacons[k]);
+    if (scene.beacon_error_at(k) != 0.0)
+      b = b + IVector3::Constant(decimal_bound(scene.beacon_error_at(k)));
+    d.beacons.push_back(b);
+  }
+  d.d2.assign(static_cast<std::size_t>(d.n * d.n), Interval(0.0));
+  for (int k = 0; k < d.n; ++k) {
+    for (int l = k + 1; l < d.n; ++l) {
+      d.d2[k * d.n + l] = d.d2[l * d.n + k] = squared_norm(IVector3(d.beacons[k] - d.beacons[l]));
+    }
+  }
+  const Interval range(decimal(scene.range_min).lo(), decimal(scene.range_max).hi());
+  d.reach.assign(static_cast<std::size_t>(d.n), predicted ? Interval::empty() : range);
+  if (predicted) {
+    for (const IVector3& c : *predicted) {
+      for (int k = 0; k < d.n; ++k) {
+        const Interval r = sqrt(squared_norm(IVector3(d.beacons[k] - c)));
+        d.reach[k] = hull(d.reach[k], Interval(std::max(0.0, r.lo()), r.hi()));
+      }
+    }
+  }
+  d.need = std::max(0, d.m - scene.outliers - 3);
+  return d;
+}
+
+// A pose enclosure's view of beacon k: whether measurement j may be its direction, for some pose
+// in the enclosure (false: proven not). Beacon k in the sensor frame is w = R^T (B_k - C); its
+// direction w / |w| lies in the measurement's unit-vector box (each component within the target
+// angle of it with target_error) and |w| within the range (a matched beacon's distance).
+bool may_see(const StopData& d, const PoseEnclosure& e, int j, int k) {
+  const IVector3 w = e.world_R_sensor.transpose() * IVector3(d.beacons[k] - e.sensor_position);
+  const Interval r2 = squared_norm(w);
+  const Interval r = sqrt(r2);
+  if (r.lo() > d.reach[k].hi() || r.hi() < d.reach[k].lo()) return false;
+  if (!(r2.lo() > 0.0)) return true;  // the beacon may be at the sensor: decide nothing
+  double t = 0.0;
+  if (d.scene->target_error != 0.0) t = target_angle(d.scene->target_error, r);
+  for (int c = 0; c < 3; ++c) {
+    Interval u = w[c] / r;
+    if (t != 0.0) u = u + Interval(-t, t);
+    if (u.hi() < d.units[j][c].lo() || d.units[j][c].hi() < u.lo()) return false;
+  }
+  return true;
+}
+
+// The measurements beyond the base and, for each, the beacons beyond the base it may be of.
+struct Compatibility {
+  std::vector<int> measurements;          // beyond the base, ascending
+  std::vector<std::vector<int>> beacons;  // per measurement
+};
+
+// One base: beacons k (ascending) and measurements t (ascending) of the stop, and an
+// association of the base's scene.
+struct Base {
+  std::array<int, 3> k;
+  std::array<int, 3> t;
+  Association assoc;  // beacon k[i] is measurement t[assoc[i]]
+  std::vector<int> other_measurements;
+  std::vector<int> other_beacons;
+};
+
+// Whether measurement j may be of beacon k, for the base's distances in [r], without the pose:
+// for each base beacon K_i, seen as measurement t_i, the distance r_k must satisfy
+// d(K_i, k)^2 = r_i^2 + r_k^2 - a(j, t_i) r_i r_k (eq. 4 for the pair) for some r_i in [r_i],
+// within the range; the three projections of [range] must meet (false: proven not).
+bool pairwise_possible(const StopData& d, const Base& b, const DistanceBox& r, int j, int k) {
+  Interval rk = d.reach[k];
+  for (int i = 0; i < 3 && !rk.is_empty(); ++i) {
+    // The projection needs r > 0 on both sides: near a beacon it decides nothing.
+    if (!(rk.lo() > 0.0) || !(r[i].lo() > 0.0)) continue;
+    const int t = b.t[b.assoc[i]];
+    const DistanceConstraint c{intersect(d.a[j * d.m + t], Interval(-2.0, 2.0)),
+                               d.d2[b.k[i] * d.n + k]};
+    rk = project_distance_fast(rk, r[i], c);
+  }
+  return !rk.is_empty();
+}
+
+Compatibility compatibility(const StopData& d, const Base& b, const DistanceBox& r,
+                            const PoseEnclosure& e) {
+  Compatibility c;
+  c.measurements = b.other_measurements;
+  c.beacons.resize(c.measurements.size());
+  for (std::size_t i = 0; i < c.measurements.size(); ++i) {
+    const int j = c.measurements[i];
+    for (const int k : b.other_beacons) {
+      if (pairwise_possible(d, b, r, j, k) && may_see(d, e, j, k)) c.beacons[i].push_back(k);
+    }
+  }
+  return c;
+}
+
+// Maximum matching of measurements to distinct beacons over compatibility (augmenting paths).
+int max_matching(const Compatibility& c, int n) {
+  std::vector<int> owner(static_cast<std::size_t>(n), -1);
+  int matched = 0;
+  for (std::size_t i = 0; i < c.measurements.size(); ++i) {
+    std::vector<char> seen(static_cast<std::size_t>(n), 0);
+    auto augment = [&](auto&& self, std::size_t m) -> bool {
+      for (const int k : c.beacons[m]) {
+        if (seen[k]) continue;
+        seen[k] = 1;
+        if (owner[k] < 0 || self(self, static_cast<std::size_t>(owner[k]))) {
+          owner[k] = static_cast<int>(m);
+          return true;
+        }
+      }
+      return false;
+    };
+    if (augment(augment, i)) ++matched;
+  }
+  return matched;
+}
+
+// The inclusion test of the base's other measurements: a box of the base's distances is outside
+// when, for every pose its enclosure holds, fewer than `need` of the other measurements can be of
+// distinct other beacons (a maximum matching over what the enclosure allows).
+class WitnessTest {
+ public:
+  WitnessTest(const StopData& d, const Base& b, const EnclosureFrames& f,
+              const std::array<DirectionBox, 3>& dirs)
+      : d_(&d), b_(&b), f_(&f), dirs_(&dirs) {}
+  sivia::Verdict test(const DistanceBox& r) const {
+    // A wide box's enclosure allows nearly every direction: the test pays on narrower boxes.
+    constexpr double kWide = 25.0;  // metres
+    if (r[0].width() > kWide || r[1].width() > kWide || r[2].width() > kWide)
+      return sivia::Verdict::kUnknown;
+    const PoseEnclosure e = enclose_pose(*f_, *dirs_, b_->assoc, r);
+    // Cheap first: enough measurements with some beacon at all, each stopping at its first.
+    int some = 0;
+    const std::size_t others = b_->other_measurements.size();
+    for (std::size_t i = 0; i < others && some < d_->need; ++i) {
+      if (static_cast<int>(others - i) + some < d_->need) break;
+      const int j = b_->other_measurements[i];
+      for (const int k : b_->other_beacons) {
+        if (pairwise_possible(*d_, *b_, r, j, k) && may_see(*d_, e, j, k)) {
+          ++some;
+          break;
+        }
+      }
+    }
+    if (some < d_->need) return sivia::Verdict::kOutside;
+    if (d_->need > 1 && max_matching(compatibility(*d_, *b_, r, e), d_->n) < d_->need)
+      return sivia::Verdict::kOutside;
+    return sivia::Verdict::kUnknown;
+  }
+
+ private:
+  const StopData* d_;
+  const Base* b_;
+  const EnclosureFrames* f_;
+  const std::array<DirectionBox, 3>* dirs_;
+};
+
+// The extensions of the base over one box that no other extension contains: a beacon (or -1,
+// spurious) for each other measurement, injective, at most q spurious in all, and no spurious
+// measurement left with a compatible beacon no one takes (such an extension is not maximal).
+// False when there are more than `limit` (out is then incomplete).
+bool maximal_extensions(const Compatibility& c, int q, std::size_t limit,
+                        std::vector<std::vector<int>>* out) {
+  out->clear();
+  const std::size_t m = c.measurements.size();
+  std::vector<int> sigma(m, -1);
+  std::vector<int> used;
+  auto rec = [&](auto&& self, std::size_t i, int spurious) -> void {
+    if (out->size() > limit) return;
+    if (i == m) {
+      for (std::size_t j = 0; j < m; ++j) {
+        if (sigma[j] >= 0) continue;
+        for (const int k : c.beacons[j])
+          if (std::find(used.begin(), used.end(), k) == used.end()) return;  // not maximal
+      }
+      out->push_back(sigma);
+      return;
+    }
+    for (const int k : c.beacons[i]) {
+      if (std::find(used.begin(), used.end(), k) != used.end()) continue;
+      sigma[i] = k;
+      used.push_back(k);
+      self(self, i + 1, spurious);
+      used.pop_back();
+      sigma[i] = -1;
+    }
+    if (spurious < q) self(self, i + 1, spurious + 1);
+  };
+  rec(rec, 0, 0);
+  return out->size() <= limit;
+}
+
+// The boxes of one base's component that share a maximal extension, with what each box's
+// enclosure says.
+struct Part {
+  Base base;
+  std::vector<DistanceBox> boxes;
+  std::vector<PoseEnclosure> enclosures;  // per box
+  bool link_checked = false;
+};
+
+// Every box of a stop, grouped by the full matching its part gives (beacon -> measurement).
+struct StopParts {
+  std::map<std::vector<int>, std::vector<Part>> by_matching;
+  std::size_t evaluations = 0;
+  std::size_t pavings = 0;
+  std::size_t pruned_pairs = 0;  // bases skipped before paving (a pair out of reach)
+  bool incomplete = false;
+  std::string why;
+};
+
+// Beyond this many matchings of one box's other measurements the stop is incomplete.
+constexpr std::size_t kMaxExtensions = 4096;
+
+class Budget {
+ public:
+  Budget(const LocateOptions& o, Clock::time_point start)
+      : remaining_(o.max_boxes),
+        deadline_(start + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(o.deadline_seconds))) {}
+  sivia::PaverOptions paver_options(const LocateOptions& o, PavingMethod method) const {
+    sivia::PaverOptions p;
+    p.mode = method == PavingMethod::kBisect ? sivia::Mode::kBisect : sivia::Mode::kContract;
+    p.epsilon = o.epsilon;
+    p.threads = o.threads > 1 ? o.threads : 1;
+    p.max_evaluations = std::max<std::uint64_t>(remaining_, 1);
+    p.max_boxes = std::max<std::size_t>(remaining_, 1);
+    p.deadline = deadline_;
+    return p;
+  }
+  void spend(std::uint64_t evaluations) {
+    remaining_ = evaluations >= remaining_ ? 0 : remaining_ - evaluations;
+  }
+
+ private:
+  std::uint64_t remaining_;
+  Clock::time_point deadline_;
+};
+
+template <class Sep>
+sivia::Paving<3> pave_base(const Sep& set, const StopData& d, const WitnessTest& witness,
+                           const DistanceBox& x0, const sivia::PaverOptions& po) {
+  if (d.need == 0) return sivia::pave_separated(set, x0, po);
+  return sivia::pave_separated(sivia::intersection<3>(set, sivia::test_only<3>(witness)), x0, po);
+}
+
+// Every base of the stop paved, each box's maximal extensions found.
+StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions& options,
+                      PavingMethod method, Budget* budget, LocateStats* stats) {
+  StopParts out;
+  const auto triples = base_triples(d.m, scene.outliers);
+  std::vector<std::vector<int>> extensions;
+  std::size_t stored = 0;  // boxes kept, once per matching
+  for (int k0 = 0; k0 < d.n && !out.incomplete; ++k0) {
+    for (int k1 = k0 + 1; k1 < d.n && !out.incomplete; ++k1) {
+      for (int k2 = k1 + 1; k2 < d.n && !out.incomplete; ++k2) {
+        const std::array<int, 3> k = {k0, k1, k2};
+        std::optional<EnclosureFrames> frames;  // of the beacon triple, built when first needed
+        DistanceBox x0;
+        for (int i = 0; i < 3; ++i) x0[i] = d.reach[k[i]];
+        if (x0.is_empty()) continue;
+        for (const auto& t : triples) {
+          Base base;
+          base.k = k;
+          base.t = t;
+          for (int j = 0; j < d.m; ++j)
+            if (j != t[0] && j != t[1] && j != t[2]) base.other_measurements.push_back(j);
+          for (int l = 0; l < d.n; ++l)
+            if (l != k0 && l != k1 && l != k2) base.other_beacons.push_back(l);
+          const std::array<DirectionBox, 3> directions = {d.directions[t[0]], d.directions[t[1]],
+                                                          d.directions[t[2]]};
+          IVector3 d2;
+          for (int p = 0; p < 3; ++p)
+            d2[p] = d.d2[k[kBeaconPairs[p][0]] * d.n + k[kBeaconPairs[p][1]]];
+          for (const Association& assoc : kAssociations) {
+            base.assoc = assoc;
+            // The geometry first: each pair's angle reachable by its beacons within the range.
+            IVector3 a;
+            for (int p = 0; p < 3; ++p)
+              a[p] = d.a[t[assoc[kBeaconPairs[p][0]]] * d.m + t[assoc[kBeaconPairs[p][1]]]];
+            bool reachable = true;
+            for (int p = 0; p < 3 && reachable && d.stop == 0; ++p)
+              reachable = pair_reachable(a[p], d2[p], scene.range_min, scene.range_max);
+            if (!reachable) {
+              ++out.pruned_pairs;
+              ++stats->bases_pruned;
+              continue;
+            }
+            const DistanceSet set(a, d2);
+            if (method == PavingMethod::kContract && scene.target_error == 0.0) {
+              // The paving's first evaluation, before anything else is built for the base.
+              DistanceBox root = x0;
+              if (set.separate(root) == sivia::Verdict::kOutside) {
+                ++out.evaluations;
+                ++stats->boxes_evaluated;
+                ++stats->bases_refuted;
+                budget->spend(1);
+                continue;
+              }
+            }
+            if (!frames) {
+              frames = enclosure_frames({scene.beacons[k0], scene.beacons[k1], scene.beacons[k2]},
+                                        scene.sensor_in_vehicle,
+                                        {{scene.beacon_error_at(k0), scene.beacon_error_at(k1),
+                                          scene.beacon_error_at(k2)},
+                                         scene.target_error});
+            }
+            const WitnessTest witness(d, base, *frames, directions);
+            const sivia::PaverOptions po = budget->paver_options(options, method);
+            sivia::Paving<3> paving;
+            if (scene.target_error != 0.0) {
+              const TargetDistanceSet target(a, d2, scene.target_error);
+              if (method == PavingMethod::kBisect) {
+                paving =
+                    pave_base(sivia::test_only<3>(TargetNaturalTest(target)), d, witness, x0, po);
+              } else {
+                paving = pave_base(target, d, witness, x0, po);
+              }
+            } else if (method == PavingMethod::kBisect) {
+              paving = pave_base(sivia::test_only<3>(NaturalDistanceTest(set)), d, witness, x0, po);
+            } else if (method == PavingMethod::kHc4) {
+              const sivia::Hc4<3> hc4 = distance_hc4(set);
+              paving = pave_base(sivia::separator<3>(hc4, hc4), d, witness, x0, po);
+            } else {
+              paving = pave_base(set, d, witness, x0, po);
+            }
+            ++out.pavings;
+            ++stats->bases_paved;
+            out.evaluations += paving.stats.boxes_evaluated;
+            stats->boxes_evaluated += paving.stats.boxes_evaluated;
+            stats->bisections += paving.stats.bisections;
+            budget->spend(paving.stats.boxes_evaluated);
+            if (paving.stats.incomplete()) {
+              out.incomplete = true;
+              out.why =
+                  std::string("the ") + sivia::to_string(paving.stats.termination) + " was reached";
+            }
+            std::vector<sivia::Component<3>> components;
+            sivia::connected_components(paving, &components);
+            for (const auto& comp : components) {
+              std::map<std::vector<int>, Part> parts;  // by extension
+              for (const std::uint32_t bi : comp.members) {
+                const DistanceBox& box = paving.box(bi).box;
+                const PoseEnclosure e = enclose_pose(*frames, directions, assoc, box);
+                if (!maximal_extensions(compatibility(d, base, box, e), scene.outliers,
+                                        kMaxExtensions, &extensions)) {
+                  out.incomplete = true;
+                  out.why = "a box has more than " + std::to_string(kMaxExtensions) +
+                            " matchings of the other measurements";
+                  break;
+                }
+                stored += extensions.size();
+                if (stored > options.max_boxes) {
+                  out.incomplete = true;
+                  out.why = "the box limit was reached (boxes kept with their matchings)";
+                  break;
+                }
+                for (const auto& sigma : extensions) {
+                  Part& part = parts[sigma];
+                  part.base = base;
+                  part.boxes.push_back(box);
+                  part.enclosures.push_back(e);
+                }
+              }
+              for (auto& [sigma, part] : parts) {
+                std::vector<int> matching(static_cast<std::size_t>(d.n), -1);
+                for (int i = 0; i < 3; ++i) matching[k[i]] = t[assoc[i]];
+                for (std::size_t i = 0; i < sigma.size(); ++i)
+                  if (sigma[i] >= 0) matching[sigma[i]] = base.other_measurements[i];
+                out.by_matching[matching].push_back(std::move(part));
+              }
+            }
+            if (out.incomplete) break;
+          }
+          if (out.incomplete) break;
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// Where the sensor of a candidate may be after a straight move of [delta] along its xS axis with
+// a drift of at most alpha: C + [delta] R e_x + [-alpha, alpha]^3, over the hull of its boxes.
+struct Prediction {
+  IVector3 sensor;
+  std::vector<int> matching;
+};
+
+Prediction predict_sensor(const Candidate& c, const Interval& delta, const Interval& alpha) {
+  Prediction p;
+  const Interval drift(-alpha.hi(), alpha.hi());
+  for (int i = 0; i < 3; ++i) {
+    p.sensor[i] = c.enclosure.sensor_position[i] + delta * c.enclosure.world_R_sensor(i, 0) + drift;
+  }
+  p.matching = c.matching;
+  return p;
+}
+
+bool meets(const IVector3& a, const IVector3& b) {
+  for (int i = 0; i < 3; ++i)
+    if (a[i].hi() < b[i].lo() || b[i].hi() < a[i].lo()) return false;
+  return true;
+}
+
+// Tracked: a measurement index is the same target at every stop where it exists, so two
+// matchings that put it on different beacons cannot both hold.
+bool tracked_consistent(const std::vector<int>& before, const std::vector<int>& now) {
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    for (std::size_t l = 0; l < now.size(); ++l) {
+      if (k != l && before[k] >= 0 && before[k] == now[l]) return false;
+    }
+  }
+  return true;
+}
+
+// A candidate from the parts that share a matching: hulls over every box, the pose by
+// Newton-Raphson on the first part's base.
+Candidate make_candidate(const Scene& scene, const StopData& d, const std::vector<int>& matching,
+                         const std::vector<Part>& parts, const LocateOptions& options) {
+  Candidate c;
+  c.matching = matching;
+  std::vector<char> used(static_cast<std::size_t>(d.m), 0);
+  for (const int m : matching)
+    if (m >= 0) used[m] = 1;
+  for (int j = 0; j < d.m; ++j)
+    if (!used[j]) c.spurious.push_back(j);
+  c.distances.assign(static_cast<std::size_t>(d.n), Interval::empty());
+  bool first_enclosure = true;
+  const Part& base_part = parts.front();
+  c.base_beacons = base_part.base.k;
+  c.base_measurements = base_part.base.t;
+  c.association = base_part.base.assoc;
+  c.r_hull = DistanceBox::empty();
+  for (const Part& part : parts) {
+    for (std::size_t b = 0; b < part.boxes.size(); ++b) {
+      const DistanceBox& box = part.boxes[b];
+      const PoseEnclosure& e = part.enclosures[b];
+      ++c.boxes;
+      c.volume += box.volume();
+      c.enclosure = first_enclosure ? e : hull(c.enclosure, e);
+      first_enclosure = false;
+      if (&part == &base_part) c.r_hull = hull(c.r_hull, box);
+      for (int k = 0; k < d.n; ++k) {
+        Interval r;
+        const auto it = std::find(part.base.k.begin(), part.base.k.end(), k);
+        if (it != part.base.k.end()) {
+          r = box[static_cast<int>(it - part.base.k.begin())];
+        } else {
+          r = sqrt(squared_norm(IVector3(d.beacons[k] - e.sensor_position)));
+        }
+        c.distances[k] = hull(c.distances[k], r);
+      }
+      if (options.keep_boxes && &part == &base_part) c.box_list.push_back(box);
+    }
+  }
+  // Newton-Raphson on the base's measured (central) angles, from the centre of its hull.
+  const Scene sub = triple_scene(scene, d.stop, base_part.base.k, base_part.base.t);
+  std::array<Eigen::Vector3d, 3> dirs;
+  for (int i = 0; i < 3; ++i) dirs[i] = unit_vector(sub.stops[0].measurements[i]);
+  Eigen::Vector3d a, d2;
+  for (int p = 0; p < 3; ++p) {
+    a[p] =
+        2.0 * dirs[c.association[kBeaconPairs[p][0]]].dot(dirs[c.association[kBeaconPairs[p][1]]]);
+    d2[p] = (sub.beacons[kBeaconPairs[p][0]] - sub.beacons[kBeaconPairs[p][1]]).squaredNorm();
+  }
+  const Eigen::Vector3d start(c.r_hull[0].mid(), c.r_hull[1].mid(), c.r_hull[2].mid());
+  Eigen::Vector3d r = start;
+  if (const auto polished = newton_distances(a, d2, start)) {
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) {
+      const double slack = 1e-6 * (*polished)[k] + 1e-9;
+      inside = inside && c.r_hull[k].lo() - slack <= (*polished)[k] &&
+               (*polished)[k] <= c.r_hull[k].hi() + slack;
+    }
+    if (inside) {
+      r = *polished;
+      c.newton_converged = true;
+    }
+  }
+  const Pose world_T_sensor =
+      world_T_sensor_from_distances(beacon_triple(sub), dirs, c.association, r);
+  c.world_T_vehicle = world_T_vehicle(world_T_sensor, sub.sensor_in_vehicle);
+  c.r = r;
+  c.r_all.resize(d.n);
+  for (int k = 0; k < d.n; ++k)
+    c.r_all[k] = (scene.beacons[k] - world_T_sensor.translation()).norm();
+  c.covariance = pose_covariance(sub, 0, c.association, r, options.covariance);
+  if (parts.size() == 1) {
+    auto ai = stop_intervals(sub.stops[0], sub).for_association(c.association);
+    if (scene.target_error != 0.0) ai = target_widened(ai, c.r_hull, scene.target_error);
+    c.uniqueness = krawczyk_distances(c.r_hull, ai, squared_beacon_distances(sub));
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<std::array<int, 3>> base_triples(int m, int q) {
+  const int first = std::min(m, q + 3);
+  std::vector<std::array<int, 3>> out;
+  for (int i = 0; i < first; ++i)
+    for (int j = i + 1; j < first; ++j)
+      for (int k = j + 1; k < first; ++k) out.push_back({i, j, k});
+  return out;
+}
+
+Scene triple_scene(const Scene& scene, int stop, const std::array<int, 3>& k,
+                   const std::array<int, 3>& t) {
+  Scene s;
+  s.beacons = {scene.beacons[k[0]], scene.beacons[k[1]], scene.beacons[k[2]]};
+  if (!scene.beacon_error.empty()) {
+    s.beacon_error = {scene.beacon_error_at(k[0]), scene.beacon_error_at(k[1]),
+                      scene.beacon_error_at(k[2])};
+  }
+  s.range_min = scene.range_min;
+  s.range_max = scene.range_max;
+  s.azimuth_error_arcsec = scene.azimuth_error_arcsec;
+  s.elevation_error_arcsec = scene.elevation_error_arcsec;
+  s.angle_sigma = scene.angle_sigma;
+  s.bound_sigmas = scene.bound_sigmas;
+  s.angles = scene.angles;
+  s.target_error = scene.target_error;
+  s.odometry_error = scene.odometry_error;
+  s.model_noise = scene.model_noise;
+  s.sensor_in_vehicle = scene.sensor_in_vehicle;
+  s.tracked = scene.tracked;
+  Stop st;
+  const Stop& from = scene.stops[stop];
+  st.measurements = {from.measurements[t[0]], from.measurements[t[1]], from.measurements[t[2]]};
+  s.stops.push_back(std::move(st));
+  return s;
+}
+
+bool pair_reachable(const Interval& a, const Interval& d2, double range_min, double range_max) {
+  // g(r, s, a) = r^2 + s^2 - a r s over [lo, hi]^2 decreases in a; for a in [-2, 2] it is convex
+  // in (r, s), least at (lo, lo) (its gradient there points into the box) and greatest at a
+  // vertex. Reachable iff min g(a_hi) <= d2_hi and max g(a_lo) >= d2_lo (g is continuous).
+  const Interval lo = decimal(range_min), hi = decimal(range_max);
+  const Interval ah(std::min(a.hi(), 2.0)), al(std::max(a.lo(), -2.0));
+  const Interval least = (Interval(2.0) - ah) * sqr(lo);
+  const Interval most = max(max((Interval(2.0) - al) * sqr(lo), (Interval(2.0) - al) * sqr(hi)),
+                            sqr(lo) + sqr(hi) - al * lo * hi);
+  return least.lo() <= d2.hi() && most.hi() >= d2.lo();
+}
+
+LocateResult locate_many(const Scene& scene, const LocateOptions& options,
+                         Clock::time_point start) {
+  LocateResult result;
+  Budget budget(options, start);
+  LocateStats& stats = result.stats;
+  bool incomplete = false;
+  std::string why;
+  std::vector<Prediction> predictions;
+  for (int stop = 0; stop < static_cast<int>(scene.stops.size()); ++stop) {
+    if (stop > 0) {
+      const StopResult& prev = result.stops.back();
+      if (prev.candidates.empty()) break;
+      if (prev.candidates.size() == 1 && !options.all_stops) break;
+      const Interval delta = odometry_interval(*scene.stops[stop].odometry, scene.odometry_error);
+      const Interval alpha = decimal_bound(scene.model_noise);
+      predictions.clear();
+      for (const Candidate& c : prev.candidates)
+        predictions.push_back(predict_sensor(c, delta, alpha));
+    }
+    std::vector<IVector3> predicted;
+    for (const Prediction& p : predictions) predicted.push_back(p.sensor);
+    const StopData d = stop_data(scene, stop, stop > 0 ? &predicted : nullptr);
+    const auto t0 = Clock::now();
+    // The stop's parts, each box kept only where some prediction of the previous stop reaches
+    // its sensor position (and, tracked, the matchings agree).
+    auto link = [&](StopParts* parts, std::vector<std::vector<int>>* parents) {
+      parents->clear();
+      for (auto it = parts->by_matching.begin(); it != parts->by_matching.end();) {
+        std::vector<int> from;
+        if (stop > 0) {
+          for (std::size_t p = 0; p < predictions.size(); ++p) {
+            if (!scene.tracked || tracked_consistent(predictions[p].matching, it->first))
+              from.push_back(static_cast<int>(p));
+          }
+          for (Part& part : it->second) {
+            std::vector<DistanceBox> boxes;
+            std::vector<PoseEnclosure> encl;
+            for (std::size_t b = 0; b < part.boxes.size(); ++b) {
+              bool reached = false;
+              for (const int p : from) {
+                if (meets(predictions[p].sensor, part.enclosures[b].sensor_position)) {
+                  reached = true;
+                  break;
+                }
+              }
+              if (reached) {
+                boxes.push_back(part.boxes[b]);
+                encl.push_back(part.enclosures[b]);
+              }
+            }
+            part.boxes = std::move(boxes);
+            part.enclosures = std::move(encl);
+          }
+          auto& v = it->second;
+          v.erase(std::remove_if(v.begin(), v.end(), [](const Part& p) { return p.boxes.empty(); }),
+                  v.end());
+        }
+        if (it->second.empty()) {
+          it = parts->by_matching.erase(it);
+        } else {
+          parents->push_back(from);
+          ++it;
+        }
+      }
+    };
+    StopParts parts = search_stop(scene, d, options, options.method, &budget, &stats);
+    std::vector<std::vector<int>> parents;
+    link(&parts, &parents);
+    if (!parts.incomplete && parts.by_matching.empty() && options.method != PavingMethod::kBisect) {
+      // "No candidate" must be a proof: pave again with the natural inclusion function.
+      ++stats.empty_rechecked;
+      parts = search_stop(scene, d, options, PavingMethod::kBisect, &budget, &stats);
+      link(&parts, &parents);
+      if (!parts.by_matching.empty()) ++stats.empty_overturned;
+      if (parts.incomplete)
+        parts.why += " while checking with bisect that the stop has no solution";
+    }
+    stats.paving_ms += ms_since(t0);
+    if (parts.incomplete) {
+      incomplete = true;
+      why = parts.why;
+      if (stop > 0) {
+        why += " during stop " + std::to_string(stop) + " (not reported)";
+        break;
+      }
+    }
+    StopResult sr;
+    std::size_t pi = 0;
+    for (auto& [matching, ps] : parts.by_matching) {
+      // One candidate per connected region: parts of a matching from different bases whose
+      // sensor boxes meet are one pose hypothesis (the same poses found from several bases);
+      // the components of one base's paving stay distinct, as in the three-beacon engine.
+      std::vector<IVector3> hulls;
+      for (const Part& p : ps) {
+        IVector3 h = p.enclosures.front().sensor_position;
+        for (const PoseEnclosure& e : p.enclosures)
+          for (int i = 0; i < 3; ++i) h[i] = hull(h[i], e.sensor_position[i]);
+        hulls.push_back(h);
+      }
+      std::vector<int> group(ps.size());
+      for (std::size_t i = 0; i < ps.size(); ++i) group[i] = static_cast<int>(i);
+      const auto root = [&group](int i) {
+        while (group[i] != i) i = group[i] = group[group[i]];
+        return i;
+      };
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        for (std::size_t j = i + 1; j < ps.size(); ++j)
+          if ((ps[i].base.k != ps[j].base.k || ps[i].base.t != ps[j].base.t) &&
+              meets(hulls[i], hulls[j]))
+            group[root(static_cast<int>(j))] = root(static_cast<int>(i));
+      std::map<int, std::vector<Part>> regions;
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        regions[root(static_cast<int>(i))].push_back(std::move(ps[i]));
+      for (const auto& [g, region] : regions) {
+        Candidate c = make_candidate(scene, d, matching, region, options);
+        // The parent: the first prediction whose sensor box meets the candidate's.
+        for (const int p : parents[pi]) {
+          if (meets(predictions[p].sensor, c.enclosure.sensor_position)) {
+            c.parent = p;
+            break;
+          }
+        }
+        sr.boxes += c.boxes;
+        sr.candidates.push_back(std::move(c));
+      }
+      ++pi;
+    }
+    result.stops.push_back(std::move(sr));
+    if (incomplete) break;
+  }
+  const StopResult& last = result.stops.back();
+  const int last_stop = static_cast<int>(result.stops.size()) - 1;
+  if (incomplete) {
+    result.status = LocateStatus::kIncomplete;
+    result.message = why + "; the candidates of the stops listed (0 to " +
+                     std::to_string(last_stop) + ") are guaranteed supersets";
+  } else if (last.candidates.empty()) {
+    result.status = LocateStatus::kEmpty;
+    result.message = "no pose is consistent with the data at stop " + std::to_string(last_stop) +
+                     ": the measurements" + (last_stop > 0 ? " or the odometry" : "") +
+                     " contradict the stated error bounds or the number of outliers";
+  } else if (last.candidates.size() == 1) {
+    result.status = LocateStatus::kUnique;
+    result.world_T_vehicle = last.candidates[0].world_T_vehicle;
+    result.pose_stop = last_stop;
+    result.pose_candidate = 0;
+    if (!last.candidates[0].newton_converged) {
+      result.message =
+          "Newton-Raphson did not converge inside the candidate; the pose is that of its centre";
+    }
+  } else {
+    result.status = LocateStatus::kAmbiguous;
+  }
+  return result;
+}
+
+}  // namespace setloc::locate_detail

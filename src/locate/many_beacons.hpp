@@ -1,0 +1,34 @@
+// The engine of scenes with N >= 3 beacons, M >= 3 measurements per stop and up to q of them
+// spurious (docs/locate.md, "Many beacons"): at each stop, the three-distance core paved on base
+// triples (a covering family of measurement triples, every beacon triple), the other measurements
+// validated against each box's pose enclosure inside the paving and per box after it, and the
+// stops linked through the odometry in the sensor's position. Private to the engine: locate()
+// calls it for every scene that is not the three-beacon one.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <vector>
+
+#include "setloc/locate/locate.hpp"
+#include "setloc/scene.hpp"
+
+namespace setloc::locate_detail {
+
+// Measurement triples such that every set of at least M - q of the M measurements holds one:
+// the triples of the first q + 3 measurements (a set missing at most q of them keeps three).
+std::vector<std::array<int, 3>> base_triples(int m, int q);
+
+// The scene of one base: beacons k[0], k[1], k[2] and, at stop `stop` only, measurements
+// t[0], t[1], t[2] (as measurements 0, 1, 2), every error and convention of `scene`.
+Scene triple_scene(const Scene& scene, int stop, const std::array<int, 3>& k,
+                   const std::array<int, 3>& t);
+
+// Whether beacons at squared distance [d2] can be seen at an angle whose 2 cos lies in [a] from
+// some point at distances within [range_min, range_max] of both (false: proven not; outward).
+bool pair_reachable(const Interval& a, const Interval& d2, double range_min, double range_max);
+
+LocateResult locate_many(const Scene& scene, const LocateOptions& options,
+                         std::chrono::steady_clock::time_point start);
+
+}  // namespace setloc::locate_detail

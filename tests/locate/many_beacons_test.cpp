@@ -1,0 +1,288 @@
+// Many beacons, missing and spurious measurements (docs/locate.md, "Many beacons"): the covering
+// family of base triples, the pair pruning, the three-beacon engine's answer through the
+// many-beacon path, and the truth of seeded sites covered with its matching at every stop.
+#include "many_beacons.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "locate_testing.hpp"
+#include "setloc/error.hpp"
+#include "setloc/locate/locate.hpp"
+#include "setloc/simulation.hpp"
+
+namespace setloc {
+namespace {
+
+using testing::scaled;
+
+// Every set of M - q measurements holds a base triple, for every M and q the contract allows.
+TEST(ManyBeacons, BaseTriplesCoverEverySetOfMMinusQMeasurements) {
+  for (int m = 3; m <= 12; ++m) {
+    for (int q = 0; q <= m - 3; ++q) {
+      const auto triples = locate_detail::base_triples(m, q);
+      ASSERT_FALSE(triples.empty());
+      for (unsigned mask = 0; mask < (1u << m); ++mask) {
+        if (__builtin_popcount(mask) != m - q) continue;
+        bool held = false;
+        for (const auto& t : triples) {
+          held = held || ((mask >> t[0]) & (mask >> t[1]) & (mask >> t[2]) & 1u);
+        }
+        ASSERT_TRUE(held) << "M " << m << " q " << q << " set " << mask;
+      }
+    }
+  }
+  EXPECT_EQ(locate_detail::base_triples(3, 0).size(), 1u);
+  EXPECT_EQ(locate_detail::base_triples(5, 1).size(), 4u);
+  EXPECT_EQ(locate_detail::base_triples(8, 2).size(), 10u);
+}
+
+// The pair pruning never refutes a pair some point realises: 10^5 sampled configurations, with
+// point intervals, a bound equal to 0 and the range's own ends among them.
+TEST(ManyBeacons, PairReachableNeverRefutesARealisedPair) {
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double lo = 1.0, hi = 120.0;
+  int refuted = 0;
+  for (int trial = 0; trial < scaled(100000); ++trial) {
+    const double ri = trial % 7 == 0 ? lo : lo + (hi - lo) * u(rng);
+    const double rj = trial % 11 == 0 ? hi : lo + (hi - lo) * u(rng);
+    const double angle = std::acos(2 * u(rng) - 1);
+    const double a = 2 * std::cos(angle);
+    const double d2 = ri * ri + rj * rj - a * ri * rj;
+    const double wa = trial % 3 == 0 ? 0.0 : 1e-4 * u(rng);  // 0: a point interval
+    const Interval ai(a - wa, a + wa);
+    const Interval d2i(d2 * (1 - 1e-12), d2 * (1 + 1e-12));
+    if (!locate_detail::pair_reachable(ai, d2i, lo, hi)) ++refuted;
+  }
+  EXPECT_EQ(refuted, 0);
+  // And it refutes what no point of the range realises: beacons 300 m apart seen 10 degrees
+  // apart from within 120 m, or 0.5 m apart seen at 90 degrees from 1 m or more.
+  const double a10 = 2 * std::cos(10.0 * 3.14159265358979 / 180.0);
+  EXPECT_FALSE(locate_detail::pair_reachable(Interval(a10), Interval(90000.0), lo, hi));
+  EXPECT_FALSE(locate_detail::pair_reachable(Interval(0.0), Interval(0.25), lo, hi));
+  EXPECT_TRUE(locate_detail::pair_reachable(Interval(-2.0, 2.0), Interval(100.0), lo, hi));
+}
+
+// N = 3, M = 3, q = 0 through the many-beacon path paves the same six associations over the same
+// box: the same candidates (associations and hulls) as the three-beacon engine at stop 0.
+TEST(ManyBeacons, ThreeBeaconScenesGiveTheThreeBeaconEnginesCandidates) {
+  std::mt19937_64 rng(16);
+  SimulationOptions o;
+  int compared = 0;
+  for (int trial = 0; trial < scaled(100); ++trial) {
+    const SimulatedScene sim = simulate_scene(o, &rng);
+    const LocateResult three = locate(sim.scene);
+    const LocateResult many =
+        locate_detail::locate_many(sim.scene, LocateOptions{}, std::chrono::steady_clock::now());
+    ASSERT_EQ(three.stops[0].candidates.size(), many.stops[0].candidates.size()) << trial;
+    for (const Candidate& c : three.stops[0].candidates) {
+      bool same = false;
+      for (const Candidate& d : many.stops[0].candidates) {
+        bool hulls = d.matching == c.matching;
+        for (int k = 0; k < 3 && hulls; ++k) {
+          hulls = std::fabs(d.distances[k].lo() - c.r_hull[k].lo()) <= 1e-9 * c.r_hull[k].hi() &&
+                  std::fabs(d.distances[k].hi() - c.r_hull[k].hi()) <= 1e-9 * c.r_hull[k].hi();
+        }
+        same = same || hulls;
+      }
+      EXPECT_TRUE(same) << "trial " << trial;
+    }
+    EXPECT_EQ(three.stats.boxes_evaluated, many.stats.boxes_evaluated) << trial;
+    ++compared;
+  }
+  EXPECT_EQ(compared, scaled(100));
+}
+
+// The truth's candidate: its position box holds the true sensor's vehicle, its distances the
+// true distances to every beacon, its association agrees with the truth on every measurement it
+// matches, and the truth's spurious measurements are among its spurious ones.
+bool covers(const Candidate& c, const SimulatedSite& sim, int stop) {
+  const Eigen::Vector3d p = sim.world_T_sensor[stop].translation();
+  if (!contains(c.enclosure.sensor_position, p)) return false;
+  for (std::size_t k = 0; k < sim.scene.beacons.size(); ++k) {
+    if (!c.distances[k].contains((sim.scene.beacons[k] - p).norm())) return false;
+    if (c.matching[k] >= 0 && c.matching[k] != sim.matching[stop][k]) return false;
+  }
+  for (const int j : sim.spurious[stop])
+    if (std::find(c.spurious.begin(), c.spurious.end(), j) == c.spurious.end()) return false;
+  return true;
+}
+
+struct SiteRun {
+  int stops = 0, covered = 0, unique = 0, wrong_unique = 0, incomplete = 0;
+};
+
+SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool vary) {
+  std::mt19937_64 rng(seed);
+  SiteRun out;
+  LocateOptions lo;
+  lo.all_stops = true;
+  for (int trial = 0; trial < count; ++trial) {
+    SiteOptions o = base;
+    if (vary) {
+      o.beacons = 3 + static_cast<int>(rng() % 18);  // 3 to 20
+      o.measured = 3 + static_cast<int>(rng() % std::min(4, o.beacons - 2));
+      o.spurious = static_cast<int>(rng() % 3);
+      o.outliers = o.spurious;
+      // With only three directions sure (q = M - 3) every three measurements of every three
+      // beacons are a hypothesis: kept to smaller sites here, so that the suite stays short.
+      if (o.measured == 3 && o.spurious > 0) o.beacons = std::min(o.beacons, 8);
+      o.tracked = rng() & 1;
+      o.angle_errors = rng() & 1 ? ErrorDraw::kAtBound : ErrorDraw::kUniform;
+      o.pass_distance = rng() % 5 == 0 ? 0.5 + 2.5 * (rng() % 1000) / 1000.0 : 0.0;
+      o.visibility = o.pass_distance > 0 ? 150.0 : 120.0;
+    }
+    const SimulatedSite sim = simulate_site(o, &rng);
+    const auto t0 = std::chrono::steady_clock::now();
+    const LocateResult r = locate(sim.scene, lo);
+    if (std::getenv("SETLOC_TEST_VERBOSE")) {
+      std::fprintf(
+          stderr, "trial %d N %d M %d q %d pass %g tracked %d: %.0f ms %zu evals\n", trial,
+          o.beacons, o.measured + o.spurious, sim.scene.outliers, o.pass_distance, int(o.tracked),
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
+          r.stats.boxes_evaluated);
+    }
+    EXPECT_NE(r.status, LocateStatus::kEmpty) << "trial " << trial;
+    if (r.status == LocateStatus::kIncomplete) {
+      ++out.incomplete;  // a limit was reached: the last stop need not hold the truth
+      continue;
+    }
+    for (std::size_t s = 0; s < r.stops.size(); ++s) {
+      ++out.stops;
+      bool in = false;
+      for (const Candidate& c : r.stops[s].candidates)
+        in = in || covers(c, sim, static_cast<int>(s));
+      if (in) {
+        ++out.covered;
+      } else {
+        ADD_FAILURE() << "trial " << trial << " stop " << s << ": the truth is in no candidate ("
+                      << r.stops[s].candidates.size() << " candidates, N " << o.beacons << ", M "
+                      << o.measured + o.spurious << ", q " << sim.scene.outliers << ")";
+      }
+    }
+    if (r.status == LocateStatus::kUnique) {
+      ++out.unique;
+      if (!covers(*r.unique_candidate(), sim, r.pose_stop)) ++out.wrong_unique;
+    }
+  }
+  return out;
+}
+
+TEST(ManyBeacons, EightBeaconSitesWithASpuriousDirectionCoverTheTruthAtEveryStop) {
+  SiteOptions o;
+  o.stops = 3;
+  const SiteRun r = run_sites(o, scaled(60), 21, false);
+  EXPECT_EQ(r.covered, r.stops);
+  EXPECT_EQ(r.incomplete, 0);
+  EXPECT_EQ(r.wrong_unique, 0);
+  EXPECT_GE(r.unique, scaled(60) * 9 / 10);  // three stops settle nearly every site
+}
+
+TEST(ManyBeacons, MixedSitesTrackedAndUntrackedWithNearPassesCoverTheTruthAtEveryStop) {
+  SiteOptions o;
+  o.stops = 3;
+  const SiteRun r = run_sites(o, scaled(60), 22, true);
+  EXPECT_EQ(r.covered, r.stops);
+  EXPECT_EQ(r.incomplete, 0);
+  EXPECT_EQ(r.wrong_unique, 0);
+}
+
+// Bisect (the natural inclusion function) covers the same truths, and an empty contract stop is
+// checked with it before "empty" is reported.
+TEST(ManyBeacons, BisectAgreesAndAContradictionIsCheckedBeforeEmpty) {
+  std::mt19937_64 rng(23);
+  SiteOptions o;
+  o.beacons = 6;
+  o.measured = 4;
+  o.spurious = 1;
+  for (int trial = 0; trial < scaled(10); ++trial) {
+    const SimulatedSite sim = simulate_site(o, &rng);
+    LocateOptions lo;
+    lo.method = PavingMethod::kBisect;
+    const LocateResult r = locate(sim.scene, lo);
+    bool in = false;
+    for (const Candidate& c : r.stops[0].candidates) in = in || covers(c, sim, 0);
+    EXPECT_TRUE(in) << trial;
+  }
+  // Five directions within a hundredth of a degree and q = 0: no five beacons line up so, and
+  // the empty answer is paved again with bisect before it is reported.
+  SimulatedSite sim = simulate_site(o, &rng);
+  sim.scene.outliers = 0;
+  for (std::size_t j = 0; j < sim.scene.stops[0].measurements.size(); ++j) {
+    sim.scene.stops[0].measurements[j] = {10.0 + 0.002 * static_cast<double>(j), 5.0};
+  }
+  const LocateResult r = locate(sim.scene);
+  EXPECT_EQ(r.status, LocateStatus::kEmpty);
+  EXPECT_EQ(r.stats.empty_rechecked, 1u);
+  EXPECT_EQ(r.stats.empty_overturned, 0u);
+}
+
+// Limits turn into "incomplete", never into a crash or an unbounded run.
+TEST(ManyBeacons, ABoxLimitGivesIncomplete) {
+  std::mt19937_64 rng(24);
+  SiteOptions o;
+  const SimulatedSite sim = simulate_site(o, &rng);
+  LocateOptions lo;
+  lo.max_boxes = 50;
+  const LocateResult r = locate(sim.scene, lo);
+  EXPECT_EQ(r.status, LocateStatus::kIncomplete);
+  EXPECT_FALSE(r.message.empty());
+}
+
+// Bad scenes name the JSON path.
+TEST(ManyBeacons, BadScenesNameTheirPath) {
+  std::mt19937_64 rng(25);
+  SiteOptions o;
+  const SimulatedSite sim = simulate_site(o, &rng);
+  auto where = [](Scene s) {
+    try {
+      validate(s);
+    } catch (const InvalidInput& e) {
+      return e.where();
+    }
+    return std::string("(valid)");
+  };
+  EXPECT_EQ(where(sim.scene), "(valid)");
+  Scene s = sim.scene;
+  s.outliers = -1;
+  EXPECT_EQ(where(s), "outliers");
+  s = sim.scene;
+  s.outliers = static_cast<int>(s.stops[0].measurements.size()) - 2;
+  EXPECT_EQ(where(s), "outliers");
+  s = sim.scene;
+  s.beacons.resize(2);
+  EXPECT_EQ(where(s), "beacons");
+  s = sim.scene;
+  s.beacons[3] = s.beacons[1];
+  EXPECT_EQ(where(s), "beacons[3]");
+  s = sim.scene;
+  s.beacons[2] = 0.5 * (s.beacons[0] + s.beacons[1]);
+  EXPECT_EQ(where(s), "beacons");
+  s = sim.scene;
+  s.stops[0].measurements.resize(kMaxMeasurements + 1, s.stops[0].measurements[0]);
+  EXPECT_EQ(where(s), "stops[0].measurements");
+  s = sim.scene;
+  s.stops[0].measurements.resize(2);
+  EXPECT_EQ(where(s), "stops[0].measurements");
+  s = sim.scene;
+  s.stops[0].measurements[4].azimuth_deg = NAN;
+  EXPECT_EQ(where(s), "stops[0].measurements[4].azimuth_deg");
+  s = sim.scene;
+  s.beacons[5].z() = INFINITY;
+  EXPECT_EQ(where(s), "beacons[5][2]");
+  s = sim.scene;
+  s.beacon_error = {0.1, 0.1};
+  EXPECT_EQ(where(s), "beacon_error");
+}
+
+}  // namespace
+}  // namespace setloc
