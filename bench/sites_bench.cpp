@@ -16,8 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "setloc/locate/distance_set.hpp"
 #include "setloc/locate/locate.hpp"
 #include "setloc/simulation.hpp"
+#include "sivia/paver.hpp"
 
 namespace {
 
@@ -94,8 +96,10 @@ void print(const char* name, const Row& r) {
       r.incomplete);
 }
 
-// Every assignment of three measurements to three beacons, each beacon triple and measurement
-// triple run through the three-beacon engine (its six associations): the evaluations summed.
+// Every assignment of three measurements to three beacons paved as the three-beacon engine paves
+// an association at stop 0 (its DistanceSet separator over the range box, contract mode): the
+// evaluations summed. locate() itself would add its bisect recheck of every empty stop, which
+// dominates on wrong triples, so the engine's paving alone is the fair comparison.
 double enumerate_triples(const SimulatedSite& sim, const LocateOptions& lo, double* ms) {
   const Scene& s = sim.scene;
   const int n = static_cast<int>(s.beacons.size());
@@ -113,7 +117,17 @@ double enumerate_triples(const SimulatedSite& sim, const LocateOptions& lo, doub
               t.beacons = {s.beacons[a], s.beacons[b], s.beacons[c]};
               t.stops[0].measurements = {s.stops[0].measurements[i], s.stops[0].measurements[j],
                                          s.stops[0].measurements[k]};
-              evaluations += static_cast<double>(locate(t, lo).stats.boxes_evaluated);
+              const StopIntervals si = stop_intervals(t.stops[0], t);
+              const IVector3 d2 = squared_beacon_distances(t);
+              for (const Association& assoc : kAssociations) {
+                const DistanceSet set(si.for_association(assoc), d2);
+                sivia::PaverOptions po;
+                po.epsilon = lo.epsilon;
+                po.threads = 1;
+                const auto paving = sivia::pave_separated(
+                    set, DistanceBox::filled(Interval(t.range_min, t.range_max)), po);
+                evaluations += static_cast<double>(paving.stats.boxes_evaluated);
+              }
             }
   *ms = ms_since(t0);
   return evaluations;
@@ -144,8 +158,8 @@ int main(int argc, char** argv) {
     const auto v = sites(8, 4, 1, count, seed);
     const Row many = run(v, lo);
     print("N 8, M 5 (1 spurious), q 1", many);
-    // The enumeration on the first sites (it is slow: every triple of every triple).
-    const int k = std::min<int>(count, 20);
+    // The enumeration, on the same sites.
+    const int k = count;
     double many_evals = 0, enum_evals = 0, enum_ms = 0, many_ms = 0;
     for (int i = 0; i < k; ++i) {
       many_evals += many.evaluations[i];
@@ -155,8 +169,9 @@ int main(int argc, char** argv) {
       enum_ms += ms;
     }
     std::printf(
-        "N 8 on the first %d sites: many-beacon engine %.0f evals (%.1f ms) | every assignment "
-        "of 3 measurements to 3 beacons with the three-beacon engine %.0f evals (%.1f ms) | "
+        "N 8 on the same %d sites: many-beacon engine %.0f evals (%.1f ms) | every assignment "
+        "of 3 measurements to 3 beacons paved as the three-beacon engine does %.0f evals (%.1f ms) "
+        "| "
         "ratio %.1fx fewer\n",
         k, many_evals, many_ms, enum_evals, enum_ms, enum_evals / many_evals);
   }

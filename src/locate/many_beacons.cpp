@@ -274,6 +274,9 @@ struct StopParts {
 
 // Beyond this many matchings of one box's other measurements the stop is incomplete.
 constexpr std::size_t kMaxExtensions = 4096;
+// Boxes kept with their matchings and enclosures (about 500 bytes each), whole stop: beyond,
+// incomplete (memory stays near 100 MB).
+constexpr std::size_t kMaxStoredBoxes = 200'000;
 
 class Budget {
  public:
@@ -294,10 +297,63 @@ class Budget {
   void spend(std::uint64_t evaluations) {
     remaining_ = evaluations >= remaining_ ? 0 : remaining_ - evaluations;
   }
+  // The reason the run must stop, or null.
+  const char* exhausted() const {
+    if (remaining_ == 0) return "the evaluation limit";
+    if (Clock::now() >= deadline_) return "the deadline";
+    return nullptr;
+  }
 
  private:
   std::uint64_t remaining_;
   Clock::time_point deadline_;
+};
+
+// [a] of a pair of measurements taken as beacons k and l, within [-2, 2], with target_error each
+// direction within its target angle (from the nearest distance the reach allows) of the measured.
+Interval widened_for_targets(const StopData& d, const Interval& a, int k, int l) {
+  const Interval in = intersect(a, Interval(-2.0, 2.0));
+  if (d.scene->target_error == 0.0) return in;
+  const double t = (Interval(target_angle(d.scene->target_error, d.reach[k])) +
+                    target_angle(d.scene->target_error, d.reach[l]))
+                       .hi();
+  return intersect(widen_two_cos(in, t), Interval(-2.0, 2.0));
+}
+
+// The pairs of the base triples, one projection each, computed when first needed: where the
+// distance to beacon k may be when measurement i is of k and measurement j of l, over the reach
+// of both (the exact projection of eq. 4 for the pair; empty: the pair is out of reach).
+class PairTable {
+ public:
+  // Measurement i among the first `first` (the base triples'), j among all.
+  PairTable(const StopData& d, int first) : d_(&d), first_(first) {
+    const std::size_t size = static_cast<std::size_t>(first * d.m * d.n * d.n);
+    value_.resize(size);
+    known_.assign(size, 0);
+  }
+  const Interval& get(int i, int j, int k, int l) {
+    const std::size_t at = static_cast<std::size_t>(((i * d_->m + j) * d_->n + k) * d_->n + l);
+    if (!known_[at]) {
+      known_[at] = 1;
+      value_[at] = project(i, j, k, l);
+    }
+    return value_[at];
+  }
+
+ private:
+  Interval project(int i, int j, int k, int l) const {
+    const StopData& d = *d_;
+    const Interval& rk = d.reach[k];
+    const Interval& rl = d.reach[l];
+    if (!(rk.lo() > 0.0) || !(rl.lo() > 0.0)) return rk;  // next to a beacon: decide nothing
+    const Interval a = widened_for_targets(d, d.a[i * d.m + j], k, l);
+    return project_distance_fast(rk, rl, DistanceConstraint{a, d.d2[k * d.n + l]});
+  }
+
+  const StopData* d_;
+  int first_;
+  std::vector<Interval> value_;
+  std::vector<char> known_;
 };
 
 template <class Sep>
@@ -314,6 +370,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
   const auto triples = base_triples(d.m, scene.outliers);
   std::vector<std::vector<int>> extensions;
   std::size_t stored = 0;  // boxes kept, once per matching
+  PairTable pairs(d, std::min(d.m, scene.outliers + 3));
   for (int k0 = 0; k0 < d.n && !out.incomplete; ++k0) {
     for (int k1 = k0 + 1; k1 < d.n && !out.incomplete; ++k1) {
       for (int k2 = k1 + 1; k2 < d.n && !out.incomplete; ++k2) {
@@ -323,6 +380,11 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
         for (int i = 0; i < 3; ++i) x0[i] = d.reach[k[i]];
         if (x0.is_empty()) continue;
         for (const auto& t : triples) {
+          if (const char* limit = budget->exhausted()) {
+            out.incomplete = true;
+            out.why = std::string(limit) + " was reached";
+            break;
+          }
           Base base;
           base.k = k;
           base.t = t;
@@ -337,14 +399,53 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
             d2[p] = d.d2[k[kBeaconPairs[p][0]] * d.n + k[kBeaconPairs[p][1]]];
           for (const Association& assoc : kAssociations) {
             base.assoc = assoc;
-            // The geometry first: each pair's angle reachable by its beacons within the range.
+            // The geometry first: each beacon's distance where both of its pairs can show their
+            // measured angles (the pair table), within its reach.
             IVector3 a;
             for (int p = 0; p < 3; ++p)
               a[p] = d.a[t[assoc[kBeaconPairs[p][0]]] * d.m + t[assoc[kBeaconPairs[p][1]]]];
-            bool reachable = true;
-            for (int p = 0; p < 3 && reachable && d.stop == 0; ++p)
-              reachable = pair_reachable(a[p], d2[p], scene.range_min, scene.range_max);
-            if (!reachable) {
+            // bisect, the check of an empty stop, shares no projection with the contract method:
+            // it takes the closed-form reachability of each pair instead (stop 0).
+            DistanceBox start = x0;
+            if (method == PavingMethod::kBisect) {
+              for (int p = 0; p < 3 && d.stop == 0; ++p) {
+                if (!pair_reachable(
+                        widened_for_targets(d, a[p], k[kBeaconPairs[p][0]], k[kBeaconPairs[p][1]]),
+                        d2[p], scene.range_min, scene.range_max)) {
+                  start = DistanceBox::empty();
+                }
+              }
+            } else {
+              for (int i = 0; i < 3 && !start.is_empty(); ++i) {
+                for (int o = 1; o < 3; ++o) {
+                  const int j = (i + o) % 3;
+                  start[i] = intersect(start[i], pairs.get(t[assoc[i]], t[assoc[j]], k[i], k[j]));
+                }
+              }
+            }
+            // And the other measurements: enough of them must have a beacon whose pairs with the
+            // three base beacons allow a distance to each within the box.
+            if (!start.is_empty() && d.need > 0 && method != PavingMethod::kBisect) {
+              int witnesses = 0;
+              const std::size_t others = base.other_measurements.size();
+              for (std::size_t o = 0; o < others && witnesses < d.need; ++o) {
+                if (static_cast<int>(others - o) + witnesses < d.need) break;
+                const int j = base.other_measurements[o];
+                for (const int l : base.other_beacons) {
+                  bool fits = true;
+                  for (int i = 0; i < 3 && fits; ++i) {
+                    fits = start[i].intersects(pairs.get(t[assoc[i]], j, k[i], l)) ||
+                           !(start[i].lo() > 0.0);
+                  }
+                  if (fits) {
+                    ++witnesses;
+                    break;
+                  }
+                }
+              }
+              if (witnesses < d.need) start = DistanceBox::empty();
+            }
+            if (start.is_empty()) {
               ++out.pruned_pairs;
               ++stats->bases_pruned;
               continue;
@@ -352,8 +453,9 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
             const DistanceSet set(a, d2);
             if (method == PavingMethod::kContract && scene.target_error == 0.0) {
               // The paving's first evaluation, before anything else is built for the base.
-              DistanceBox root = x0;
-              if (set.separate(root) == sivia::Verdict::kOutside) {
+              DistanceBox root = start;
+              const sivia::Verdict v = set.separate(root);
+              if (v == sivia::Verdict::kOutside || root.is_empty()) {
                 ++out.evaluations;
                 ++stats->boxes_evaluated;
                 ++stats->bases_refuted;
@@ -374,18 +476,19 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
             if (scene.target_error != 0.0) {
               const TargetDistanceSet target(a, d2, scene.target_error);
               if (method == PavingMethod::kBisect) {
-                paving =
-                    pave_base(sivia::test_only<3>(TargetNaturalTest(target)), d, witness, x0, po);
+                paving = pave_base(sivia::test_only<3>(TargetNaturalTest(target)), d, witness,
+                                   start, po);
               } else {
-                paving = pave_base(target, d, witness, x0, po);
+                paving = pave_base(target, d, witness, start, po);
               }
             } else if (method == PavingMethod::kBisect) {
-              paving = pave_base(sivia::test_only<3>(NaturalDistanceTest(set)), d, witness, x0, po);
+              paving =
+                  pave_base(sivia::test_only<3>(NaturalDistanceTest(set)), d, witness, start, po);
             } else if (method == PavingMethod::kHc4) {
               const sivia::Hc4<3> hc4 = distance_hc4(set);
-              paving = pave_base(sivia::separator<3>(hc4, hc4), d, witness, x0, po);
+              paving = pave_base(sivia::separator<3>(hc4, hc4), d, witness, start, po);
             } else {
-              paving = pave_base(set, d, witness, x0, po);
+              paving = pave_base(set, d, witness, start, po);
             }
             ++out.pavings;
             ++stats->bases_paved;
@@ -413,7 +516,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                   break;
                 }
                 stored += extensions.size();
-                if (stored > options.max_boxes) {
+                if (stored > std::min<std::size_t>(options.max_boxes, kMaxStoredBoxes)) {
                   out.incomplete = true;
                   out.why = "the box limit was reached (boxes kept with their matchings)";
                   break;
@@ -447,7 +550,6 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
 // a drift of at most alpha: C + [delta] R e_x + [-alpha, alpha]^3, over the hull of its boxes.
 struct Prediction {
   IVector3 sensor;
-  std::vector<int> matching;
 };
 
 Prediction predict_sensor(const Candidate& c, const Interval& delta, const Interval& alpha) {
@@ -456,24 +558,12 @@ Prediction predict_sensor(const Candidate& c, const Interval& delta, const Inter
   for (int i = 0; i < 3; ++i) {
     p.sensor[i] = c.enclosure.sensor_position[i] + delta * c.enclosure.world_R_sensor(i, 0) + drift;
   }
-  p.matching = c.matching;
   return p;
 }
 
 bool meets(const IVector3& a, const IVector3& b) {
   for (int i = 0; i < 3; ++i)
     if (a[i].hi() < b[i].lo() || b[i].hi() < a[i].lo()) return false;
-  return true;
-}
-
-// Tracked: a measurement index is the same target at every stop where it exists, so two
-// matchings that put it on different beacons cannot both hold.
-bool tracked_consistent(const std::vector<int>& before, const std::vector<int>& now) {
-  for (std::size_t k = 0; k < before.size(); ++k) {
-    for (std::size_t l = 0; l < now.size(); ++l) {
-      if (k != l && before[k] >= 0 && before[k] == now[l]) return false;
-    }
-  }
   return true;
 }
 
@@ -631,16 +721,15 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
     const StopData d = stop_data(scene, stop, stop > 0 ? &predicted : nullptr);
     const auto t0 = Clock::now();
     // The stop's parts, each box kept only where some prediction of the previous stop reaches
-    // its sensor position (and, tracked, the matchings agree).
+    // its sensor position.
     auto link = [&](StopParts* parts, std::vector<std::vector<int>>* parents) {
       parents->clear();
       for (auto it = parts->by_matching.begin(); it != parts->by_matching.end();) {
         std::vector<int> from;
         if (stop > 0) {
-          for (std::size_t p = 0; p < predictions.size(); ++p) {
-            if (!scene.tracked || tracked_consistent(predictions[p].matching, it->first))
-              from.push_back(static_cast<int>(p));
-          }
+          // By position only: a candidate's matching may hold a measurement the data cannot
+          // tell from a beacon's direction (docs/locate.md), so matchings are not compared.
+          for (std::size_t p = 0; p < predictions.size(); ++p) from.push_back(static_cast<int>(p));
           for (Part& part : it->second) {
             std::vector<DistanceBox> boxes;
             std::vector<PoseEnclosure> encl;

@@ -72,34 +72,50 @@ TEST(ManyBeacons, PairReachableNeverRefutesARealisedPair) {
   EXPECT_TRUE(locate_detail::pair_reachable(Interval(-2.0, 2.0), Interval(100.0), lo, hi));
 }
 
-// N = 3, M = 3, q = 0 through the many-beacon path paves the same six associations over the same
-// box: the same candidates (associations and hulls) as the three-beacon engine at stop 0.
+// N = 3, M = 3, q = 0 through the many-beacon path paves the same six associations, each from the
+// range box narrowed by its pairs' projections: the same candidates (associations, hulls within
+// the paving's resolution) as the three-beacon engine at stop 0, the truth in both.
 TEST(ManyBeacons, ThreeBeaconScenesGiveTheThreeBeaconEnginesCandidates) {
   std::mt19937_64 rng(16);
   SimulationOptions o;
-  int compared = 0;
+  int compared = 0, hypotheses = 0;
   for (int trial = 0; trial < scaled(100); ++trial) {
     const SimulatedScene sim = simulate_scene(o, &rng);
     const LocateResult three = locate(sim.scene);
     const LocateResult many =
         locate_detail::locate_many(sim.scene, LocateOptions{}, std::chrono::steady_clock::now());
-    ASSERT_EQ(three.stops[0].candidates.size(), many.stops[0].candidates.size()) << trial;
+    // Every hypothesis of the three-beacon engine (a component holding a P3P root of the measured
+    // angles) is one of the many path's: the same matching, hulls meeting within epsilon. Islands
+    // of undetermined boxes without a root depend on the bisection grid and may differ.
+    const double eps = LocateOptions{}.epsilon;
     for (const Candidate& c : three.stops[0].candidates) {
+      if (!c.holds_root) continue;
       bool same = false;
       for (const Candidate& d : many.stops[0].candidates) {
-        bool hulls = d.matching == c.matching;
-        for (int k = 0; k < 3 && hulls; ++k) {
-          hulls = std::fabs(d.distances[k].lo() - c.r_hull[k].lo()) <= 1e-9 * c.r_hull[k].hi() &&
-                  std::fabs(d.distances[k].hi() - c.r_hull[k].hi()) <= 1e-9 * c.r_hull[k].hi();
+        bool meet = d.matching == c.matching;
+        for (int k = 0; k < 3 && meet; ++k) {
+          meet = d.distances[k].lo() <= c.r_hull[k].hi() + eps &&
+                 c.r_hull[k].lo() <= d.distances[k].hi() + eps;
         }
-        same = same || hulls;
+        same = same || meet;
       }
-      EXPECT_TRUE(same) << "trial " << trial;
+      EXPECT_TRUE(same) << "trial " << trial << " candidate of " << c.matching[0] << c.matching[1]
+                        << c.matching[2] << " r_hull " << c.r_hull[0] << " " << c.r_hull[1] << " "
+                        << c.r_hull[2];
+      ++hypotheses;
     }
-    EXPECT_EQ(three.stats.boxes_evaluated, many.stats.boxes_evaluated) << trial;
+    std::vector<int> truth(sim.association[0].begin(), sim.association[0].end());
+    bool in_many = false;
+    for (const Candidate& d : many.stops[0].candidates) {
+      bool in = d.matching == truth;
+      for (int k = 0; k < 3 && in; ++k) in = d.distances[k].contains(sim.r[0][k]);
+      in_many = in_many || in;
+    }
+    EXPECT_TRUE(in_many) << trial;
     ++compared;
   }
   EXPECT_EQ(compared, scaled(100));
+  EXPECT_GE(hypotheses, compared);  // at least the truth's in every scene
 }
 
 // The truth's candidate: its position box holds the true sensor's vehicle, its distances the

@@ -39,7 +39,8 @@ More: setloc help scene, setloc help output, setloc locate --help, docs/cli.md.
     {"scene", "the scene file of setloc locate: keys, units, frames",
      R"(A scene is one JSON object (with --jsonl: one per line):
 
-  beacons             [[x,y,z], [x,y,z], [x,y,z]]  metres, world frame F0
+  beacons             [[x,y,z], [x,y,z], [x,y,z], ...]  metres, world frame F0:
+                      three or more (up to 64), no three on a line
   range               [min, max]  metres: every sensor-beacon distance is inside
   angle_error_arcsec  {"azimuth": a, "elevation": e}  bound on |error|, arc seconds
   odometry_error      metres: bound on |error| of each travelled distance
@@ -49,8 +50,10 @@ More: setloc help scene, setloc help output, setloc locate --help, docs/cli.md.
   tracked             optional, default true: measurement m is of the same
                       beacon at every stop (false: any order at every stop)
   epsilon             optional, default 0.1 m: paving precision (--epsilon wins)
-  stops               [{"measurements": [3 x {"azimuth_deg": a,
+  stops               [{"measurements": [3 to 16 x {"azimuth_deg": a,
                         "elevation_deg": e}]}, {"odometry": d, ...}, ...]
+  outliers            optional, default 0: q, at most q measurements of each stop
+                      are of no beacon (q <= M - 3); see "Many beacons" below
 
 Instruments (all optional; docs/cli.md, "Instruments and recordings"):
   angles              {"unit": deg|gon|rad|mil|dms, "horizontal": ccw|cw,
@@ -67,7 +70,13 @@ of the beacon in the sensor frame. Between two stops the vehicle moves
 `odometry` metres along the sensor's xS axis of the previous stop. rpy_deg:
 R = Rz(yaw) Ry(pitch) Rx(roll). Unknown keys are warned about and ignored.
 
-Example: examples/paper001_scene.json. More: docs/cli.md, "Scene".
+Many beacons: a candidate's association has one entry per beacon (its
+measurement, or -1 when unseen or not matched), "spurious" lists the
+measurements taken as of no beacon, r_hull one interval per beacon.
+
+Examples: examples/paper001_scene.json (three beacons),
+examples/site8_scene.json (eight beacons, one spurious direction per stop).
+More: docs/cli.md, "Scene" and "Many beacons".
 )"},
     {"output", "what setloc locate prints: summary, JSON, --output, --compact",
      R"(Where the result goes:
