@@ -45,10 +45,15 @@ def covers(c, t, position_only):
     assoc = c.get("association") or []
     if len(assoc) != len(t["matching"]):
         return "association length"
-    if any(a >= 0 and a != m for a, m in zip(assoc, t["matching"])):
+    if any(m >= 0 and a != m for a, m in zip(assoc, t["matching"])):
+        return "association"
+    # A measurement the truth takes as spurious may be matched to a beacon the truth leaves
+    # unseen when the candidate's boxes cannot tell them apart (docs/locate.md, "Many beacons"):
+    # covered, counted as undecided. Matching it to a beacon the truth sees is not covered.
+    if any(a >= 0 and m < 0 and a not in t["spurious"] for a, m in zip(assoc, t["matching"])):
         return "association"
     if not set(t["spurious"]) <= set(c.get("spurious") or []):
-        return "spurious"
+        return "undecided"
     return None
 
 
@@ -73,7 +78,7 @@ def main():
     if not len(sites) == len(truth) == len(results):
         problems.append(f"line counts differ: {len(sites)} scenes, {len(truth)} truths, {len(results)} results")
     statuses = collections.Counter()
-    checked = covered = errors = 0
+    checked = covered = errors = undecided = 0
     per_stop, uncovered, why = [], [], collections.Counter()
     for i in range(min(len(sites), len(truth), len(results))):
         s, t, r = sites[i], truth[i], results[i]
@@ -103,11 +108,17 @@ def main():
             if None in reasons:
                 covered += 1
                 continue
+            if "undecided" in reasons:
+                covered += 1
+                undecided += 1
+                continue
             why.update(set(reasons) or {"no candidate"})
             uncovered.append((i, k, [c.get("association") for c in cands], reasons, ts))
     print(f"scenes: {len(sites)} (truth {len(truth)}, results {len(results)})")
     print(f"stops checked: {checked}, covered: {covered}, not covered: {len(uncovered)}"
           + (" (position only)" if a.position_only else ""))
+    print(f"  of the covered, stops where a spurious direction of the truth was matched to an "
+          f"unseen beacon its boxes could not tell it from: {undecided}")
     if why:
         print("  failed checks among the candidates of uncovered stops: "
               + ", ".join(f"{k} {v}" for k, v in sorted(why.items())))

@@ -17,10 +17,10 @@ int main() {
   scene.sensor_in_vehicle.translation = {0.0, 0.0, 1.8};
   // Azimuth and elevation (degrees) of the beacons, as the sensor reports them.
   setloc::Stop first;
-  first.measurements = {{{61.342185, -0.766689}, {92.865197, -3.282228}, {18.138488, 1.312905}}};
+  first.measurements = {{61.342185, -0.766689}, {92.865197, -3.282228}, {18.138488, 1.312905}};
   setloc::Stop second;
   second.odometry = 0.9985;
-  second.measurements = {{{62.438452, -0.789945}, {95.352752, -3.252174}, {18.718129, 1.376605}}};
+  second.measurements = {{62.438452, -0.789945}, {95.352752, -3.252174}, {18.718129, 1.376605}};
   scene.stops = {first, second};
 
   setloc::LocateOptions options;

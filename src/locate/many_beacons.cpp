@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,6 +22,8 @@
 
 namespace setloc::locate_detail {
 namespace {
+
+std::vector<std::array<int, 3>> greedy_base_triples(int m, int q);
 
 using Clock = std::chrono::steady_clock;
 
@@ -370,7 +373,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
   const auto triples = base_triples(d.m, scene.outliers);
   std::vector<std::vector<int>> extensions;
   std::size_t stored = 0;  // boxes kept, once per matching
-  PairTable pairs(d, std::min(d.m, scene.outliers + 3));
+  PairTable pairs(d, d.m);
   for (int k0 = 0; k0 < d.n && !out.incomplete; ++k0) {
     for (int k1 = k0 + 1; k1 < d.n && !out.incomplete; ++k1) {
       for (int k2 = k1 + 1; k2 < d.n && !out.incomplete; ++k2) {
@@ -650,13 +653,58 @@ Candidate make_candidate(const Scene& scene, const StopData& d, const std::vecto
 }  // namespace
 
 std::vector<std::array<int, 3>> base_triples(int m, int q) {
-  const int first = std::min(m, q + 3);
-  std::vector<std::array<int, 3>> out;
-  for (int i = 0; i < first; ++i)
-    for (int j = i + 1; j < first; ++j)
-      for (int k = j + 1; k < first; ++k) out.push_back({i, j, k});
+  // Computed once per (M, q) and process: the greedy cover below takes up to a few hundred ms for
+  // M = 16.
+  static std::mutex mutex;
+  static std::map<std::pair<int, int>, std::vector<std::array<int, 3>>> cache;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = cache.find({m, q}); it != cache.end()) return it->second;
+  }
+  std::vector<std::array<int, 3>> out = greedy_base_triples(m, q);
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace(std::make_pair(m, q), out);
   return out;
 }
+
+namespace {
+
+std::vector<std::array<int, 3>> greedy_base_triples(int m, int q) {
+  // A family holds a triple of every set that leaves out at most q measurements exactly when no
+  // q measurements meet all its triples. Greedy set cover over the q-sets (each triple covers
+  // the q-sets it avoids), from the triples of the first q + 3 measurements, which always
+  // suffice, then among all triples; ties go to the lexicographically first triple.
+  q = std::max(0, std::min(q, m - 3));
+  std::vector<unsigned> qsets;
+  for (unsigned mask = 0; mask < (1u << m); ++mask)
+    if (__builtin_popcount(mask) == q) qsets.push_back(mask);
+  std::vector<std::array<int, 3>> all;
+  for (int i = 0; i < m; ++i)
+    for (int j = i + 1; j < m; ++j)
+      for (int k = j + 1; k < m; ++k) all.push_back({i, j, k});
+  std::vector<char> covered(qsets.size(), 0);
+  std::size_t left = qsets.size();
+  std::vector<std::array<int, 3>> out;
+  while (left > 0) {
+    std::size_t best = 0, best_gain = 0;
+    for (std::size_t t = 0; t < all.size(); ++t) {
+      const unsigned bits = (1u << all[t][0]) | (1u << all[t][1]) | (1u << all[t][2]);
+      std::size_t gain = 0;
+      for (std::size_t s = 0; s < qsets.size(); ++s)
+        if (!covered[s] && (qsets[s] & bits) == 0) ++gain;
+      if (gain > best_gain) best = t, best_gain = gain;
+    }
+    const unsigned bits = (1u << all[best][0]) | (1u << all[best][1]) | (1u << all[best][2]);
+    for (std::size_t s = 0; s < qsets.size(); ++s) {
+      if (!covered[s] && (qsets[s] & bits) == 0) covered[s] = 1, --left;
+    }
+    out.push_back(all[best]);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
 
 Scene triple_scene(const Scene& scene, int stop, const std::array<int, 3>& k,
                    const std::array<int, 3>& t) {

@@ -15,8 +15,9 @@
 
 namespace setloc::locate_detail {
 
-// Measurement triples such that every set of at least M - q of the M measurements holds one:
-// the triples of the first q + 3 measurements (a set missing at most q of them keeps three).
+// Measurement triples such that every set of at least M - q of the M measurements holds one (no q
+// measurements meet every triple), few of them: a greedy cover, at most the C(q + 3, 3) triples of
+// the first q + 3 measurements (a set missing at most q of those keeps three).
 std::vector<std::array<int, 3>> base_triples(int m, int q);
 
 // The scene of one base: beacons k[0], k[1], k[2] and, at stop `stop` only, measurements

@@ -40,9 +40,15 @@ TEST(ManyBeacons, BaseTriplesCoverEverySetOfMMinusQMeasurements) {
       }
     }
   }
+  for (int m = 3; m <= 16; ++m) {
+    for (int q = 0; q <= m - 3; ++q) {
+      const std::size_t first = static_cast<std::size_t>((q + 3) * (q + 2) * (q + 1) / 6);
+      EXPECT_LE(locate_detail::base_triples(m, q).size(), first) << m << " " << q;
+    }
+  }
   EXPECT_EQ(locate_detail::base_triples(3, 0).size(), 1u);
-  EXPECT_EQ(locate_detail::base_triples(5, 1).size(), 4u);
-  EXPECT_EQ(locate_detail::base_triples(8, 2).size(), 10u);
+  EXPECT_EQ(locate_detail::base_triples(5, 1).size(), 3u);
+  EXPECT_EQ(locate_detail::base_triples(8, 2).size(), 4u);
 }
 
 // The pair pruning never refutes a pair some point realises: 10^5 sampled configurations, with
@@ -118,23 +124,33 @@ TEST(ManyBeacons, ThreeBeaconScenesGiveTheThreeBeaconEnginesCandidates) {
   EXPECT_GE(hypotheses, compared);  // at least the truth's in every scene
 }
 
-// The truth's candidate: its position box holds the true sensor's vehicle, its distances the
-// true distances to every beacon, its association agrees with the truth on every measurement it
-// matches, and the truth's spurious measurements are among its spurious ones.
-bool covers(const Candidate& c, const SimulatedSite& sim, int stop) {
+// The truth's candidate (docs/locate.md, "Many beacons", the guarantee): its position box holds the
+// true sensor, its distances the true distances to every beacon, it matches every measurement the
+// truth matches to the same beacon, and each of the truth's spurious measurements is spurious in it
+// too or matched to a beacon the truth leaves unseen (a direction its boxes cannot tell from that
+// beacon's: counted in `undecided`).
+bool covers(const Candidate& c, const SimulatedSite& sim, int stop, int* undecided = nullptr) {
   const Eigen::Vector3d p = sim.world_T_sensor[stop].translation();
   if (!contains(c.enclosure.sensor_position, p)) return false;
+  const auto& truth = sim.matching[stop];
   for (std::size_t k = 0; k < sim.scene.beacons.size(); ++k) {
     if (!c.distances[k].contains((sim.scene.beacons[k] - p).norm())) return false;
-    if (c.matching[k] >= 0 && c.matching[k] != sim.matching[stop][k]) return false;
+    if (truth[k] >= 0 && c.matching[k] != truth[k]) return false;
+    if (c.matching[k] >= 0 && truth[k] < 0 &&
+        std::find(sim.spurious[stop].begin(), sim.spurious[stop].end(), c.matching[k]) ==
+            sim.spurious[stop].end())
+      return false;  // an extra match must be of a spurious measurement
   }
+  int extra = 0;
   for (const int j : sim.spurious[stop])
-    if (std::find(c.spurious.begin(), c.spurious.end(), j) == c.spurious.end()) return false;
+    if (std::find(c.spurious.begin(), c.spurious.end(), j) == c.spurious.end()) ++extra;
+  if (undecided) *undecided += extra;
   return true;
 }
 
 struct SiteRun {
   int stops = 0, covered = 0, unique = 0, wrong_unique = 0, incomplete = 0;
+  int spurious = 0, undecided = 0;  // the truth's spurious measurements; matched by its candidate
 };
 
 SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool vary) {
@@ -180,6 +196,28 @@ SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool v
       if (in) {
         ++out.covered;
       } else {
+        for (const Candidate& c : r.stops[s].candidates) {
+          const Eigen::Vector3d p = sim.world_T_sensor[s].translation();
+          std::string why;
+          if (!contains(c.enclosure.sensor_position, p)) why += " position";
+          for (std::size_t k = 0; k < sim.scene.beacons.size(); ++k) {
+            if (!c.distances[k].contains((sim.scene.beacons[k] - p).norm()))
+              why += " r" + std::to_string(k);
+            if (c.matching[k] >= 0 && c.matching[k] != sim.matching[s][k])
+              why += " m" + std::to_string(k);
+          }
+          for (const int j : sim.spurious[s])
+            if (std::find(c.spurious.begin(), c.spurious.end(), j) == c.spurious.end())
+              why += " s" + std::to_string(j);
+          std::fprintf(stderr, "  candidate parent %d boxes %zu base %d%d%d:%s\n", c.parent,
+                       c.boxes, c.base_beacons[0], c.base_beacons[1], c.base_beacons[2],
+                       why.c_str());
+        }
+        std::string truth;
+        for (std::size_t k = 0; k < sim.matching[s].size(); ++k)
+          truth += " " + std::to_string(sim.matching[s][k]);
+        std::fprintf(stderr, "  truth matching%s, %zu stops reported\n", truth.c_str(),
+                     r.stops.size());
         ADD_FAILURE() << "trial " << trial << " stop " << s << ": the truth is in no candidate ("
                       << r.stops[s].candidates.size() << " candidates, N " << o.beacons << ", M "
                       << o.measured + o.spurious << ", q " << sim.scene.outliers << ")";
@@ -200,6 +238,7 @@ TEST(ManyBeacons, EightBeaconSitesWithASpuriousDirectionCoverTheTruthAtEveryStop
   EXPECT_EQ(r.covered, r.stops);
   EXPECT_EQ(r.incomplete, 0);
   EXPECT_EQ(r.wrong_unique, 0);
+  EXPECT_EQ(r.undecided, 0);                 // no spurious direction taken for a beacon here
   EXPECT_GE(r.unique, scaled(60) * 9 / 10);  // three stops settle nearly every site
 }
 
@@ -209,6 +248,9 @@ TEST(ManyBeacons, MixedSitesTrackedAndUntrackedWithNearPassesCoverTheTruthAtEver
   const SiteRun r = run_sites(o, scaled(60), 22, true);
   EXPECT_EQ(r.covered, r.stops);
   EXPECT_EQ(r.incomplete, 0);
+  // Near a beacon the boxes' directions are degrees wide: a spurious direction half a degree from
+  // an unseen beacon may be matched to it. Rare, and never a measurement the truth matches.
+  EXPECT_LE(r.undecided * 50, r.spurious + 50);
   EXPECT_EQ(r.wrong_unique, 0);
 }
 
