@@ -3,15 +3,15 @@
 independently of the engine: NB beacons on a 200 m x 200 m square (heights 0 to
 10 m, at least 2 m apart, no triangle of three below 1 m^2), a sensor 1 to 3 m
 up, rolled and pitched by up to 3 degrees (constant over the scene), moving
-1 to 3 m along its own xS axis between stops and turning by up to 20 degrees
-at each stop. At each stop it measures M - K of the beacons within
+1 to 3 m (or --step) along its own xS axis between stops and turning by up to
+20 degrees at each stop. At each stop it measures M - K of the beacons within
 --visibility metres plus K spurious directions (uniform on the sphere, at least
 0.5 degree from every beacon's direction).
 
   scripts/seeded_sites.py --count N --seed S [--beacons NB | --beacons-min A
       --beacons-max B] [--measurements M|auto] [--spurious K] [--outliers Q]
-      [--stops S] [--untracked-share F] [--bound-arcsec B] [--visibility V]
-      [--near-pass-share F] [--errors uniform|bound] [--truth FILE]
+      [--stops S] [--step D] [--untracked-share F] [--bound-arcsec B]
+      [--visibility V] [--near-pass-share F] [--errors uniform|bound] [--truth FILE]
       > sites.jsonl          one scene per line
   --truth FILE               also write, per line, per stop: "position",
                              "rpy_deg" (world_R_sensor = Rz Ry Rx), "matching"
@@ -23,7 +23,8 @@ at each stop. At each stop it measures M - K of the beacons within
                              bound, spurious far from beacons, moves, site)
                              and print a report instead of the scenes
 
-Defaults: count 10, seed 1, 8 beacons, M 5, K 1, Q = K, 3 stops, untracked
+Defaults: count 10, seed 1, 8 beacons, M 5, K 1, Q = K, 3 stops, moves drawn
+uniform in [1, 3] m (--step D: every move D metres, D in [1, 3]), untracked
 share 0.25, bound 20", visibility 120, near-pass share 0, errors uniform.
 --measurements auto: M - K = min(visible, 3 + random 0..3) per scene. Tracked
 scenes measure the same beacons in the same slots at every stop (spurious at
@@ -99,7 +100,7 @@ def attempt(rng, a, b, tracked, near, spurious_n, measured_n):
     rmin = 0.1 if near is not None else 1.0
     roll, pitch = rng.uniform(-3, 3), (0.0 if near is not None else rng.uniform(-3, 3))
     yaws = [rng.uniform(-180, 180)]
-    steps = [rng.uniform(1, 3) for _ in range(stops - 1)]
+    steps = [a.step if a.step is not None else rng.uniform(1, 3) for _ in range(stops - 1)]
     for _ in steps:
         yaws.append(yaws[-1] + (0.0 if near is not None else rng.uniform(-20, 20)))
     if near is None:
@@ -266,7 +267,7 @@ def main():
         ap.add_argument("--" + name, type=int, default=default)
     ap.add_argument("--measurements", default="5", help="M per stop, or auto")
     for name, default in (("untracked-share", 0.25), ("bound-arcsec", 20.0), ("visibility", 120.0),
-                          ("near-pass-share", 0.0)):
+                          ("near-pass-share", 0.0), ("step", None)):
         ap.add_argument("--" + name, type=float, default=default)
     ap.add_argument("--errors", choices=("uniform", "bound"), default="uniform")
     ap.add_argument("--truth")
@@ -281,6 +282,8 @@ def main():
         ap.error("--measurements: auto, or M with 1 <= M - spurious <= beacons")
     if a.spurious < 0 or a.stops < 1 or not 3 <= lo <= hi:
         ap.error("need --spurious >= 0, --stops >= 1, 3 <= beacons-min <= beacons-max")
+    if a.step is not None and not 1 <= a.step <= 3:
+        ap.error("--step: D in [1, 3] metres")
     rng = random.Random(a.seed)
     if a.self_check:
         sys.exit(self_check(rng, a))

@@ -50,6 +50,34 @@ TEST(LocateCli, TheBundledSceneEndsWithOneCandidateAndItsPose) {
   for (const char* key : {"association", "r_hull", "boxes"}) EXPECT_TRUE(c.contains(key)) << key;
 }
 
+// The bundled site: eight beacons, five measurements a stop of which one spurious, outliers 1;
+// examples/site8_truth.json holds each stop's true position, heading, matching and spurious.
+TEST(LocateCli, TheEightBeaconSiteEndsUniqueWithTheTruthsMatchingSpuriousAndPosition) {
+  const std::string dir = std::string(SETLOC_SOURCE_DIR) + "/examples/";
+  const auto r = run_setloc("locate --json " + dir + "site8_scene.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json out = json::parse(r.out);
+  const json truth = json::parse(read_file(dir + "site8_truth.json"));
+  ASSERT_EQ(out["status"], "unique") << r.out;
+  const int stop = out["pose"]["stop"];
+  ASSERT_EQ(out["stops"][stop]["candidates"].size(), 1u);
+  const json& c = out["stops"][stop]["candidates"][0];
+  const json& t = truth["stops"][stop];
+  ASSERT_EQ(c["association"].size(), 8u);
+  EXPECT_EQ(c["association"], t["matching"]);
+  EXPECT_EQ(c["spurious"], t["spurious"]);
+  EXPECT_EQ(out["pose"]["association"], t["matching"]);
+  for (int i = 0; i < 3; ++i) {
+    const double p = t["position"][i];
+    EXPECT_LE(c["position_box"][i][0].get<double>(), p) << i;
+    EXPECT_LE(p, c["position_box"][i][1].get<double>()) << i;
+  }
+  // The sensor is the vehicle: the true heading (yaw) lies in the attitude box too.
+  const double heading = t["heading_deg"];
+  EXPECT_LE(c["rpy_deg_box"][2][0].get<double>(), heading);
+  EXPECT_LE(heading, c["rpy_deg_box"][2][1].get<double>());
+}
+
 TEST(LocateCli, ThePoseAndEveryCandidatePoseCarryTheHandOffFields) {
   const auto r = run_setloc("locate " + kScene);
   ASSERT_EQ(r.exit_code, 0) << r.err;
