@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -81,6 +83,55 @@ TEST(LocateSummary, AnAmbiguousResultListsTheCandidatesLeft) {
   EXPECT_FALSE(has(s, "pose at")) << s;
 }
 
+// A many-beacon candidate at stop 1: beacon k is measurement matching[k], or unseen.
+LocateResult one_many_beacon_candidate(std::vector<int> matching, std::vector<int> spurious) {
+  LocateResult r = two_stops_to_one();
+  Candidate& c = r.stops[1].candidates[0];
+  c.matching = std::move(matching);
+  c.spurious = std::move(spurious);
+  c.association = {2, 0, 1};  // of the base triple: not what the summary says
+  return r;
+}
+
+TEST(LocateSummary, AManyBeaconCandidateIsDescribedByItsMatchingSpuriousAndUnseenBeacons) {
+  const std::string s =
+      cli::locate_summary(one_many_beacon_candidate({2, -1, -1, 0, -1, 1, 3, -1}, {4}));
+  EXPECT_TRUE(
+      has(s, "\n  B0 = m2, B3 = m0, B5 = m1, B6 = m3; spurious m4; B1, B2, B4, B7 unseen\n"))
+      << s;
+  EXPECT_TRUE(has(s, "indices from 0, as in the scene (Bk = mj: beacon k is measurement j); "))
+      << s;
+  EXPECT_FALSE(has(s, "measurement 0 is")) << s;
+  const std::string none = cli::locate_summary(one_many_beacon_candidate({1, 0, -1, 2}, {}));
+  EXPECT_TRUE(has(none, "\n  B0 = m1, B1 = m0, B3 = m2; no spurious; B2 unseen\n")) << none;
+}
+
+TEST(LocateSummary, ThreeBeaconsAllMatchedReadAsTheAssociation) {
+  const std::string s = cli::locate_summary(one_many_beacon_candidate({1, 2, 0}, {}));
+  EXPECT_TRUE(
+      has(s, "  measurement 0 is beacon 2, measurement 1 is beacon 0, measurement 2 is beacon 1\n"))
+      << s;
+  EXPECT_FALSE(has(s, "Bk = mj")) << s;
+}
+
+TEST(LocateSummary, ThirtyTwoBeaconsCountTheUnseenAndKeepLinesShort) {
+  std::vector<int> matching(32, -1);
+  for (int j = 0; j < 14; ++j) matching[2 * j + 3] = j;  // 14 beacons matched, 18 unseen
+  const std::string s = cli::locate_summary(one_many_beacon_candidate(matching, {14, 15}));
+  EXPECT_TRUE(has(s, "B3 = m0, B5 = m1, ")) << s;
+  EXPECT_TRUE(has(s, "B29 = m13; spurious m14, m15; 18 beacons unseen\n")) << s;
+  for (const std::string& line : lines_of(s)) EXPECT_LE(line.size(), 100u) << line;
+
+  LocateResult ambiguous = one_many_beacon_candidate(matching, {14, 15});
+  ambiguous.status = LocateStatus::kAmbiguous;
+  ambiguous.world_T_vehicle.reset();
+  ambiguous.pose_stop = ambiguous.pose_candidate = -1;
+  ambiguous.stops[1].candidates.push_back(ambiguous.stops[1].candidates[0]);
+  const std::string a = cli::locate_summary(ambiguous);
+  EXPECT_TRUE(has(a, "  candidate 1: B3 = m0, ")) << a;
+  for (const std::string& line : lines_of(a)) EXPECT_LE(line.size(), 100u) << line;
+}
+
 TEST(LocateSummary, AnEmptyResultSaysNoPoseIsConsistent) {
   LocateResult r;
   r.status = LocateStatus::kEmpty;
@@ -136,6 +187,27 @@ TEST(LocateOutput, SummaryIsPrintedEvenWhenPiped) {
                   "beacon 1"))
       << r.out;
   EXPECT_FALSE(has(r.out, "{")) << r.out;
+}
+
+TEST(LocateOutput, TheSummaryOfTheEightBeaconSiteGivesTheMatchingAndTheBeaconErrorsRange) {
+  const auto r = run_setloc("locate --summary " + std::string(SETLOC_SOURCE_DIR) +
+                            "/examples/site8_scene.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "status: unique")) << r.out;
+  EXPECT_TRUE(has(r.out, "; spurious m")) << r.out;
+  EXPECT_TRUE(has(r.out, "(Bk = mj: beacon k is measurement j)")) << r.out;
+  EXPECT_FALSE(has(r.out, "measurement 0 is")) << r.out;
+
+  json scene =
+      json::parse(read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/site8_scene.json"));
+  scene["beacon_error"] = 0.002;
+  const auto same = run_setloc("locate --summary -", scene.dump());
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_TRUE(has(same.out, "beacon error 0.002 m (each of the 8 beacons)\n")) << same.out;
+  scene["beacon_error"] = {0.002, 0.001, 0.002, 0.002, 0.003, 0.002, 0.002, 0.002};
+  const auto spread = run_setloc("locate --summary -", scene.dump());
+  ASSERT_EQ(spread.exit_code, 0) << spread.err;
+  EXPECT_TRUE(has(spread.out, "beacon error 0.001 to 0.003 m (8 beacons)\n")) << spread.out;
 }
 
 TEST(LocateOutput, CompactJsonIsOneLineWithTheSameResult) {

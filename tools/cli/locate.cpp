@@ -153,10 +153,23 @@ std::string bounds_line(const json& result) {
     line += buf;
   }
   if (result.contains("beacon_error")) {
-    const json& e = result["beacon_error"];
-    std::snprintf(buf, sizeof buf, "%sbeacon error %g, %g, %g m", line.empty() ? "" : "; ",
-                  e[0].get<double>(), e[1].get<double>(), e[2].get<double>());
-    line += buf;
+    // Each beacon's bound with three beacons; with more, their range.
+    const std::vector<double> e = result["beacon_error"].get<std::vector<double>>();
+    line += line.empty() ? "beacon error " : "; beacon error ";
+    const auto [lo, hi] = std::minmax_element(e.begin(), e.end());
+    if (e.size() <= 3) {
+      for (std::size_t k = 0; k < e.size(); ++k) {
+        std::snprintf(buf, sizeof buf, "%s%g", k == 0 ? "" : ", ", e[k]);
+        line += buf;
+      }
+      line += " m";
+    } else if (*lo == *hi) {
+      std::snprintf(buf, sizeof buf, "%g m (each of the %zu beacons)", *lo, e.size());
+      line += buf;
+    } else {
+      std::snprintf(buf, sizeof buf, "%g to %g m (%zu beacons)", *lo, *hi, e.size());
+      line += buf;
+    }
   }
   return line.empty() ? "" : line + "\n";
 }
