@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cli/picture.hpp"
 #include "figure_files.hpp"
@@ -151,6 +152,16 @@ TEST(Figures, TheLocatePictureIsSvgUnlessItsNameSaysPngOrPdf) {
   EXPECT_GT(page->glyphs_used, 300) << "titles, tick labels, legend, stop numbers";
   EXPECT_TRUE(read_svg_page(read_file(plain)).has_value()) << "no known ending: SVG";
   EXPECT_EQ(read_file(pdf).substr(0, 5), "%PDF-");
+}
+
+TEST(Figures, TickLabelsKeepTheirDigitsUnlessNeighboursWouldReadAlike) {
+  using V = std::vector<std::string>;
+  EXPECT_EQ(cli::tick_labels({0.0, 20.0, 40.0}), (V{"0", "20", "40"}));
+  EXPECT_EQ(cli::tick_labels({36.0, 36.2, 36.4}), (V{"36", "36.2", "36.4"}));
+  EXPECT_EQ(cli::tick_labels({117.8, 118.0, 118.2, 118.4}),
+            (V{"117.8", "118.0", "118.2", "118.4"}));
+  EXPECT_EQ(cli::tick_labels({99.99, 100.0, 100.01}), (V{"99.99", "100.00", "100.01"}));
+  EXPECT_EQ(cli::tick_labels({1000.0, 1000.5, 1001.0}), (V{"1000.0", "1000.5", "1001.0"}));
 }
 
 TEST(Figures, TheLocateCaptionsCountWithPlurals) {

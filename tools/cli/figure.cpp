@@ -350,7 +350,9 @@ Plot Figure::plot(const Rect& area, Axis x, Axis y, double label_size) {
         ticks.push_back({v, v >= 1e-4 && v < 1e6 ? std::string(text) : short_number(v)});
       }
     } else {
-      for (double v : nice_ticks(a.lo, a.hi, 6)) ticks.push_back({v, short_number(v)});
+      const std::vector<double> values = nice_ticks(a.lo, a.hi, 6);
+      const std::vector<std::string> labels = tick_labels(values);
+      for (std::size_t i = 0; i < values.size(); ++i) ticks.push_back({values[i], labels[i]});
     }
     return ticks;
   };

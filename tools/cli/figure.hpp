@@ -177,4 +177,8 @@ std::vector<double> nice_ticks(double lo, double hi, int target = 5);
 // A short label for a number: %.3g, exponents without plus sign or leading zero.
 std::string short_number(double v);
 
+// Labels for evenly spaced ticks: short_number's, unless two neighbours would read alike
+// (117.8, 118, 118.2 at three digits); then every label with the decimals the step needs.
+std::vector<std::string> tick_labels(const std::vector<double>& values);
+
 }  // namespace setloc::cli

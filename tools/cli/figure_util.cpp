@@ -72,4 +72,20 @@ std::string short_number(double v) {
   return s;
 }
 
+std::vector<std::string> tick_labels(const std::vector<double>& values) {
+  std::vector<std::string> labels;
+  for (const double v : values) labels.push_back(short_number(v));
+  bool alike = false;
+  for (std::size_t i = 1; i < labels.size(); ++i) alike = alike || labels[i] == labels[i - 1];
+  if (!alike) return labels;
+  const double step = values[1] - values[0];
+  const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    char text[48];
+    std::snprintf(text, sizeof text, "%.*f", decimals, values[i]);
+    labels[i] = text;
+  }
+  return labels;
+}
+
 }  // namespace setloc::cli
