@@ -4,9 +4,14 @@
 // bars, the points, the boxes and path of a run). Captions count with plurals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/picture.hpp"
 #include "figure_files.hpp"
@@ -152,6 +157,105 @@ TEST(Figures, TheLocatePictureIsSvgUnlessItsNameSaysPngOrPdf) {
   EXPECT_GT(page->glyphs_used, 300) << "titles, tick labels, legend, stop numbers";
   EXPECT_TRUE(read_svg_page(read_file(plain)).has_value()) << "no known ending: SVG";
   EXPECT_EQ(read_file(pdf).substr(0, 5), "%PDF-");
+}
+
+// The eight-beacon site: unique after one move. In the top view every beacon is a square at its
+// place, filled when the final candidate matched it, hollow else; a line in a stop's colour runs
+// from the pose to each matched beacon and to no other; the stop rows show the boxes.
+TEST(Figures, TheManyBeaconPictureMarksTheMatchedBeaconsAndDrawsTheSightLines) {
+  const std::string png = scratch_path("site8.png");
+  const auto run = run_setloc("locate --json --picture " + png + " " +
+                              std::string(SETLOC_SOURCE_DIR) + "/examples/site8_scene.json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const nlohmann::json out = nlohmann::json::parse(run.out);
+  const nlohmann::json scene = nlohmann::json::parse(
+      read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/site8_scene.json"));
+  ASSERT_EQ(out["status"], "unique");
+  const Pixels p = png_of(png);
+  EXPECT_EQ(p.height, 96 + 340 + 110 + static_cast<int>(out["stops"].size()) * 380);
+  expect_title_drawn(p, 8, 32);
+
+  // The top view's scale, as picture.cpp sets it: the beacons and every position box, the wider
+  // side padded by 15 %, the same scale on both axes.
+  double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+  const auto add = [&](int axis, double v) {
+    if (std::isfinite(v)) lo[axis] = std::min(lo[axis], v), hi[axis] = std::max(hi[axis], v);
+  };
+  for (const auto& b : scene["beacons"]) add(0, b[0]), add(1, b[1]);
+  for (const auto& stop : out["stops"]) {
+    for (const auto& c : stop["candidates"]) {
+      for (int axis = 0; axis < 2; ++axis) {
+        const auto& side = c["position_box"][axis];
+        if (side[0].is_number() && side[1].is_number()) add(axis, side[0]), add(axis, side[1]);
+      }
+    }
+  }
+  const double span = std::max({hi[0] - lo[0], hi[1] - lo[1], 1.0}) * 1.15;
+  const double u0 = 0.5 * (lo[0] + hi[0]) - 0.5 * span, v0 = 0.5 * (lo[1] + hi[1]) - 0.5 * span;
+  const auto page_x = [&](double u) { return 78.0 + (u - u0) / span * 340.0; };
+  const auto page_y = [&](double v) { return 96.0 + 340.0 - (v - v0) / span * 340.0; };
+  const auto coloured = [](const std::array<int, 3>& c) {
+    return std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}) > 50;
+  };
+
+  const nlohmann::json& pose = out["pose"];
+  const double px = page_x(pose["position"][0]), py = page_y(pose["position"][1]);
+  std::vector<std::array<double, 2>> matched_at;  // page positions of the matched beacons
+  for (std::size_t k = 0; k < scene["beacons"].size(); ++k) {
+    const double bx = page_x(scene["beacons"][k][0]), by = page_y(scene["beacons"][k][1]);
+    const int x = static_cast<int>(std::lround(bx)), y = static_cast<int>(std::lround(by));
+    const int ring =
+        p.count(x - 5, y - 5, x + 6, y + 6, dark) - p.count(x - 2, y - 2, x + 3, y + 3, dark);
+    EXPECT_GT(ring, 12) << "beacon " << k << ": its square";
+    const bool is_matched = pose["association"][k].get<int>() >= 0;
+    if (is_matched) matched_at.push_back({bx, by});
+    EXPECT_EQ(p.count(x - 1, y - 1, x + 2, y + 2, dark), is_matched ? 9 : 0)
+        << "beacon " << k << (is_matched ? ": filled, matched" : ": hollow, unmatched");
+  }
+  EXPECT_EQ(matched_at.size(), 4u) << "four beacons measured at each stop";
+  // Page distance from (x, y) to the segment from the pose to b.
+  const auto off_line = [&](double x, double y, const std::array<double, 2>& b) {
+    const double dx = b[0] - px, dy = b[1] - py;
+    const double t = std::clamp(((x - px) * dx + (y - py) * dy) / (dx * dx + dy * dy), 0.0, 1.0);
+    return std::hypot(x - px - t * dx, y - py - t * dy);
+  };
+  // From the pose to each beacon, seven points: on a stop's line when the beacon was matched;
+  // uncoloured when not, wherever no matched beacon's line passes within 3 units.
+  int away = 0;
+  for (std::size_t k = 0; k < scene["beacons"].size(); ++k) {
+    const double bx = page_x(scene["beacons"][k][0]), by = page_y(scene["beacons"][k][1]);
+    const bool is_matched = pose["association"][k].get<int>() >= 0;
+    for (int i = 2; i <= 8; ++i) {
+      const double x = px + 0.1 * i * (bx - px), y = py + 0.1 * i * (by - py);
+      const int ix = static_cast<int>(std::lround(x)), iy = static_cast<int>(std::lround(y));
+      const bool colour = p.count(ix - 1, iy - 1, ix + 2, iy + 2, coloured) > 0;
+      if (is_matched) {
+        EXPECT_TRUE(colour) << "beacon " << k << ": its line, point " << i;
+        continue;
+      }
+      if (std::all_of(matched_at.begin(), matched_at.end(),
+                      [&](const auto& b) { return off_line(x, y, b) > 3.0; })) {
+        ++away;
+        EXPECT_FALSE(colour) << "beacon " << k << ": no line, point " << i;
+      }
+    }
+  }
+  EXPECT_GT(away, 15) << "points checked towards the unmatched beacons";
+  const int last_row = 96 + 340 + 110 + (static_cast<int>(out["stops"].size()) - 1) * 380;
+  EXPECT_GT(p.count(78, last_row, 78 + 270, last_row + 270, near_colour(111, 164, 210, 25)), 20)
+      << "the last stop's boxes on the distances to its base beacons";
+}
+
+TEST(Figures, TheLocateLegendNamesEveryBeacon) {
+  EXPECT_EQ(cli::picture_beacons_legend(3), "beacons B0, B1, B2 (world x, y)");
+  EXPECT_EQ(cli::picture_beacons_legend(4), "beacons B0, B1, B2, B3 (world x, y)");
+  EXPECT_EQ(cli::picture_beacons_legend(8), "beacons B0 to B7 (world x, y)");
+  EXPECT_EQ(cli::picture_beacons_legend(32), "beacons B0 to B31 (world x, y)");
+  StopResult stop;
+  stop.boxes = 21;
+  stop.candidates.resize(2);
+  EXPECT_EQ(cli::picture_base_heading(stop, 0, {2, 5, 6}).substr(0, 67),
+            "Stop 0: 2 candidates from 21 boxes; distances to B2, B5, B6 (boxes:");
 }
 
 TEST(Figures, TickLabelsKeepTheirDigitsUnlessNeighboursWouldReadAlike) {

@@ -448,6 +448,10 @@ double Figure::legend(double x, double y, const std::vector<LegendEntry>& entrie
       case Swatch::kArrow:
         arrow(sx, cy, sx + kSwatch, cy, {e.colour, 2.0}, 0.6 * size);
         break;
+      case Swatch::kHollowSquare:
+        rect({sx + 0.5 * kSwatch - 0.35 * size, cy - 0.35 * size, 0.7 * size, 0.7 * size}, kWhite,
+             {e.colour, 1.4});
+        break;
     }
     text(sx + kSwatch + 0.5 * size, cy, e.label,
          {size, kBlack, Anchor::kStart, Baseline::kCentral});

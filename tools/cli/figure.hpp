@@ -74,8 +74,8 @@ struct Raster {
 };
 
 // How a legend entry is drawn: a filled box with its outline, an outline only,
-// a line, a filled square marker, an arrow.
-enum class Swatch { kBox, kFrame, kLine, kSquare, kArrow };
+// a line, a filled square marker, an arrow, a hollow square marker.
+enum class Swatch { kBox, kFrame, kLine, kSquare, kArrow, kHollowSquare };
 
 struct LegendEntry {
   Swatch swatch = Swatch::kBox;

@@ -482,7 +482,9 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       "Also draw the run to this file (SVG; PNG or PDF when its name ends in .png or .pdf): "
       "a top view of the beacons, the candidates' position boxes stop by stop, the path "
       "and the final pose with its heading and box; per stop, the subpaving on (r0,r1), "
-      "(r0,r2), (r1,r2) coloured by candidate (not with --jsonl)");
+      "(r0,r2), (r1,r2) coloured by candidate; with many beacons, lines to the beacons each "
+      "stop matched, unmatched beacons hollow, the rows on a base triple's r(Bk) (not with "
+      "--jsonl)");
   add_recording_options(cmd, &o->recording, false);
   cmd->add_option("input", o->input,
                   "Scene file (JSON, or JSON lines with --jsonl), or with --site a GSI or CSV "

@@ -44,6 +44,13 @@ std::pair<Range, Range> square(Range u, Range v, double pad, double minimum) {
   return {{cu - 0.5 * w, cu + 0.5 * w}, {cv - 0.5 * w, cv + 0.5 * w}};
 }
 
+// Whether a position box has finite x and y bounds (the many-beacon engine may leave a bound
+// NaN on a candidate it could not enclose: such a box is not drawn).
+bool drawable(const IVector3& box) {
+  return std::isfinite(box[0].lo()) && std::isfinite(box[0].hi()) && std::isfinite(box[1].lo()) &&
+         std::isfinite(box[1].hi());
+}
+
 // Where the vehicle was at a stop according to one candidate: its pose, else
 // the centre of its position box.
 std::array<double, 2> position_of(const Candidate& c) {
@@ -72,12 +79,46 @@ std::vector<std::vector<const Candidate*>> lineages(const LocateResult& r) {
   return out;
 }
 
-void draw_beacons(const Plot& p, const Scene& scene) {
+// Beacon k filled when matched[k], else hollow; every beacon filled when `matched` is empty.
+void draw_beacons(const Plot& p, const Scene& scene, const std::vector<bool>& matched) {
   for (std::size_t k = 0; k < scene.beacons.size(); ++k) {
     const auto& b = scene.beacons[k];
-    p.square(b.x(), b.y(), 5.0, kBlack, {kNone, 0.0});
+    if (matched.empty() || matched[k]) {
+      p.square(b.x(), b.y(), 5.0, kBlack, {kNone, 0.0});
+    } else {
+      p.square(b.x(), b.y(), 4.3, kWhite, {kBlack, 1.4});
+    }
     p.text(b.x(), b.y(), 8.0, -7.0, "B" + std::to_string(k),
            {12.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
+  }
+}
+
+// The beacons some candidate left at the last stop matches (the final candidate's, when unique).
+std::vector<bool> matched_beacons(const Scene& scene, const LocateResult& r) {
+  std::vector<bool> out(scene.beacons.size(), false);
+  if (r.stops.empty()) return out;
+  for (const Candidate& c : r.stops.back().candidates) {
+    for (std::size_t k = 0; k < c.matching.size() && k < out.size(); ++k) {
+      if (c.matching[k] >= 0) out[k] = true;
+    }
+  }
+  return out;
+}
+
+// From each lineage's pose at each stop, a line to every beacon it matched there, in the stop's
+// colour: which beacons the stop's measurements were taken to be.
+void draw_sight_lines(const Plot& p, const Scene& scene,
+                      const std::vector<std::vector<const Candidate*>>& paths) {
+  for (const auto& path : paths) {
+    for (std::size_t s = 0; s < path.size(); ++s) {
+      if (!path[s]) continue;
+      const auto [u, v] = position_of(*path[s]);
+      for (std::size_t k = 0; k < path[s]->matching.size() && k < scene.beacons.size(); ++k) {
+        if (path[s]->matching[k] < 0) continue;
+        p.polyline({{u, v}, {scene.beacons[k].x(), scene.beacons[k].y()}},
+                   {palette(s).alpha(0.85), 1.2});
+      }
+    }
   }
 }
 
@@ -85,7 +126,8 @@ void draw_final_pose(Figure& f, const Plot& p, const LocateResult& r) {
   const Candidate* c = r.unique_candidate();
   if (!c) return;
   const auto& box = c->enclosure.position;
-  p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), kNone, {kFinal, 1.6});
+  if (drawable(box))
+    p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), kNone, {kFinal, 1.6});
   const Pose& pose = *r.world_T_vehicle;
   const double yaw = pose.rpy_deg()[2] * std::numbers::pi / 180.0;
   const double x = p.X(pose.translation().x()), y = p.Y(pose.translation().y());
@@ -118,35 +160,65 @@ void draw_position_boxes(const Plot& p, const LocateResult& r, double opacity) {
   for (std::size_t s = 0; s < r.stops.size(); ++s) {
     for (const Candidate& c : r.stops[s].candidates) {
       const auto& box = c.enclosure.position;
-      p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), palette(s).alpha(opacity),
-            {palette(s), 1.0});
+      if (drawable(box)) {
+        p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), palette(s).alpha(opacity),
+              {palette(s), 1.0});
+      }
       const auto [u, v] = position_of(c);
       p.disc(u, v, 2.0, palette(s), {kNone, 0.0});
     }
   }
 }
 
-// One row of a stop: the subpaving on each pair of distances, coloured by candidate.
-void draw_stop_row(Figure& f, const StopResult& stop, std::size_t index, double y0) {
-  f.text(kMargin - 60.0, y0 - 30.0, picture_stop_heading(stop, index),
+// The base triple a many-beacon stop row is drawn on: that of the candidate on the first
+// lineage, else of the stop's first candidate.
+std::array<int, 3> row_base(const StopResult& stop, const std::vector<const Candidate*>* lineage,
+                            std::size_t index) {
+  if (lineage && index < lineage->size() && (*lineage)[index])
+    return (*lineage)[index]->base_beacons;
+  return stop.candidates.empty() ? std::array<int, 3>{0, 1, 2} : stop.candidates[0].base_beacons;
+}
+
+// One row of a stop: the subpaving on each pair of distances, coloured by candidate. With
+// `base` (many beacons), the distances to those beacons: the boxes of the candidates paved on
+// them, the hull of the others' distances to them dashed.
+void draw_stop_row(Figure& f, const StopResult& stop, std::size_t index, double y0,
+                   const std::array<int, 3>* base) {
+  f.text(kMargin - 60.0, y0 - 30.0,
+         base ? picture_base_heading(stop, index, *base) : picture_stop_heading(stop, index),
          {13.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
+  const auto on_base = [&](const Candidate& c) { return !base || c.base_beacons == *base; };
+  // The candidate's distance along the axis of the base's i-th beacon.
+  const auto distance = [&](const Candidate& c, int i) {
+    if (on_base(c)) return c.r_hull[i];
+    const auto k = static_cast<std::size_t>((*base)[i]);
+    return k < c.distances.size() ? c.distances[k] : Interval::empty();
+  };
+  const auto title = [&](int i) {
+    return base ? "r(B" + std::to_string((*base)[i]) + ") (m)" : "r" + std::to_string(i) + " (m)";
+  };
   static constexpr int kPairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   for (int q = 0; q < 3; ++q) {
     const int a = kPairs[q][0], b = kPairs[q][1];
     Range u, v;
-    for (const Candidate& c : stop.candidates) u.add(c.r_hull[a]), v.add(c.r_hull[b]);
+    for (const Candidate& c : stop.candidates) u.add(distance(c, a)), v.add(distance(c, b));
     const auto [su, sv] = square(u, v, 0.12, 1.0);
     const Rect area{kMargin + q * (kPanel + kColumnGap), y0, kPanel, kPanel};
-    const Plot p = f.plot(area, {su.lo, su.hi, "r" + std::to_string(a) + " (m)"},
-                          {sv.lo, sv.hi, "r" + std::to_string(b) + " (m)"});
+    const Plot p = f.plot(area, {su.lo, su.hi, title(a)}, {sv.lo, sv.hi, title(b)});
     for (std::size_t ci = 0; ci < stop.candidates.size(); ++ci) {
       const Candidate& c = stop.candidates[ci];
-      for (const DistanceBox& box : c.box_list) {
-        p.box(box[a].lo(), box[a].hi(), box[b].lo(), box[b].hi(), palette(ci).alpha(0.6),
-              {palette(ci), 0.3});
+      const Interval du = distance(c, a), dv = distance(c, b);
+      if (du.is_empty() || dv.is_empty()) continue;
+      if (on_base(c)) {
+        for (const DistanceBox& box : c.box_list) {
+          p.box(box[a].lo(), box[a].hi(), box[b].lo(), box[b].hi(), palette(ci).alpha(0.6),
+                {palette(ci), 0.3});
+        }
+      } else {
+        p.box(du.lo(), du.hi(), dv.lo(), dv.hi(), kNone, {palette(ci), 1.0, true});
       }
       // A ring and the candidate's number, so that millimetre-sized components show.
-      const double cu = c.r_hull[a].mid(), cv = c.r_hull[b].mid();
+      const double cu = du.mid(), cv = dv.mid();
       p.disc(cu, cv, 6.5, kNone, {palette(ci), 1.3});
       p.text(
           cu, cv, 9.0, 0.0, std::to_string(ci),
@@ -182,6 +254,25 @@ std::string picture_stop_heading(const StopResult& stop, std::size_t index) {
          " (the subpaving on each pair of distances; colours are this stop's candidates)";
 }
 
+std::string picture_base_heading(const StopResult& stop, std::size_t index,
+                                 const std::array<int, 3>& base) {
+  std::string beacons;
+  for (int i = 0; i < 3; ++i) beacons += (i == 0 ? "B" : ", B") + std::to_string(base[i]);
+  return "Stop " + std::to_string(index) + ": " + count_of(stop.candidates.size(), "candidate") +
+         " from " + count_of(stop.boxes, "box", "boxes") + "; distances to " + beacons +
+         " (boxes: candidates paved on them; dashed: hulls of the others)";
+}
+
+std::string picture_beacons_legend(std::size_t n) {
+  std::string names;
+  if (n <= 4) {
+    for (std::size_t k = 0; k < n; ++k) names += (k == 0 ? "B" : ", B") + std::to_string(k);
+  } else {
+    names = "B0 to B" + std::to_string(n - 1);
+  }
+  return "beacons " + names + " (world x, y)";
+}
+
 std::string picture_stop_legend(const StopResult& stop, std::size_t index) {
   const std::size_t n = stop.candidates.size();
   return "stop " + std::to_string(index) + ": " + count_of(n, "candidate") + ", position " +
@@ -191,8 +282,22 @@ std::string picture_stop_legend(const StopResult& stop, std::size_t index) {
 void render_locate_picture(const std::string& path, FigureFormat format, const Scene& scene,
                            const LocateResult& r) {
   const auto paths = lineages(r);
+  const bool many = !scene.is_three_beacon();
+  const std::vector<bool> matched = many ? matched_beacons(scene, r) : std::vector<bool>{};
 
-  std::vector<LegendEntry> legend = {{Swatch::kSquare, kBlack, "beacons B0, B1, B2 (world x, y)"}};
+  std::vector<LegendEntry> legend = {
+      {Swatch::kSquare, kBlack, picture_beacons_legend(scene.beacons.size())}};
+  if (many) {
+    const bool one = r.unique_candidate() != nullptr;
+    legend[0].label += one ? ", matched by the final candidate" : ", matched by a candidate left";
+    legend.push_back({Swatch::kHollowSquare, kBlack,
+                      one ? "beacons it leaves unmatched (unseen)"
+                          : "beacons no candidate left matches (unseen)"});
+    if (!paths.empty()) {
+      legend.push_back({Swatch::kLine, kPath.alpha(0.85),
+                        "sight lines: pose to each beacon matched, in its stop's colour"});
+    }
+  }
   for (std::size_t s = 0; s < r.stops.size(); ++s) {
     // A stop without candidates has no box to show: its row says so.
     if (r.stops[s].candidates.empty()) continue;
@@ -244,8 +349,9 @@ void render_locate_picture(const std::string& path, FigureFormat format, const S
     f.text(kMargin, kTopY - 10.0, "Top view",
            {13.0, kBlack, Anchor::kStart, Baseline::kAlphabetic, true});
     draw_position_boxes(p, r, 0.25);
+    if (many) draw_sight_lines(p, scene, paths);
     draw_paths(p, paths, false);
-    draw_beacons(p, scene);
+    draw_beacons(p, scene, matched);
     draw_final_pose(f, p, r);
     p.frame();
   }
@@ -270,7 +376,7 @@ void render_locate_picture(const std::string& path, FigureFormat format, const S
         f.plot({close_x, kTopY, kView, kView}, {su.lo, su.hi, "x (m)"}, {sv.lo, sv.hi, "y (m)"});
     for (const auto& path : paths) {
       for (std::size_t s = 0; s < path.size(); ++s) {
-        if (!path[s]) continue;
+        if (!path[s] || !drawable(path[s]->enclosure.position)) continue;
         const auto& box = path[s]->enclosure.position;
         p.box(box[0].lo(), box[0].hi(), box[1].lo(), box[1].hi(), palette(s).alpha(0.2),
               {palette(s), 1.0});
@@ -283,7 +389,8 @@ void render_locate_picture(const std::string& path, FigureFormat format, const S
   f.legend(legend_x, kTopY, legend);
 
   for (std::size_t s = 0; s < r.stops.size(); ++s) {
-    draw_stop_row(f, r.stops[s], s, rows_top + s * row_height);
+    const std::array<int, 3> base = row_base(r.stops[s], paths.empty() ? nullptr : &paths[0], s);
+    draw_stop_row(f, r.stops[s], s, rows_top + s * row_height, many ? &base : nullptr);
   }
   f.write(path, format);
 }
