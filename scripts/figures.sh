@@ -4,7 +4,8 @@
 # beside each figure:
 #   docs/studies.md: simulate2d/, gdop-*.png, study3d/;
 #   docs/locate.md:  paper001-stops.svg;
-#   README.md:       paper001.png, the example's picture;
+#   README.md:       paper001.png, the example's picture; site8.png, the many-beacon site's
+#                    (also in docs/locate.md);
 #   docs/handoff.md: ekf_handoff.svg (examples/ekf_handoff.py, the Python module).
 # Usage: scripts/figures.sh     (about a minute on 2 cores once built)
 set -euo pipefail
@@ -39,6 +40,7 @@ cp "$study"/candidates.png "$study"/stops.png "$study"/error_vs_gdop.png "$study
 
 run locate --all-stops --picture "$out/paper001-stops.svg" examples/paper001_scene.json
 run locate --picture "$out/paper001.png" examples/paper001_scene.json
+run locate --picture "$out/site8.png" examples/site8_scene.json
 echo "+ examples/ekf_handoff.py --seed 1 --svg $out/ekf_handoff.svg" >&2
 PYTHONPATH=build/python python3 examples/ekf_handoff.py --seed 1 --svg "$out/ekf_handoff.svg" >/dev/null
 echo "figures: docs/figures/ regenerated" >&2
