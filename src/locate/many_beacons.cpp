@@ -48,7 +48,8 @@ struct StopData {
   int need = 0;  // measurements beyond the base that must be of beacons
 };
 
-StopData stop_data(const Scene& scene, int stop, const std::vector<IVector3>* predicted) {
+StopData stop_data(const Scene& scene, int stop,
+                   const std::vector<std::vector<Interval>>* predicted) {
   StopData d;
   d.scene = &scene;
   d.stop = stop;
@@ -81,12 +82,8 @@ StopData stop_data(const Scene& scene, int stop, const std::vector<IVector3>* pr
   const Interval range(decimal(scene.range_min).lo(), decimal(scene.range_max).hi());
   d.reach.assign(static_cast<std::size_t>(d.n), predicted ? Interval::empty() : range);
   if (predicted) {
-    for (const IVector3& c : *predicted) {
-      for (int k = 0; k < d.n; ++k) {
-        const Interval r = sqrt(squared_norm(IVector3(d.beacons[k] - c)));
-        d.reach[k] = hull(d.reach[k], Interval(std::max(0.0, r.lo()), r.hi()));
-      }
-    }
+    for (const std::vector<Interval>& reach : *predicted)
+      for (int k = 0; k < d.n; ++k) d.reach[k] = hull(d.reach[k], reach[k]);
   }
   d.need = std::max(0, d.m - scene.outliers - 3);
   return d;
@@ -553,13 +550,50 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
 // a drift of at most alpha: C + [delta] R e_x + [-alpha, alpha]^3, over the hull of its boxes.
 struct Prediction {
   IVector3 sensor;
+  std::vector<Interval> reach;  // the distance to every beacon from there
 };
 
-Prediction predict_sensor(const Candidate& c, const Interval& delta, const Interval& alpha) {
+Prediction predict_sensor(const Scene& scene, const Candidate& c, const Interval& delta,
+                          const Interval& alpha) {
   Prediction p;
   const Interval drift(-alpha.hi(), alpha.hi());
+  bool bounded = true;
   for (int i = 0; i < 3; ++i) {
     p.sensor[i] = c.enclosure.sensor_position[i] + delta * c.enclosure.world_R_sensor(i, 0) + drift;
+    // An enclosure that came out NaN or unbounded (a degenerate island) bounds nothing here.
+    if (!(p.sensor[i].lo() <= p.sensor[i].hi()))
+      p.sensor[i] = Interval(-detail::kInf, detail::kInf);
+    bounded = bounded && std::isfinite(p.sensor[i].lo()) && std::isfinite(p.sensor[i].hi());
+  }
+  const int n = static_cast<int>(scene.beacons.size());
+  p.reach.resize(static_cast<std::size_t>(n));
+  // The sensor moves by at most |delta| + alpha in length.
+  const Interval move = Interval(0.0, std::max(std::fabs(delta.lo()), std::fabs(delta.hi()))) +
+                        Interval(0.0, alpha.hi());
+  for (int k = 0; k < n; ++k) {
+    if (bounded) {
+      const IVector3 b = decimal_vector(scene.beacons[k]) +
+                         IVector3::Constant(decimal_bound(scene.beacon_error_at(k)));
+      const Interval r = sqrt(squared_norm(IVector3(b - p.sensor)));
+      p.reach[k] = Interval(std::max(0.0, r.lo()), r.hi());
+      continue;
+    }
+    // Else by the triangle inequality from the base beacons' distances, which are bounded:
+    // |r_k - r_i| <= |B_k - B_i| + the beacons' errors, then the move.
+    Interval r(0.0, detail::kInf);
+    for (int i = 0; i < 3; ++i) {
+      const int bi = c.base_beacons[i];
+      const Interval e =
+          decimal_bound(scene.beacon_error_at(k)) + decimal_bound(scene.beacon_error_at(bi));
+      const Interval d = sqrt(squared_norm(IVector3(decimal_vector(scene.beacons[k]) -
+                                                    decimal_vector(scene.beacons[bi])))) +
+                         Interval(0.0, 2.0 * e.hi());
+      const Interval ri = c.r_hull[i];
+      const double hi = (Interval(ri.hi()) + d.hi() + move.hi()).hi();
+      const double lo = (Interval(ri.lo()) - d.hi() - move.hi()).lo();
+      r = intersect(r, Interval(std::max(0.0, lo), hi));
+    }
+    p.reach[k] = r;
   }
   return p;
 }
@@ -762,10 +796,10 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
       const Interval alpha = decimal_bound(scene.model_noise);
       predictions.clear();
       for (const Candidate& c : prev.candidates)
-        predictions.push_back(predict_sensor(c, delta, alpha));
+        predictions.push_back(predict_sensor(scene, c, delta, alpha));
     }
-    std::vector<IVector3> predicted;
-    for (const Prediction& p : predictions) predicted.push_back(p.sensor);
+    std::vector<std::vector<Interval>> predicted;
+    for (const Prediction& p : predictions) predicted.push_back(p.reach);
     const StopData d = stop_data(scene, stop, stop > 0 ? &predicted : nullptr);
     const auto t0 = Clock::now();
     // The stop's parts, each box kept only where some prediction of the previous stop reaches
