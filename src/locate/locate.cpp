@@ -167,28 +167,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
             DistanceBox::filled(Interval(std::numeric_limits<double>::min(), detail::kInf)),
             &result.stops[last_stop].candidates);
   }
-  const StopResult& last = result.stops.back();
-  if (incomplete) {
-    result.status = LocateStatus::kIncomplete;
-    result.message = why + "; the candidates of the stops listed (0 to " +
-                     std::to_string(last_stop) + ") are guaranteed supersets";
-  } else if (last.candidates.empty()) {
-    result.status = LocateStatus::kEmpty;
-    result.message = "no pose is consistent with the data at stop " + std::to_string(last_stop) +
-                     ": the measurements" + (last_stop > 0 ? " or the odometry" : "") +
-                     " contradict the stated error bounds";
-  } else if (last.candidates.size() == 1) {
-    result.status = LocateStatus::kUnique;
-    result.world_T_vehicle = last.candidates[0].world_T_vehicle;
-    result.pose_stop = last_stop;
-    result.pose_candidate = 0;
-    if (!last.candidates[0].newton_converged) {
-      result.message =
-          "Newton-Raphson did not converge inside the candidate; the pose is that of its centre";
-    }
-  } else {
-    result.status = LocateStatus::kAmbiguous;
-  }
+  locate_detail::decide_status(&result, incomplete, why, "the stated error bounds");
   result.stats.total_ms = ms_since(start);
   return result;
 }

@@ -259,15 +259,11 @@ struct Part {
   Base base;
   std::vector<DistanceBox> boxes;
   std::vector<PoseEnclosure> enclosures;  // per box
-  bool link_checked = false;
 };
 
 // Every box of a stop, grouped by the full matching its part gives (beacon -> measurement).
 struct StopParts {
   std::map<std::vector<int>, std::vector<Part>> by_matching;
-  std::size_t evaluations = 0;
-  std::size_t pavings = 0;
-  std::size_t pruned_pairs = 0;  // bases skipped before paving (a pair out of reach)
   bool incomplete = false;
   std::string why;
 };
@@ -326,7 +322,7 @@ Interval widened_for_targets(const StopData& d, const Interval& a, int k, int l)
 class PairTable {
  public:
   // Measurement i among the first `first` (the base triples'), j among all.
-  PairTable(const StopData& d, int first) : d_(&d), first_(first) {
+  PairTable(const StopData& d, int first) : d_(&d) {
     const std::size_t size = static_cast<std::size_t>(first * d.m * d.n * d.n);
     value_.resize(size);
     known_.assign(size, 0);
@@ -351,7 +347,6 @@ class PairTable {
   }
 
   const StopData* d_;
-  int first_;
   std::vector<Interval> value_;
   std::vector<char> known_;
 };
@@ -446,7 +441,6 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
               if (witnesses < d.need) start = DistanceBox::empty();
             }
             if (start.is_empty()) {
-              ++out.pruned_pairs;
               ++stats->bases_pruned;
               continue;
             }
@@ -456,7 +450,6 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
               DistanceBox root = start;
               const sivia::Verdict v = set.separate(root);
               if (v == sivia::Verdict::kOutside || root.is_empty()) {
-                ++out.evaluations;
                 ++stats->boxes_evaluated;
                 ++stats->bases_refuted;
                 budget->spend(1);
@@ -490,9 +483,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
             } else {
               paving = pave_base(set, d, witness, start, po);
             }
-            ++out.pavings;
             ++stats->bases_paved;
-            out.evaluations += paving.stats.boxes_evaluated;
             stats->boxes_evaluated += paving.stats.boxes_evaluated;
             stats->bisections += paving.stats.bisections;
             budget->spend(paving.stats.boxes_evaluated);
@@ -656,17 +647,9 @@ Candidate make_candidate(const Scene& scene, const StopData& d, const std::vecto
   }
   const Eigen::Vector3d start(c.r_hull[0].mid(), c.r_hull[1].mid(), c.r_hull[2].mid());
   Eigen::Vector3d r = start;
-  if (const auto polished = newton_distances(a, d2, start)) {
-    bool inside = true;
-    for (int k = 0; k < 3; ++k) {
-      const double slack = 1e-6 * (*polished)[k] + 1e-9;
-      inside = inside && c.r_hull[k].lo() - slack <= (*polished)[k] &&
-               (*polished)[k] <= c.r_hull[k].hi() + slack;
-    }
-    if (inside) {
-      r = *polished;
-      c.newton_converged = true;
-    }
+  if (const auto polished = newton_distances_in(a, d2, start, c.r_hull)) {
+    r = *polished;
+    c.newton_converged = true;
   }
   const Pose world_T_sensor =
       world_T_sensor_from_distances(beacon_triple(sub), dirs, c.association, r);
@@ -777,6 +760,33 @@ bool pair_reachable(const Interval& a, const Interval& d2, double range_min, dou
   const Interval most = max(max((Interval(2.0) - al) * sqr(lo), (Interval(2.0) - al) * sqr(hi)),
                             sqr(lo) + sqr(hi) - al * lo * hi);
   return least.lo() <= d2.hi() && most.hi() >= d2.lo();
+}
+
+void decide_status(LocateResult* result, bool incomplete, const std::string& why,
+                   const std::string& contradicted) {
+  const StopResult& last = result->stops.back();
+  const int last_stop = static_cast<int>(result->stops.size()) - 1;
+  if (incomplete) {
+    result->status = LocateStatus::kIncomplete;
+    result->message = why + "; the candidates of the stops listed (0 to " +
+                      std::to_string(last_stop) + ") are guaranteed supersets";
+  } else if (last.candidates.empty()) {
+    result->status = LocateStatus::kEmpty;
+    result->message = "no pose is consistent with the data at stop " + std::to_string(last_stop) +
+                      ": the measurements" + (last_stop > 0 ? " or the odometry" : "") +
+                      " contradict " + contradicted;
+  } else if (last.candidates.size() == 1) {
+    result->status = LocateStatus::kUnique;
+    result->world_T_vehicle = last.candidates[0].world_T_vehicle;
+    result->pose_stop = last_stop;
+    result->pose_candidate = 0;
+    if (!last.candidates[0].newton_converged) {
+      result->message =
+          "Newton-Raphson did not converge inside the candidate; the pose is that of its centre";
+    }
+  } else {
+    result->status = LocateStatus::kAmbiguous;
+  }
 }
 
 LocateResult locate_many(const Scene& scene, const LocateOptions& options,
@@ -908,29 +918,7 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
     result.stops.push_back(std::move(sr));
     if (incomplete) break;
   }
-  const StopResult& last = result.stops.back();
-  const int last_stop = static_cast<int>(result.stops.size()) - 1;
-  if (incomplete) {
-    result.status = LocateStatus::kIncomplete;
-    result.message = why + "; the candidates of the stops listed (0 to " +
-                     std::to_string(last_stop) + ") are guaranteed supersets";
-  } else if (last.candidates.empty()) {
-    result.status = LocateStatus::kEmpty;
-    result.message = "no pose is consistent with the data at stop " + std::to_string(last_stop) +
-                     ": the measurements" + (last_stop > 0 ? " or the odometry" : "") +
-                     " contradict the stated error bounds or the number of outliers";
-  } else if (last.candidates.size() == 1) {
-    result.status = LocateStatus::kUnique;
-    result.world_T_vehicle = last.candidates[0].world_T_vehicle;
-    result.pose_stop = last_stop;
-    result.pose_candidate = 0;
-    if (!last.candidates[0].newton_converged) {
-      result.message =
-          "Newton-Raphson did not converge inside the candidate; the pose is that of its centre";
-    }
-  } else {
-    result.status = LocateStatus::kAmbiguous;
-  }
+  decide_status(&result, incomplete, why, "the stated error bounds or the number of outliers");
   return result;
 }
 

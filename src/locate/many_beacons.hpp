@@ -8,6 +8,7 @@
 
 #include <array>
 #include <chrono>
+#include <string>
 #include <vector>
 
 #include "setloc/locate/locate.hpp"
@@ -28,6 +29,13 @@ Scene triple_scene(const Scene& scene, int stop, const std::array<int, 3>& k,
 // Whether beacons at squared distance [d2] can be seen at an angle whose 2 cos lies in [a] from
 // some point at distances within [range_min, range_max] of both (false: proven not; outward).
 bool pair_reachable(const Interval& a, const Interval& d2, double range_min, double range_max);
+
+// The status of a run from its last reported stop (and the result's pose when it is unique), the
+// same rule for both engines: incomplete when a limit cut a stop short (`why` says which), empty
+// when the last stop has no candidate (`contradicted` names what the data contradict), unique
+// with one, ambiguous with more.
+void decide_status(LocateResult* result, bool incomplete, const std::string& why,
+                   const std::string& contradicted);
 
 LocateResult locate_many(const Scene& scene, const LocateOptions& options,
                          std::chrono::steady_clock::time_point start);

@@ -91,4 +91,18 @@ std::optional<Eigen::Vector3d> newton_distances(const Eigen::Vector3d& a, const 
   return best;
 }
 
+std::optional<Eigen::Vector3d> newton_distances_in(const Eigen::Vector3d& a,
+                                                   const Eigen::Vector3d& d2,
+                                                   const Eigen::Vector3d& r0,
+                                                   const DistanceBox& hull) {
+  const auto polished = newton_distances(a, d2, r0);
+  if (!polished) return std::nullopt;
+  for (int k = 0; k < 3; ++k) {
+    const double slack = 1e-6 * (*polished)[k] + 1e-9;
+    if (!(hull[k].lo() - slack <= (*polished)[k] && (*polished)[k] <= hull[k].hi() + slack))
+      return std::nullopt;
+  }
+  return polished;
+}
+
 }  // namespace setloc

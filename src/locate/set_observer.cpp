@@ -194,17 +194,9 @@ Candidate make_candidate(const StopContext& ctx, const Association& m,
       seed_root ? *seed_root
                 : Eigen::Vector3d(comp.hull[0].mid(), comp.hull[1].mid(), comp.hull[2].mid());
   Eigen::Vector3d r = start;
-  if (const auto polished = newton_distances(a, ctx.d2_mid, start)) {
-    bool inside = true;
-    for (int k = 0; k < 3; ++k) {
-      const double slack = 1e-6 * (*polished)[k] + 1e-9;
-      inside = inside && comp.hull[k].lo() - slack <= (*polished)[k] &&
-               (*polished)[k] <= comp.hull[k].hi() + slack;
-    }
-    if (inside) {
-      r = *polished;
-      c.newton_converged = true;
-    }
+  if (const auto polished = newton_distances_in(a, ctx.d2_mid, start, comp.hull)) {
+    r = *polished;
+    c.newton_converged = true;
   }
   // Without convergence inside the component the pose is that of its centre.
   c.world_T_vehicle = world_T_vehicle(

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "setloc/locate/distance_box.hpp"
 #include "setloc/measurement.hpp"
 #include "setloc/scene.hpp"
 #include "setloc/se3.hpp"
@@ -40,6 +41,14 @@ struct NewtonOptions {
 std::optional<Eigen::Vector3d> newton_distances(const Eigen::Vector3d& a, const Eigen::Vector3d& d2,
                                                 Eigen::Vector3d r0,
                                                 const NewtonOptions& options = {});
+
+// newton_distances from r0, kept only when the root lies in `hull` (to within 1e-6 r + 1e-9, the
+// hull's bounds being outward-rounded): the polished distances of a candidate, or nothing when
+// Newton fails or leaves the candidate's box.
+std::optional<Eigen::Vector3d> newton_distances_in(const Eigen::Vector3d& a,
+                                                   const Eigen::Vector3d& d2,
+                                                   const Eigen::Vector3d& r0,
+                                                   const DistanceBox& hull);
 
 // g(r) and its Jacobian, in point arithmetic.
 Eigen::Vector3d distance_equations(const Eigen::Vector3d& r, const Eigen::Vector3d& d2);
