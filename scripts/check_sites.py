@@ -22,6 +22,7 @@ otherwise, 2 on unreadable input.
 """
 import argparse
 import collections
+import itertools
 import json
 import math
 import sys
@@ -57,11 +58,19 @@ def covers(c, t, position_only):
     return None
 
 
-def load(path):
+def lines(path):
+    """The JSON values of a JSON-lines file, one at a time (results can be gigabytes)."""
     try:
         with open(path) as f:
-            return [json.loads(line) for line in f if line.strip()]
-    except (OSError, ValueError) as e:
+            for number, line in enumerate(f, 1):
+                if not line.strip():
+                    continue
+                try:
+                    yield json.loads(line)
+                except ValueError as e:
+                    print(f"check_sites.py: {path}:{number}: {e}", file=sys.stderr)
+                    sys.exit(2)
+    except OSError as e:
         print(f"check_sites.py: {path}: {e}", file=sys.stderr)
         sys.exit(2)
 
@@ -73,15 +82,21 @@ def main():
     ap.add_argument("results")
     ap.add_argument("--position-only", action="store_true", help="check only the position box")
     a = ap.parse_args()
-    sites, truth, results = load(a.sites), load(a.truth), load(a.results)
     problems = []
-    if not len(sites) == len(truth) == len(results):
-        problems.append(f"line counts differ: {len(sites)} scenes, {len(truth)} truths, {len(results)} results")
     statuses = collections.Counter()
     checked = covered = errors = undecided = 0
+    counts = [0, 0, 0]  # scenes, truths, results
     per_stop, uncovered, why = [], [], collections.Counter()
-    for i in range(min(len(sites), len(truth), len(results))):
-        s, t, r = sites[i], truth[i], results[i]
+    end = object()
+    sites, truth, results = lines(a.sites), lines(a.truth), lines(a.results)
+    for i in itertools.count():
+        s, t, r = next(sites, end), next(truth, end), next(results, end)
+        for n, v in enumerate((s, t, r)):
+            counts[n] += v is not end
+        if s is end or t is end or r is end:
+            for n, rest in enumerate((sites, truth, results)):
+                counts[n] += sum(1 for _ in rest)
+            break
         if len(t["stops"]) != len(s["stops"]):
             problems.append(f"scene {i}: {len(s['stops'])} stops, truth has {len(t['stops'])}")
             continue
@@ -114,7 +129,9 @@ def main():
                 continue
             why.update(set(reasons) or {"no candidate"})
             uncovered.append((i, k, [c.get("association") for c in cands], reasons, ts))
-    print(f"scenes: {len(sites)} (truth {len(truth)}, results {len(results)})")
+    if not counts[0] == counts[1] == counts[2]:
+        problems.append(f"line counts differ: {counts[0]} scenes, {counts[1]} truths, {counts[2]} results")
+    print(f"scenes: {counts[0]} (truth {counts[1]}, results {counts[2]})")
     print(f"stops checked: {checked}, covered: {covered}, not covered: {len(uncovered)}"
           + (" (position only)" if a.position_only else ""))
     print(f"  of the covered, stops where a spurious direction of the truth was matched to an "
