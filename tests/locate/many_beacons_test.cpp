@@ -340,6 +340,45 @@ TEST(ManyBeacons, BadScenesNameTheirPath) {
   s = sim.scene;
   s.beacon_error = {0.1, 0.1};
   EXPECT_EQ(where(s), "beacon_error");
+  s = sim.scene;
+  while (static_cast<int>(s.beacons.size()) <= kMaxBeacons) {
+    const double k = static_cast<double>(s.beacons.size());
+    s.beacons.emplace_back(300.0 + 7.0 * k, 0.1 * k * k, 0.5 * k);  // on a parabola: none collinear
+  }
+  EXPECT_EQ(where(s), "beacons");
+  try {
+    validate(s);
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("64"), std::string::npos) << e.what();
+  }
+}
+
+// Four sure measurements of three beacons (M - q > N) cannot be of distinct beacons: the stop is
+// empty, and the recheck with the natural inclusion function says so too.
+TEST(ManyBeacons, MoreSureMeasurementsThanBeaconsIsProvenEmpty) {
+  std::mt19937_64 rng(31);
+  SiteOptions o;
+  o.beacons = 3;
+  o.measured = 3;
+  o.spurious = 0;
+  o.outliers = 0;
+  const SimulatedSite sim = simulate_site(o, &rng);
+  Scene s = sim.scene;
+  s.stops.resize(1);
+  s.stops[0].measurements.push_back(s.stops[0].measurements[0]);
+  s.stops[0].measurements.back().azimuth_deg += 40.0;
+  ASSERT_EQ(s.stops[0].measurements.size(), 4u);
+  s.outliers = 0;
+  LocateResult r = locate(s, LocateOptions{});
+  EXPECT_EQ(r.status, LocateStatus::kEmpty);
+  EXPECT_EQ(r.stats.empty_rechecked, 1u);
+  EXPECT_EQ(r.stats.empty_overturned, 0u);
+  s.outliers = 1;  // one of the four may be of no beacon: the truth is found again
+  r = locate(s, LocateOptions{});
+  ASSERT_FALSE(r.stops.empty());
+  bool in = false;
+  for (const Candidate& c : r.stops[0].candidates) in = in || covers(c, sim, 0);
+  EXPECT_TRUE(in);
 }
 
 }  // namespace
