@@ -1,7 +1,6 @@
 #include "cli/common.hpp"
 
 #include <tbb/global_control.h>
-#include <tbb/info.h>
 
 #include <cerrno>
 #include <cmath>
@@ -49,11 +48,11 @@ struct ThreadLimit::Impl {
   tbb::global_control control;
 };
 
-// With 0 the limit is every core TBB offers: made anyway, so that TBB's one-time
-// start (it loads its allocator; docs/benchmarks.md) happens here, not inside the first
-// paving, whose time the results report.
+// With 0 no limit is set: TBB's default is already every core it offers, and making the
+// control would start TBB (its scheduler, its allocator) in a process whose pavings may all stay
+// on one thread, as a single small scene's do (docs/benchmarks.md, "A fresh process").
 ThreadLimit::ThreadLimit(int threads)
-    : impl_(std::make_unique<Impl>(threads > 0 ? threads : tbb::info::default_concurrency())) {}
+    : impl_(threads > 0 ? std::make_unique<Impl>(threads) : nullptr) {}
 ThreadLimit::~ThreadLimit() = default;
 
 }  // namespace setloc::cli

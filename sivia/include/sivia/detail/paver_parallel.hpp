@@ -14,11 +14,14 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <new>
+#include <optional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -44,6 +47,22 @@ inline tbb::task_arena& shared_arena(int threads) {
   if (!arena) arena = std::make_unique<tbb::task_arena>(threads);
   return *arena;
 }
+
+// Cache-line aligned storage from the C++ heap, for the task records in place of TBB's default
+// allocator: a run on one thread then never calls into TBB, whose first call starts its
+// scheduler and loads its own allocator, a cost a small paving would report as its own
+// (docs/sivia.md). The same for the workers of a parallel run, which ETS pads to whole lines.
+template <class T>
+struct LineAligned {
+  using value_type = T;
+  static constexpr std::align_val_t kLine{128};  // two lines: adjacent-line prefetch
+  LineAligned() = default;
+  template <class U>
+  LineAligned(const LineAligned<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kLine)); }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kLine); }
+  friend bool operator==(const LineAligned&, const LineAligned&) { return true; }
+};
 
 // The Ctc of a run whose Test is a Separator: process() calls separate() instead of contract()
 // and test().
@@ -74,11 +93,12 @@ class PaverRun {
     const PavingBox<N> root{lattice_.initial(), Cell<N>::root()};
     tasks_.grow_by(1);
     if (threads_ == 1) {
-      run_subtree(workers_.local(), root, nullptr, 0);
+      run_subtree(solo_, root, nullptr, 0);
     } else {
+      workers_.emplace();
       shared_arena(threads_).execute([&] {
         tbb::task_group group;
-        group.run([&, root] { run_subtree(workers_.local(), root, &group, 0); });
+        group.run([&, root] { run_subtree(workers_->local(), root, &group, 0); });
         group.wait();
       });
     }
@@ -86,13 +106,13 @@ class PaverRun {
     p.lattice = lattice_;
     assemble(&p);
     PaverStats& s = p.stats;
-    for (Worker& w : workers_) {
+    for_each_worker([&s](Worker& w) {
       s.boxes_evaluated += w.evaluated;
       s.bisections += w.bisections;
       s.unprocessed += w.unprocessed;
       s.resolution_limited += w.resolution_limited;
       s.max_depth = std::max(s.max_depth, w.max_depth);
-    }
+    });
     s.threads = threads_;
     s.tasks = tasks_.size();
     s.termination = static_cast<Termination>(reason_.load());
@@ -119,6 +139,13 @@ class PaverRun {
     std::array<std::size_t, 3> begin{}, end{};
     std::vector<std::uint32_t> children;
   };
+
+  template <class F>
+  void for_each_worker(F f) {
+    f(solo_);
+    if (workers_)
+      for (Worker& w : *workers_) f(w);
+  }
 
   static std::array<std::vector<PavingBox<N>>*, 3> lists(Worker& w) {
     return {&w.inner, &w.boundary, &w.outside};
@@ -153,8 +180,9 @@ class PaverRun {
                             from.begin() + r.end[kind]);
         }
       }
-      for (Worker& w : workers_)
+      for_each_worker([](Worker& w) {
         for (auto* l : lists(w)) std::vector<PavingBox<N>>().swap(*l);
+      });
     }
     sort_boxes(lattice_, &p->outside);  // slabs of one cell come in no particular order
   }
@@ -268,7 +296,7 @@ class PaverRun {
     queued_.fetch_add(1, std::memory_order_relaxed);
     group->run([this, item, group, child] {
       queued_.fetch_sub(1, std::memory_order_relaxed);
-      run_subtree(workers_.local(), item, group, child);
+      run_subtree(workers_->local(), item, group, child);
     });
   }
 
@@ -392,8 +420,11 @@ class PaverRun {
   std::atomic<bool> stop_{false};
   std::atomic<int> reason_{static_cast<int>(Termination::kComplete)};
   std::atomic<int> queued_{0};
-  tbb::enumerable_thread_specific<Worker> workers_;
-  tbb::concurrent_vector<TaskRecord> tasks_;
+  // A run on one thread has one worker, solo_; a parallel run one per thread that joins it, in
+  // workers_, made when the run starts (making an ETS calls into TBB).
+  Worker solo_;
+  std::optional<tbb::enumerable_thread_specific<Worker, LineAligned<Worker>>> workers_;
+  tbb::concurrent_vector<TaskRecord, LineAligned<TaskRecord>> tasks_;
 };
 
 template <int N, class Test, class Ctc>
