@@ -1,6 +1,9 @@
 // The setloc command: parses arguments, calls the library, prints.
+#include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <iterator>
+#include <string_view>
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +19,9 @@
 #include "setloc/version.hpp"
 
 namespace {
+
+constexpr std::string_view kSubcommands[] = {"triangulate", "locate",  "import", "simulate2d",
+                                             "gdop",        "study3d", "help"};
 
 // The version and whether this build's floating-point assumptions hold: the
 // guarantee rests on them (setloc::interval_self_check).
@@ -55,20 +61,31 @@ int main(int argc, char** argv) {
          "Print the version and the result of the build's rounding self-check, then exit")
       ->trigger_on_parse();
 
+  // Only the subcommand the first argument names is built: each builds dozens of options, a
+  // good part of the start of a small run. Without such a name (no argument, --help, a typo)
+  // all are, so that help and errors list them all.
+  const std::string_view first = argc > 1 ? argv[1] : "";
+  const bool named =
+      std::find(std::begin(kSubcommands), std::end(kSubcommands), first) != std::end(kSubcommands);
+  const auto wanted = [&](std::string_view name) { return !named || first == name; };
+  auto parsed = [](const CLI::App* cmd) { return cmd != nullptr && cmd->parsed(); };
+
   TriangulateOptions triangulate;
-  CLI::App* triangulate_cmd = add_triangulate_command(app, &triangulate);
+  CLI::App* triangulate_cmd =
+      wanted("triangulate") ? add_triangulate_command(app, &triangulate) : nullptr;
   LocateCommandOptions locate;
-  CLI::App* locate_cmd = add_locate_command(app, &locate);
+  CLI::App* locate_cmd = wanted("locate") ? add_locate_command(app, &locate) : nullptr;
   ImportOptions import_options;
-  CLI::App* import_cmd = add_import_command(app, &import_options);
+  CLI::App* import_cmd = wanted("import") ? add_import_command(app, &import_options) : nullptr;
   Simulate2dOptions simulate2d;
-  CLI::App* simulate2d_cmd = add_simulate2d_command(app, &simulate2d);
+  CLI::App* simulate2d_cmd =
+      wanted("simulate2d") ? add_simulate2d_command(app, &simulate2d) : nullptr;
   GdopOptions gdop;
-  CLI::App* gdop_cmd = add_gdop_command(app, &gdop);
+  CLI::App* gdop_cmd = wanted("gdop") ? add_gdop_command(app, &gdop) : nullptr;
   Study3dOptions study3d;
-  CLI::App* study3d_cmd = add_study3d_command(app, &study3d);
+  CLI::App* study3d_cmd = wanted("study3d") ? add_study3d_command(app, &study3d) : nullptr;
   HelpOptions help;
-  CLI::App* help_cmd = add_help_command(app, &help);
+  CLI::App* help_cmd = wanted("help") ? add_help_command(app, &help) : nullptr;
 
   try {
     try {
@@ -82,13 +99,13 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "setloc: internal error: floating-point guarantee broken: %s\n", why);
       return kExitInternal;
     }
-    if (triangulate_cmd->parsed()) return run_triangulate(triangulate);
-    if (locate_cmd->parsed()) return run_locate(locate);
-    if (import_cmd->parsed()) return run_import(import_options);
-    if (simulate2d_cmd->parsed()) return run_simulate2d(simulate2d);
-    if (gdop_cmd->parsed()) return run_gdop(gdop);
-    if (study3d_cmd->parsed()) return run_study3d(study3d);
-    if (help_cmd->parsed()) return run_help(help);
+    if (parsed(triangulate_cmd)) return run_triangulate(triangulate);
+    if (parsed(locate_cmd)) return run_locate(locate);
+    if (parsed(import_cmd)) return run_import(import_options);
+    if (parsed(simulate2d_cmd)) return run_simulate2d(simulate2d);
+    if (parsed(gdop_cmd)) return run_gdop(gdop);
+    if (parsed(study3d_cmd)) return run_study3d(study3d);
+    if (parsed(help_cmd)) return run_help(help);
   } catch (const setloc::InvalidInput& e) {
     std::fprintf(stderr, "setloc: %s\n", e.what());
     return kExitBadInput;
