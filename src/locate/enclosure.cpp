@@ -29,7 +29,11 @@ IMatrix3 rotation_rpy(const Eigen::Vector3d& rpy_deg) {
 // The sensor position from |C - B_k| = r_k, in the beacon frame: x, y from differences of
 // squares, z from r1^2 - x^2 - y^2 with the sign opposite to det[u_m0, u_m1, u_m2] (the
 // tetrahedron keeps its orientation under a rotation). Intersected with *from_rotation; empty
-// when the box holds no real sensor position.
+// only when that is proven: z^2 < 0 over the whole box, or the two enclosures disjoint.
+//
+// An interval that went through an indeterminate form (0 * inf, a quotient by an interval
+// holding 0) comes out NaN, which the interval type does not tell from empty; such a coordinate
+// is never taken for a proof: it falls back to the other enclosure, or to |C - B1| <= r1.
 IVector3 trilaterate(const EnclosureFrames& f, const std::array<IVector3, 3>& u,
                      const DistanceBox& r, const IVector3& from_rotation) {
   const Interval r1sq = sqr(r[0]);
@@ -41,15 +45,34 @@ IVector3 trilaterate(const EnclosureFrames& f, const std::array<IVector3, 3>& u,
       (r1sq * (Interval(1.0) - ratio) + sqr(r[1]) * ratio - sqr(r[2]) + f.v3sq - ratio * f.d12sq) /
       (Interval(2.0) * f.q);
   const Interval z2 = r1sq - sqr(x) - sqr(y);
-  if (z2.hi() < 0.0) return IVector3::Constant(Interval::empty());
+  if (!z2.is_empty() && z2.hi() < 0.0) return IVector3::Constant(Interval::empty());
   const Interval zabs = sqrt(z2);
   const Interval orientation = u[0].cross(u[1]).dot(u[2]);
   Interval z = hull(zabs, -zabs);
   if (orientation.lo() > 0.0) z = -zabs;
   if (orientation.hi() < 0.0) z = zabs;
   const IVector3 c = f.b1 + f.world_R_beacons * IVector3(x, y, z);
-  return {intersect(c[0], from_rotation[0]), intersect(c[1], from_rotation[1]),
-          intersect(c[2], from_rotation[2])};
+  IVector3 out;
+  for (int i = 0; i < 3; ++i) {
+    const bool by_distances = !c[i].is_empty(), by_rotation = !from_rotation[i].is_empty();
+    if (by_distances && by_rotation) {
+      out[i] = intersect(c[i], from_rotation[i]);
+      if (out[i].is_empty()) return IVector3::Constant(Interval::empty());
+    } else if (by_distances) {
+      out[i] = c[i];
+    } else if (by_rotation) {
+      out[i] = from_rotation[i];
+    } else {
+      out[i] = f.b1[i] + Interval(-r[0].hi(), r[0].hi());
+    }
+  }
+  return out;
+}
+
+// A rotation's entries lie in [-1, 1]: an entry that came out NaN (see trilaterate) is that.
+Interval rotation_entry(const Interval& v) {
+  const Interval unit(-1.0, 1.0);
+  return v.is_empty() ? unit : intersect(v, unit);
 }
 
 Interval to_deg(const Interval& rad) { return rad * (Interval(180.0) / pi()); }
@@ -98,17 +121,14 @@ PoseEnclosure enclose_pose(const EnclosureFrames& f, const std::array<DirectionB
     p[k] = r[k] * u[k];
   }
   const IMatrix3 sensor_R_beacons = triangle_frame(p[0], p[1], p[2]);
-  const IMatrix3 world_R_sensor = f.world_R_beacons * sensor_R_beacons.transpose();
+  const IMatrix3 world_R_sensor =
+      (f.world_R_beacons * sensor_R_beacons.transpose()).unaryExpr(&rotation_entry);
   const IVector3 sensor_position = trilaterate(f, u, r, f.b1 - world_R_sensor * p[0]);
   PoseEnclosure e;
-  const Interval unit(-1.0, 1.0);
-  e.rotation = (world_R_sensor * f.sensor_R_vehicle).unaryExpr([&unit](const Interval& v) {
-    return intersect(v, unit);
-  });
+  e.rotation = (world_R_sensor * f.sensor_R_vehicle).unaryExpr(&rotation_entry);
   e.position = sensor_position + world_R_sensor * f.sensor_t_vehicle;
   e.sensor_position = sensor_position;
-  e.world_R_sensor =
-      world_R_sensor.unaryExpr([&unit](const Interval& v) { return intersect(v, unit); });
+  e.world_R_sensor = world_R_sensor;
   const IMatrix3& R = e.rotation;
   e.rpy_deg = {to_deg(atan2(R(2, 1), R(2, 2))), to_deg(asin(-R(2, 0))),
                to_deg(atan2(R(1, 0), R(0, 0)))};

@@ -192,6 +192,7 @@ class WitnessTest {
     if (r[0].width() > kWide || r[1].width() > kWide || r[2].width() > kWide)
       return sivia::Verdict::kUnknown;
     const PoseEnclosure e = enclose_pose(*f_, *dirs_, b_->assoc, r);
+    if (e.sensor_position[0].is_empty()) return sivia::Verdict::kOutside;  // proven: no pose
     // Cheap first: enough measurements with some beacon at all, each stopping at its first.
     int some = 0;
     const std::size_t others = b_->other_measurements.size();
@@ -499,6 +500,8 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
               for (const std::uint32_t bi : comp.members) {
                 const DistanceBox& box = paving.box(bi).box;
                 const PoseEnclosure e = enclose_pose(*frames, directions, assoc, box);
+                // Empty only when proven (enclosure.hpp): the box holds no pose of the base.
+                if (e.sensor_position[0].is_empty()) continue;
                 if (!maximal_extensions(compatibility(d, base, box, e), scene.outliers,
                                         kMaxExtensions, &extensions)) {
                   out.incomplete = true;

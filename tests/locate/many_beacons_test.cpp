@@ -151,6 +151,7 @@ bool covers(const Candidate& c, const SimulatedSite& sim, int stop, int* undecid
 struct SiteRun {
   int stops = 0, covered = 0, unique = 0, wrong_unique = 0, incomplete = 0;
   int spurious = 0, undecided = 0;  // the truth's spurious measurements; matched by its candidate
+  int unbounded = 0;                // candidates' sensor-position bounds that are NaN
 };
 
 SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool vary) {
@@ -190,6 +191,12 @@ SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool v
     }
     for (std::size_t s = 0; s < r.stops.size(); ++s) {
       ++out.stops;
+      // A box whose enclosure is proven empty holds no pose and makes no candidate; no other
+      // enclosure has a NaN bound (enclosure.hpp).
+      for (const Candidate& c : r.stops[s].candidates)
+        for (int i = 0; i < 3; ++i)
+          out.unbounded += std::isnan(c.enclosure.sensor_position[i].lo()) ||
+                           std::isnan(c.enclosure.sensor_position[i].hi());
       bool in = false;
       for (const Candidate& c : r.stops[s].candidates)
         in = in || covers(c, sim, static_cast<int>(s));
@@ -238,7 +245,8 @@ TEST(ManyBeacons, EightBeaconSitesWithASpuriousDirectionCoverTheTruthAtEveryStop
   EXPECT_EQ(r.covered, r.stops);
   EXPECT_EQ(r.incomplete, 0);
   EXPECT_EQ(r.wrong_unique, 0);
-  EXPECT_EQ(r.undecided, 0);                 // no spurious direction taken for a beacon here
+  EXPECT_EQ(r.undecided, 0);  // no spurious direction taken for a beacon here
+  EXPECT_EQ(r.unbounded, 0);
   EXPECT_GE(r.unique, scaled(60) * 9 / 10);  // three stops settle nearly every site
 }
 
@@ -251,6 +259,7 @@ TEST(ManyBeacons, MixedSitesTrackedAndUntrackedWithNearPassesCoverTheTruthAtEver
   // Near a beacon the boxes' directions are degrees wide: a spurious direction half a degree from
   // an unseen beacon may be matched to it. Rare, and never a measurement the truth matches.
   EXPECT_LE(r.undecided * 50, r.spurious + 50);
+  EXPECT_EQ(r.unbounded, 0);
   EXPECT_EQ(r.wrong_unique, 0);
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "setloc/locate/certificate.hpp"
@@ -200,6 +201,77 @@ TEST(PoseEnclosure, HoldsTheTruePoseForErrorsAnywhereInTheBounds) {
     std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
     EXPECT_LT(ratios[ratios.size() / 2], 2.0) << "median overestimation";
   }
+}
+
+// The edges of the enclosure: boxes reaching a beacon (r from 0), huge and unbounded boxes. Every
+// term is then at risk of 0 * inf or a quotient by an interval holding 0; the enclosure must
+// still hold the true pose, have no NaN bound, and be empty only on a box that holds no pose.
+TEST(PoseEnclosure, BoxesTouchingZeroHugeOrUnboundedHoldTheTruthAndAreNeverNaN) {
+  std::mt19937_64 rng(41);
+  SimulationOptions o;
+  const auto nan_free = [](const auto& m) {
+    for (int i = 0; i < m.size(); ++i)
+      if (std::isnan(m(i).lo()) || std::isnan(m(i).hi())) return false;
+    return true;
+  };
+  int checked = 0, empty_truth = 0, with_nan = 0, missed = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const SimulatedScene sim = simulate_scene(o, &rng);
+    const Scene& s = sim.scene;
+    const StopIntervals si = stop_intervals(s.stops[0], s);
+    const EnclosureFrames f = enclosure_frames(beacon_triple(s), s.sensor_in_vehicle);
+    const Eigen::Vector3d& r = sim.r[0];
+    const double inf = std::numeric_limits<double>::infinity();
+    const std::array<DistanceBox, 5> boxes = {
+        DistanceBox({Interval(0.0, r[0] + 1), Interval(r[1] - 0.05, r[1] + 0.05),
+                     Interval(r[2] - 0.05, r[2] + 0.05)}),
+        DistanceBox::filled(Interval(0.0, 500.0)),
+        DistanceBox({Interval(0.0, inf), Interval(r[1] - 0.05, r[1] + 0.05), Interval(0.0, inf)}),
+        DistanceBox::filled(Interval(0.0, inf)),
+        DistanceBox({Interval(r[0]), Interval(r[1]), Interval(r[2])})};  // a point box
+    for (const DistanceBox& box : boxes) {
+      const PoseEnclosure e = enclose_pose(f, si.directions, sim.association[0], box);
+      ++checked;
+      if (e.sensor_position[0].is_empty()) {
+        ++empty_truth;  // every box here holds the true distances: never proven empty
+        continue;
+      }
+      if (!nan_free(e.sensor_position) || !nan_free(e.position) || !nan_free(e.world_R_sensor) ||
+          !nan_free(e.rotation))
+        ++with_nan;
+      const Pose& truth = sim.world_T_vehicle[0];
+      for (int i = 0; i < 3; ++i) {
+        if (!e.position[i].contains(truth.translation()[i])) ++missed;
+        if (!e.sensor_position[i].contains(sim.world_T_sensor[0].translation()[i])) ++missed;
+        for (int j = 0; j < 3; ++j)
+          if (!e.rotation(i, j).contains(truth.rotation()(i, j))) ++missed;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 10000);
+  EXPECT_EQ(empty_truth, 0);
+  EXPECT_EQ(with_nan, 0);
+  EXPECT_EQ(missed, 0);
+}
+
+// A box far from every solution is proven empty: its distances admit no real trilateration.
+TEST(PoseEnclosure, ABoxWithNoRealTrilaterationIsEmpty) {
+  std::mt19937_64 rng(42);
+  SimulationOptions o;
+  int empty = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const SimulatedScene sim = simulate_scene(o, &rng);
+    const Scene& s = sim.scene;
+    const EnclosureFrames f = enclosure_frames(beacon_triple(s), s.sensor_in_vehicle);
+    // r1 far below the distance from B1 to B2 minus r2: |C - B1| + |C - B2| < |B1 - B2|.
+    const double d12 = (s.beacons[1] - s.beacons[0]).norm();
+    const DistanceBox box(
+        {Interval(0.1 * d12, 0.2 * d12), Interval(0.1 * d12, 0.2 * d12), Interval(1.0, 2.0 * d12)});
+    const PoseEnclosure e =
+        enclose_pose(f, stop_intervals(s.stops[0], s).directions, sim.association[0], box);
+    empty += e.sensor_position[0].is_empty();
+  }
+  EXPECT_EQ(empty, 200);
 }
 
 TEST(Certificate, ProvesUniquenessOnASmallBoxAroundAnIsolatedRoot) {

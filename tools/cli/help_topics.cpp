@@ -22,10 +22,12 @@ const Topic kTopics[] = {
      R"(setloc locate [OPTIONS] [SCENE.json|-]
 
 Finds every pose of the vehicle consistent with the directions (azimuth,
-elevation) of three look-alike beacons measured at each stop, within their
-error bounds (Bouvet & Garcia 2001). The answer is a set of candidates: one per
+elevation) of look-alike beacons measured at each stop, within their error
+bounds (Bouvet & Garcia 2001). The answer is a set of candidates: one per
 connected component of a guaranteed subpaving of the sensor-beacon distances,
 for each of the six ways the three measurements can be matched to the beacons.
+With more beacons (some unseen) and measurements (up to the scene's "outliers"
+of no beacon), each candidate also says which beacon every measurement is of.
 The odometry of each later stop prunes them; when one is left, its 6-DoF pose
 is given. Every pose consistent with the data lies in the candidates' boxes.
 

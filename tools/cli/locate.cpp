@@ -435,9 +435,10 @@ LocateOutput choose_output(const LocateCommandOptions& o, bool stdout_is_termina
 CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   auto* cmd = app.add_subcommand(
       "locate",
-      "Guaranteed 3-D initial pose from the azimuth/elevation of three indistinguishable\n"
-      "beacons (Bouvet & Garcia 2001): every pose consistent with the error bounds, as\n"
-      "candidates, pruned over the scene's stops until one remains. Input: a scene as JSON\n"
+      "Guaranteed 3-D initial pose from the azimuth/elevation of indistinguishable beacons\n"
+      "(three or more, some unseen, up to the scene's \"outliers\" directions of none;\n"
+      "Bouvet & Garcia 2001): every pose consistent with the error bounds, as candidates,\n"
+      "pruned over the scene's stops until one remains. Input: a scene as JSON\n"
       "(setloc help scene). Output: on a terminal a short summary; piped, or with --json,\n"
       "the JSON result (with --jsonl: one line per scene; setloc help output).\n"
       "Full description: docs/cli.md; works cited: docs/references.md.");
