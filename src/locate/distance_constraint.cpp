@@ -123,19 +123,25 @@ struct Range {
   bool empty() const { return !(lo <= hi); }
 };
 
-void add(Range* hull, double lo, double hi) {
+// Every value of the fast path is finite (no NaN): plain comparisons, not libm's fmin and fmax.
+#define SETLOC_HOT inline __attribute__((always_inline))
+
+SETLOC_HOT double min(double a, double b) { return b < a ? b : a; }
+SETLOC_HOT double max(double a, double b) { return b > a ? b : a; }
+
+SETLOC_HOT void add(Range* hull, double lo, double hi) {
   if (!(lo <= hi)) return;
   if (hull->empty()) {
     *hull = {lo, hi};
     return;
   }
-  hull->lo = std::fmin(hull->lo, lo);
-  hull->hi = std::fmax(hull->hi, hi);
+  hull->lo = min(hull->lo, lo);
+  hull->hi = max(hull->hi, hi);
 }
 
 // The range of h(t) = (t^2 + c^2 - D) / (c t) over t in [t1, t2] for the point
 // c > 0 and D in [d_lo, d_hi], as edge_range() for t, c > 0.
-Range edge_range(double c, double t1, double t2, double d_lo, double d_hi) {
+SETLOC_HOT Range edge_range(double c, double t1, double t2, double d_lo, double d_hi) {
   const double c2l = down_nonneg(c * c), c2h = up_nonneg(c * c);
   const auto h_lo = [&](double t) {  // at D = d_hi
     const double num = down(down_nonneg(down_nonneg(t * t) + c2l) - d_hi);
@@ -145,21 +151,27 @@ Range edge_range(double c, double t1, double t2, double d_lo, double d_hi) {
     const double num = up(up_nonneg(up_nonneg(t * t) + c2h) - d_lo);
     return num >= 0.0 ? up_nonneg(num / down_nonneg(c * t)) : up(num / up_nonneg(c * t));
   };
-  Range r{std::fmin(h_lo(t1), h_lo(t2)), std::fmax(h_hi(t1), h_hi(t2))};
+  Range r{min(h_lo(t1), h_lo(t2)), max(h_hi(t1), h_hi(t2))};
   // The interior minimum 2 sqrt(c^2 - D) / c at t = sqrt(c^2 - D), when c^2 > D.
   const double k_lo = down(c2l - d_hi), k_hi = up(c2h - d_hi);
   if (k_hi > 0.0) {
     const double root_lo = k_lo > 0.0 ? down_nonneg(std::sqrt(k_lo)) : 0.0;
     const double root_hi = up_nonneg(std::sqrt(k_hi));
-    if (root_lo <= t2 && t1 <= root_hi) r.lo = std::fmin(r.lo, down_nonneg(2.0 * root_lo / c));
+    if (root_lo <= t2 && t1 <= root_hi) r.lo = min(r.lo, down_nonneg(2.0 * root_lo / c));
   }
   return r;
 }
 
-bool edge_feasible(double c, const Interval& rj, const DistanceConstraint& k) {
-  const double d2 = k.d2.mid();
+// d2_mid: the midpoint of [d2] (the cheap test's point); a_lo_in, a_hi_in: DistanceProjection's.
+SETLOC_HOT bool edge_feasible(double c, const Interval& rj, const DistanceConstraint& k,
+                              double d2_mid, double a_lo_in, double a_hi_in) {
   for (double r : {rj.lo(), rj.hi(), rj.mid()}) {
-    const double g = (r * r + c * c - d2) / (c * r);
+    const double num = r * r + c * c - d2_mid, den = c * r;
+    // den >= 2^-400 is normal, so the product by a_lo_in rounds to at least a_lo den, and
+    // num >= it gives num / den >= a_lo and the same for its rounding (a_lo is a double): the
+    // point passes the division's test below; likewise at a_hi.
+    if (a_lo_in * den <= num && num <= a_hi_in * den) return true;
+    const double g = num / den;
     if (k.a.lo() <= g && g <= k.a.hi()) return true;
   }
   const Range g = edge_range(c, rj.lo(), rj.hi(), k.d2.lo(), k.d2.hi());
@@ -167,7 +179,8 @@ bool edge_feasible(double c, const Interval& rj, const DistanceConstraint& k) {
 }
 
 // The roots x in [x_lo, x_hi] of x^2 - A y x + y^2 - D = 0 for the points A, y, D.
-void add_edge_roots(double A, double D, double y, double x_lo, double x_hi, Range* hull) {
+SETLOC_HOT void add_edge_roots(double A, double D, double y, double x_lo, double x_hi,
+                               Range* hull) {
   const double ay_l = down(A * y), ay_h = up(A * y);
   double ay2_l, ay2_h;
   sivia::sqr_bounds(ay_l, ay_h, &ay2_l, &ay2_h);
@@ -180,29 +193,43 @@ void add_edge_roots(double A, double D, double y, double x_lo, double x_hi, Rang
   const double s_hi = up_nonneg(std::sqrt(disc_hi));
   const double plus_lo = down(down(ay_l + s_lo) * 0.5), plus_hi = up(up(ay_h + s_hi) * 0.5);
   const double minus_lo = down(down(ay_l - s_hi) * 0.5), minus_hi = up(up(ay_h - s_lo) * 0.5);
-  add(hull, std::fmax(plus_lo, x_lo), std::fmin(plus_hi, x_hi));
-  add(hull, std::fmax(minus_lo, x_lo), std::fmin(minus_hi, x_hi));
+  add(hull, max(plus_lo, x_lo), min(plus_hi, x_hi));
+  add(hull, max(minus_lo, x_lo), min(minus_hi, x_hi));
 }
 
-// The vertical tangent x* = 2 sqrt(D / (4 - A^2)), y* = A x* / 2 of the curve.
-void add_tangent(double A, double D, double x_lo, double x_hi, double y_lo, double y_hi,
-                 Range* hull) {
-  if (!(A > 0.0 && A < 2.0)) return;
+// The vertical tangent x* = 2 sqrt(D / (4 - A^2)), y* = A x* / 2 of the curve, as bounds; none
+// unless 0 < A < 2.
+using Tangent = DistanceProjection::Tangent;
+
+Tangent tangent(double A, double D) {
+  Tangent t{};
+  if (!(A > 0.0 && A < 2.0)) return t;
   const double q_lo = down(4.0 - up_nonneg(A * A)), q_hi = up(4.0 - down_nonneg(A * A));
   // 4 - A^2 > 0 for every double A < 2; a rounding that leaves no positive lower
   // bound leaves x* unbounded above.
-  const double xs_lo = 2.0 * down_nonneg(std::sqrt(down_nonneg(D / q_hi)));
-  const double xs_hi = q_lo > 0.0 ? 2.0 * up_nonneg(std::sqrt(up_nonneg(D / q_lo))) : detail::kInf;
-  const double ys_lo = down_nonneg(down_nonneg(A * xs_lo) * 0.5);
-  const double ys_hi = xs_hi == detail::kInf ? detail::kInf : up_nonneg(up_nonneg(A * xs_hi) * 0.5);
-  if (!(ys_lo <= y_hi && y_lo <= ys_hi)) return;
-  add(hull, std::fmax(xs_lo, x_lo), std::fmin(xs_hi, x_hi));
+  t.exists = true;
+  t.xs_lo = 2.0 * down_nonneg(std::sqrt(down_nonneg(D / q_hi)));
+  t.xs_hi = q_lo > 0.0 ? 2.0 * up_nonneg(std::sqrt(up_nonneg(D / q_lo))) : detail::kInf;
+  t.ys_lo = down_nonneg(down_nonneg(A * t.xs_lo) * 0.5);
+  t.ys_hi = t.xs_hi == detail::kInf ? detail::kInf : up_nonneg(up_nonneg(A * t.xs_hi) * 0.5);
+  return t;
 }
 
-bool applies(const Interval& ri, const Interval& rj, const DistanceConstraint& c) {
-  return ri.lo() >= kMin && ri.hi() <= kMaxBound && rj.lo() >= kMin && rj.hi() <= kMaxBound &&
-         c.d2.lo() >= kMinD2 && c.d2.hi() <= kMaxD2 && !c.a.is_empty();
+SETLOC_HOT void add_tangent(const Tangent& t, double x_lo, double x_hi, double y_lo, double y_hi,
+                            Range* hull) {
+  if (!t.exists || !(t.ys_lo <= y_hi && y_lo <= t.ys_hi)) return;
+  add(hull, max(t.xs_lo, x_lo), min(t.xs_hi, x_hi));
 }
+
+SETLOC_HOT bool box_applies(const Interval& ri, const Interval& rj) {
+  return ri.lo() >= kMin && ri.hi() <= kMaxBound && rj.lo() >= kMin && rj.hi() <= kMaxBound;
+}
+
+bool constraint_applies(const DistanceConstraint& c) {
+  return c.d2.lo() >= kMinD2 && c.d2.hi() <= kMaxD2 && !c.a.is_empty();
+}
+
+#undef SETLOC_HOT
 
 }  // namespace fast
 
@@ -240,24 +267,54 @@ Interval project_distance(const Interval& ri, const Interval& rj, const Distance
   return out;
 }
 
-Interval project_distance_fast(const Interval& ri, const Interval& rj,
-                               const DistanceConstraint& c) {
+DistanceProjection::DistanceProjection(const DistanceConstraint& c)
+    : c_(c),
+      fast_(fast::constraint_applies(c)),
+      a_lo_(std::fmax(c.a.lo(), -2.0)),
+      a_hi_(std::fmin(c.a.hi(), 2.0)),
+      d2_mid_(c.d2.is_empty() ? 0.0 : c.d2.mid()) {
+  if (fast_) {
+    // Within [a] by more than the rounding of a product a den (den normal, below 2^400):
+    // fl(a_lo_in den) >= a_lo den, fl(a_hi_in den) <= a_hi den.
+    const Interval margin_lo =
+        Interval(std::fabs(c.a.lo())) * Interval(0x1p-50) + Interval(0x1p-600);
+    const Interval margin_hi =
+        Interval(std::fabs(c.a.hi())) * Interval(0x1p-50) + Interval(0x1p-600);
+    a_lo_in_ = (Interval(c.a.lo()) + margin_lo).hi();
+    a_hi_in_ = (Interval(c.a.hi()) - margin_hi).lo();
+    tangent_hi_ = fast::tangent(a_hi_, c.d2.hi());
+    tangent_lo_ = fast::tangent(a_lo_, c.d2.lo());
+  }
+}
+
+bool DistanceProjection::fast_on(const DistanceBox& r) const {
+  if (!fast_) return false;
+  for (int k = 0; k < 3; ++k)
+    if (!(r[k].lo() >= fast::kMin && r[k].hi() <= fast::kMaxBound)) return false;
+  return true;
+}
+
+Interval DistanceProjection::operator()(const Interval& ri, const Interval& rj) const {
   if (ri.is_empty() || rj.is_empty()) return Interval::empty();
-  if (!fast::applies(ri, rj, c)) return project_distance(ri, rj, c);
-  const bool lo_ok = fast::edge_feasible(ri.lo(), rj, c);
-  const bool hi_ok = fast::edge_feasible(ri.hi(), rj, c);
+  if (!fast_ || !fast::box_applies(ri, rj)) return project_distance(ri, rj, c_);
+  const bool lo_ok = fast::edge_feasible(ri.lo(), rj, c_, d2_mid_, a_lo_in_, a_hi_in_);
+  const bool hi_ok = fast::edge_feasible(ri.hi(), rj, c_, d2_mid_, a_lo_in_, a_hi_in_);
   if (lo_ok && hi_ok) return ri;
   fast::Range out{detail::kInf, -detail::kInf};
   if (lo_ok) fast::add(&out, ri.lo(), ri.lo());
   if (hi_ok) fast::add(&out, ri.hi(), ri.hi());
-  const double a_lo = std::fmax(c.a.lo(), -2.0), a_hi = std::fmin(c.a.hi(), 2.0);
   for (double y : {rj.lo(), rj.hi()}) {
-    fast::add_edge_roots(a_hi, c.d2.hi(), y, ri.lo(), ri.hi(), &out);
-    fast::add_edge_roots(a_lo, c.d2.lo(), y, ri.lo(), ri.hi(), &out);
+    fast::add_edge_roots(a_hi_, c_.d2.hi(), y, ri.lo(), ri.hi(), &out);
+    fast::add_edge_roots(a_lo_, c_.d2.lo(), y, ri.lo(), ri.hi(), &out);
   }
-  fast::add_tangent(a_hi, c.d2.hi(), ri.lo(), ri.hi(), rj.lo(), rj.hi(), &out);
-  fast::add_tangent(a_lo, c.d2.lo(), ri.lo(), ri.hi(), rj.lo(), rj.hi(), &out);
+  fast::add_tangent(tangent_hi_, ri.lo(), ri.hi(), rj.lo(), rj.hi(), &out);
+  fast::add_tangent(tangent_lo_, ri.lo(), ri.hi(), rj.lo(), rj.hi(), &out);
   return out.empty() ? Interval::empty() : Interval(out.lo, out.hi);
+}
+
+Interval project_distance_fast(const Interval& ri, const Interval& rj,
+                               const DistanceConstraint& c) {
+  return DistanceProjection(c)(ri, rj);
 }
 
 }  // namespace setloc

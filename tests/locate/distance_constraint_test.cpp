@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -137,6 +138,33 @@ TEST(DistanceConstraint, FastProjectionAgreesWithTheCoreWithinUlps) {
   }
   EXPECT_EQ(differ, 0) << "of " << cases;
   EXPECT_LT(worst, 1e-12);
+  EXPECT_GT(contracted, 20000);
+}
+
+// DistanceSet skips a fast projection whose inputs are unchanged since it last ran: that relies on
+// p(p(x, y), y) == p(x, y) bit for bit in the fast domain (also with d^2 an interval).
+TEST(DistanceConstraint, FastProjectionIsIdempotentForAFixedOtherDistance) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int contracted = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    RandomCase c = random_case(rng);
+    if (trial % 2 == 1)
+      c.c.d2 = Interval(c.c.d2.lo() * (1.0 - 1e-3 * u(rng)), c.c.d2.hi() * (1.0 + 1e-3 * u(rng)));
+    const DistanceProjection p(c.c);
+    ASSERT_TRUE(p.fast_on(DistanceBox(std::array<Interval, 3>{c.ri, c.rj, c.rj})));
+    for (const bool swap : {false, true}) {
+      const Interval& x = swap ? c.rj : c.ri;
+      const Interval& y = swap ? c.ri : c.rj;
+      const Interval once = p(x, y);
+      ASSERT_EQ(once, project_distance_fast(x, y, c.c));
+      if (once.is_empty()) continue;
+      if (!(once == x)) ++contracted;
+      const Interval twice = p(once, y);
+      ASSERT_EQ(twice.lo(), once.lo()) << "trial " << trial;
+      ASSERT_EQ(twice.hi(), once.hi()) << "trial " << trial;
+    }
+  }
   EXPECT_GT(contracted, 20000);
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "setloc/interval.hpp"
+#include "setloc/locate/distance_box.hpp"
 
 namespace setloc {
 
@@ -27,5 +28,37 @@ Interval project_distance(const Interval& ri, const Interval& rj, const Distance
 // same candidates, each bound rounded outward; within a few ulps of it);
 // elsewhere project_distance() itself.
 Interval project_distance_fast(const Interval& ri, const Interval& rj, const DistanceConstraint& c);
+
+// project_distance_fast() for one constraint, with what depends on the constraint alone computed
+// once: [a] within [-2, 2], the midpoint of [d2] and the vertical tangents of the two boundary
+// curves. The results are those of project_distance_fast(), bit for bit.
+class DistanceProjection {
+ public:
+  DistanceProjection() = default;  // of no constraint: every projection is empty
+  explicit DistanceProjection(const DistanceConstraint& c);
+
+  // project_distance_fast(ri, rj, c).
+  Interval operator()(const Interval& ri, const Interval& rj) const;
+
+  // Whether every projection among the distances of r takes the fast steps. There, for a fixed
+  // [rj], a projection is idempotent: p(p(ri, rj), rj) == p(ri, rj), bit for bit (each of its
+  // candidates depends on [rj] and lies within its result).
+  bool fast_on(const DistanceBox& r) const;
+
+  // The tangent x* = 2 sqrt(D / (4 - A^2)), y* = A x* / 2 of one curve, as outward bounds.
+  struct Tangent {
+    bool exists = false;  // 0 < A < 2
+    double xs_lo = 0.0, xs_hi = 0.0, ys_lo = 0.0, ys_hi = 0.0;
+  };
+
+ private:
+  DistanceConstraint c_{Interval::empty(), Interval::empty()};
+  bool fast_ = false;  // [d2] and [a] allow the fast steps
+  double a_lo_ = 0.0, a_hi_ = 0.0, d2_mid_ = 0.0;
+  // Bounds inside [a] by a margin that covers a product's rounding: the cheap test of a point
+  // compares g's numerator with a_lo_in_ and a_hi_in_ times its denominator, no division.
+  double a_lo_in_ = 0.0, a_hi_in_ = 0.0;
+  Tangent tangent_hi_, tangent_lo_;  // the curves g = a_hi at d2_hi and g = a_lo at d2_lo
+};
 
 }  // namespace setloc
