@@ -175,6 +175,7 @@ DistanceSet::DistanceSet(const IVector3& a, const IVector3& d2, Projection proje
     : projection_(projection) {
   for (int p = 0; p < 3; ++p) {
     constraints_[p] = {intersect(a[p], Interval(-2.0, 2.0)), d2[p]};
+    projections_[p] = DistanceProjection(constraints_[p]);
     rings_[p] = make_ring(kBeaconPairs[p][0], kBeaconPairs[p][1], a[p], d2[p]);
   }
 }
@@ -186,20 +187,32 @@ Verdict DistanceSet::test(const DistanceBox& r) const {
 
 // Boxes touching 0 (a sensor next to a beacon) or beyond the fast range: the exact projection of
 // each equation on both of its variables (distance_constraint.cpp, which takes r = 0 as a limit),
-// until no width shrinks by more than 10% (at most 4 rounds).
-void DistanceSet::contract_exact(DistanceBox& r) const {
+// until no width shrinks by more than 10% (at most 4 rounds). Where the projections take the fast
+// steps they are idempotent for fixed inputs, so one whose two distances are unchanged since it
+// last ran is skipped: it would return its input.
+void DistanceSet::contract_exact(DistanceBox& r, const std::array<bool, 3>& held) const {
+  const bool skip_unchanged =
+      projections_[0].fast_on(r) && projections_[1].fast_on(r) && projections_[2].fast_on(r);
+  std::array<unsigned, 3> changes{};              // of each distance so far
+  std::array<std::array<unsigned, 2>, 6> ran_at;  // changes of (u, v) when each projection ran
+  for (auto& at : ran_at) at = {~0u, ~0u};
   for (int round = 0; round < 4; ++round) {
     bool shrunk = false;
     for (int p = 0; p < 3; ++p) {
+      if (held[p]) continue;
       const int i = kBeaconPairs[p][0], j = kBeaconPairs[p][1];
       for (int side = 0; side < 2; ++side) {
         const int u = side ? j : i, v = side ? i : j;
+        std::array<unsigned, 2>& at = ran_at[2 * p + side];
+        if (skip_unchanged && at[0] == changes[u] && at[1] == changes[v]) continue;
         const Interval before = r[u];
-        r[u] = project_distance_fast(r[u], r[v], constraints_[p]);
+        r[u] = projections_[p](r[u], r[v]);
         if (r[u].is_empty()) {
           r = DistanceBox::empty();
           return;
         }
+        if (!(r[u] == before)) ++changes[u];
+        at = {changes[u], changes[v]};
         if (r[u].width() < 0.9 * before.width()) shrunk = true;
       }
     }
@@ -213,16 +226,19 @@ void DistanceSet::contract(DistanceBox& r) const {
     contract_exact(r);
     return;
   }
-  for (const Ring& q : rings_) {
+  std::array<bool, 3> held{};
+  for (int n = 0; n < 3; ++n) {
+    const Ring& q = rings_[n];
     if (!q.ellipses) continue;
     const Squares s(r[q.i], r[q.j]);
-    if (ring_holds(q, s)) continue;
+    held[n] = ring_holds(q, s);
+    if (held[n]) continue;
     if (!project_ring(q, s, &r[q.i], &r[q.j])) {
       r = DistanceBox::empty();
       return;
     }
   }
-  if (projection_ == Projection::kRingThenExact && !r.is_empty()) contract_exact(r);
+  if (projection_ == Projection::kRingThenExact && !r.is_empty()) contract_exact(r, held);
 }
 
 Verdict DistanceSet::separate(DistanceBox& r) const {
@@ -243,9 +259,9 @@ Verdict DistanceSet::separate(DistanceBox& r) const {
   }
   const Verdict v = fast_verdict(rings_, r, held);
   if (v != Verdict::kUnknown || projection_ == Projection::kRing) return v;
-  contract_exact(r);
+  contract_exact(r, held);
   if (r.is_empty()) return Verdict::kOutside;
-  return fast_box(r) ? fast_verdict(rings_, r, {}) : core_verdict(rings_, r);
+  return fast_box(r) ? fast_verdict(rings_, r, held) : core_verdict(rings_, r);
 }
 
 Verdict NaturalDistanceTest::test(const DistanceBox& r) const {

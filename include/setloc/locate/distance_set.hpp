@@ -73,10 +73,13 @@ class DistanceSet {
   };
 
  private:
-  void contract_exact(DistanceBox& r) const;
+  // held[p]: pair p's ring holds a box that contains r, so every point of r satisfies the pair
+  // and its exact projections would return their input: they are skipped.
+  void contract_exact(DistanceBox& r, const std::array<bool, 3>& held = {}) const;
 
   Projection projection_;
   std::array<DistanceConstraint, 3> constraints_;
+  std::array<DistanceProjection, 3> projections_;
   std::array<Ring, 3> rings_;
 };
 
