@@ -259,8 +259,10 @@ Verdict DistanceSet::separate(DistanceBox& r) const {
   }
   const Verdict v = fast_verdict(rings_, r, held);
   if (v != Verdict::kUnknown || projection_ == Projection::kRing) return v;
+  const DistanceBox ringed = r;
   contract_exact(r, held);
   if (r.is_empty()) return Verdict::kOutside;
+  if (r == ringed) return Verdict::kUnknown;  // the same box, the same verdict
   return fast_box(r) ? fast_verdict(rings_, r, held) : core_verdict(rings_, r);
 }
 
