@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "budget.hpp"
 #include "prediction.hpp"
 #include "setloc/locate/certificate.hpp"
 #include "setloc/locate/distance_set.hpp"
@@ -274,37 +275,6 @@ constexpr std::size_t kMaxExtensions = 4096;
 // Boxes kept with their matchings and enclosures (about 500 bytes each), whole stop: beyond,
 // incomplete (memory stays near 100 MB).
 constexpr std::size_t kMaxStoredBoxes = 200'000;
-
-class Budget {
- public:
-  Budget(const LocateOptions& o, Clock::time_point start)
-      : remaining_(o.max_boxes),
-        deadline_(start + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(o.deadline_seconds))) {}
-  sivia::PaverOptions paver_options(const LocateOptions& o, PavingMethod method) const {
-    sivia::PaverOptions p;
-    p.mode = method == PavingMethod::kBisect ? sivia::Mode::kBisect : sivia::Mode::kContract;
-    p.epsilon = o.epsilon;
-    p.threads = o.threads > 1 ? o.threads : 1;
-    p.max_evaluations = std::max<std::uint64_t>(remaining_, 1);
-    p.max_boxes = std::max<std::size_t>(remaining_, 1);
-    p.deadline = deadline_;
-    return p;
-  }
-  void spend(std::uint64_t evaluations) {
-    remaining_ = evaluations >= remaining_ ? 0 : remaining_ - evaluations;
-  }
-  // The reason the run must stop, or null.
-  const char* exhausted() const {
-    if (remaining_ == 0) return "the evaluation limit";
-    if (Clock::now() >= deadline_) return "the deadline";
-    return nullptr;
-  }
-
- private:
-  std::uint64_t remaining_;
-  Clock::time_point deadline_;
-};
 
 // [a] of a pair of measurements taken as beacons k and l, within [-2, 2], with target_error each
 // direction within its target angle (from the nearest distance the reach allows) of the measured.
@@ -795,7 +765,7 @@ void decide_status(LocateResult* result, bool incomplete, const std::string& why
 LocateResult locate_many(const Scene& scene, const LocateOptions& options,
                          Clock::time_point start) {
   LocateResult result;
-  Budget budget(options, start);
+  Budget budget(options, start, /*adaptive=*/false);
   LocateStats& stats = result.stats;
   bool incomplete = false;
   std::string why;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "budget.hpp"
 #include "prediction.hpp"
 #include "setloc/locate/distance_set.hpp"
 #include "setloc/locate/target_error.hpp"
@@ -49,39 +50,7 @@ StopContext stop_context(const Scene& scene, int stop) {
   return c;
 }
 
-// The paving budget shared by every set inversion of a run, and the thread
-// count of each paving. With threads = 0 (all cores), a run paves on one
-// thread until one of them has needed more than kParallelFrom evaluations:
-// below that, starting workers costs more than they save (docs/benchmarks.md),
-// and the pavings are the same for any thread count.
-class Budget {
- public:
-  Budget(const LocateOptions& o, Clock::time_point start)
-      : remaining_(o.max_boxes),
-        deadline_(start + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(o.deadline_seconds))) {}
-  sivia::PaverOptions paver_options(const LocateOptions& o) const {
-    sivia::PaverOptions p;
-    p.mode = o.method == PavingMethod::kContract ? sivia::Mode::kContract : sivia::Mode::kBisect;
-    p.epsilon = o.epsilon;
-    p.threads = o.threads != 0 ? o.threads : parallel_ ? 0 : 1;
-    p.max_evaluations = std::max<std::uint64_t>(remaining_, 1);
-    p.max_boxes = std::max<std::size_t>(remaining_, 1);
-    p.deadline = deadline_;
-    return p;
-  }
-  void spend(std::uint64_t evaluations) {
-    remaining_ = evaluations >= remaining_ ? 0 : remaining_ - evaluations;
-    if (evaluations > kParallelFrom) parallel_ = true;
-  }
-  bool exhausted() const { return remaining_ == 0 || Clock::now() >= deadline_; }
-
- private:
-  static constexpr std::uint64_t kParallelFrom = 20'000;
-  std::uint64_t remaining_;
-  Clock::time_point deadline_;
-  bool parallel_ = false;
-};
+using locate_detail::Budget;
 
 struct PavedSet {
   sivia::Paving<3> paving;
@@ -113,7 +82,7 @@ PavedSet pave_association(const StopContext& ctx, const Association& m, const Di
                           const std::vector<DistanceBox>* predicted, const LocateOptions& options,
                           Budget* budget, LocateStats* stats) {
   const DistanceSet set(ctx.intervals.for_association(m), ctx.d2);
-  const sivia::PaverOptions po = budget->paver_options(options);
+  const sivia::PaverOptions po = budget->paver_options(options, options.method);
   sivia::Paving<3> paving;
   if (ctx.scene->target_error != 0.0) {
     // Each box against [a] widened for its own distances (target_error.hpp); hc4 has no
@@ -296,7 +265,10 @@ struct SetObserver::Impl {
   std::string why;
 
   Impl(const Scene& s, const LocateOptions& o, Clock::time_point start)
-      : scene(&s), options(o), budget(o, start), range(locate_detail::range_box(s)) {
+      : scene(&s),
+        options(o),
+        budget(o, start, /*adaptive=*/true),
+        range(locate_detail::range_box(s)) {
     ctx.stop = -1;
   }
 

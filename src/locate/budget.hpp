@@ -1,0 +1,60 @@
+// The paving budget of one locate() call, shared by every set inversion of the run: the
+// evaluation limit (LocateOptions::max_boxes), the deadline, and the thread count each paving
+// gets. Private to the engine.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+
+#include "setloc/locate/locate.hpp"
+#include "sivia/paver.hpp"
+
+namespace setloc::locate_detail {
+
+class Budget {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  // With threads = 0 (all cores) and `adaptive`, a run paves on one thread until one of its
+  // pavings has needed more than kParallelFrom evaluations: below that, starting workers costs
+  // more than they save (docs/benchmarks.md), and the pavings are the same for any thread
+  // count. Without `adaptive` (many small pavings), threads = 0 is one thread.
+  Budget(const LocateOptions& o, Clock::time_point start, bool adaptive)
+      : remaining_(o.max_boxes),
+        deadline_(start + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(o.deadline_seconds))),
+        adaptive_(adaptive) {}
+
+  sivia::PaverOptions paver_options(const LocateOptions& o, PavingMethod method) const {
+    sivia::PaverOptions p;
+    p.mode = method == PavingMethod::kBisect ? sivia::Mode::kBisect : sivia::Mode::kContract;
+    p.epsilon = o.epsilon;
+    p.threads = o.threads != 0 ? o.threads : adaptive_ && parallel_ ? 0 : 1;
+    p.max_evaluations = std::max<std::uint64_t>(remaining_, 1);
+    p.max_boxes = std::max<std::size_t>(remaining_, 1);
+    p.deadline = deadline_;
+    return p;
+  }
+
+  void spend(std::uint64_t evaluations) {
+    remaining_ = evaluations >= remaining_ ? 0 : remaining_ - evaluations;
+    if (evaluations > kParallelFrom) parallel_ = true;
+  }
+
+  // The limit the run has reached, or null.
+  const char* exhausted() const {
+    if (remaining_ == 0) return "the evaluation limit";
+    if (Clock::now() >= deadline_) return "the deadline";
+    return nullptr;
+  }
+
+ private:
+  static constexpr std::uint64_t kParallelFrom = 20'000;
+  std::uint64_t remaining_;
+  Clock::time_point deadline_;
+  bool adaptive_;
+  bool parallel_ = false;
+};
+
+}  // namespace setloc::locate_detail
