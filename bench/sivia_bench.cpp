@@ -4,10 +4,15 @@
 // distances lie in the paving. Results and the command: docs/sivia.md.
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
+#include "setloc/interval_matrix.hpp"
 #include "setloc/locate/distance_set.hpp"
+#include "setloc/measurement.hpp"
 #include "setloc/simulation.hpp"
 #include "sivia/components.hpp"
 #include "sivia/contractor.hpp"
@@ -38,11 +43,14 @@ struct Problem {
   Box<3> initial = Box<3>::filled(Interval(1.0, 200.0));
 };
 
+std::array<Eigen::Vector3d, 3> problem_beacons() {
+  return {Eigen::Vector3d(48.0, 3.0, 16.0), Eigen::Vector3d(52.0, 17.0, -7.0),
+          Eigen::Vector3d(46.0, -14.0, -9.0)};
+}
+
 const Problem& problem() {
   static const Problem p = [] {
-    const std::array<Eigen::Vector3d, 3> beacons = {Eigen::Vector3d(48.0, 3.0, 16.0),
-                                                    Eigen::Vector3d(52.0, 17.0, -7.0),
-                                                    Eigen::Vector3d(46.0, -14.0, -9.0)};
+    const std::array<Eigen::Vector3d, 3> beacons = problem_beacons();
     std::mt19937_64 rng(20240601);
     Problem q;
     q.scene = simulate_stop(beacons, Pose(), 100.0, ErrorDraw::kUniform, &rng);
@@ -50,6 +58,38 @@ const Problem& problem() {
     return q;
   }();
   return p;
+}
+
+// The association as issue 14 measured Codac 2's SepInverse on it (outer volume 0.386 at
+// epsilon 0.1): the same three beacons, the errors of seed 20240601 drawn within 99.9 % of
+// +-100" on each azimuth and elevation, and [a] as the natural form of eq. 5 over the direction
+// intervals (looser than measurement.cpp's, so its set is larger than problem()'s).
+DistanceSet issue_set() {
+  const std::array<Eigen::Vector3d, 3> beacons = problem_beacons();
+  std::mt19937_64 rng(20240601);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Interval error = arcsec_to_rad(Interval(-100.0, 100.0));
+  const double arcsec = 0.999 * pi().mid() / 648000.0;
+  std::array<Interval, 3> cl, sl, cs, ss;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d& b = beacons[k];
+    const double lambda = std::atan2(b.y(), b.x()) + 100.0 * arcsec * unit(rng);
+    const double sigma = std::atan(b.z() / b.head<2>().norm()) + 100.0 * arcsec * unit(rng);
+    const Interval l = Interval(lambda) + error, e = Interval(sigma) + error;
+    cl[k] = cos(l);
+    sl[k] = sin(l);
+    cs[k] = cos(e);
+    ss[k] = sin(e);
+  }
+  IVector3 a, d2;
+  for (int n = 0; n < 3; ++n) {
+    const int i = kBeaconPairs[n][0], j = kBeaconPairs[n][1];
+    a[n] = Interval(2.0) *
+           (cs[i] * cl[i] * cs[j] * cl[j] + cs[i] * sl[i] * cs[j] * sl[j] + ss[i] * ss[j]);
+    d2[n] = Interval(0.0);
+    for (int c = 0; c < 3; ++c) d2[n] += sqr(Interval(beacons[i][c]) - Interval(beacons[j][c]));
+  }
+  return DistanceSet(a, d2);
 }
 
 Paving<3> pave_cosine_law(int variant, double epsilon, int threads) {
@@ -75,6 +115,8 @@ void report(benchmark::State& state, const Paving<3>& p, std::uint64_t evaluatio
   state.counters["evals"] = static_cast<double>(p.stats.boxes_evaluated);
   state.counters["inner"] = static_cast<double>(p.inner.size());
   state.counters["boundary"] = static_cast<double>(p.boundary.size());
+  state.counters["inner_volume"] = volume(p.inner);
+  state.counters["outer_volume"] = volume(p.inner) + volume(p.boundary);
   state.counters["truth_covered"] =
       contains(p.inner, problem().truth) || contains(p.boundary, problem().truth) ? 1 : 0;
   state.counters["evals_per_s"] =
@@ -120,6 +162,37 @@ BENCHMARK(BM_CosineLaw)
     ->Args({kSeparator, 5, 2})
     ->Args({kRingOnly, 100, 1})
     ->Args({kRingOnly, 10, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Tightness at epsilon 0.1 on the association issue 14 measured Codac on (issue_set), the
+// engine's separator (arg 1) against the ring alone (arg 0): outer_volume beside the evaluations.
+void BM_IssueTightness(benchmark::State& state) {
+  static const DistanceSet engine = issue_set();
+  static const DistanceSet ring = [] {
+    const DistanceSet s = issue_set();
+    IVector3 a, d2;
+    for (int n = 0; n < 3; ++n) {
+      a[n] = s.constraints()[n].a;
+      d2[n] = s.constraints()[n].d2;
+    }
+    return DistanceSet(a, d2, DistanceSet::Projection::kRing);
+  }();
+  PaverOptions o;
+  o.epsilon = 0.1;
+  o.threads = 1;
+  std::uint64_t evaluations = 0;
+  Paving<3> last;
+  for (auto _ : state) {
+    last = pave_separated(state.range(0) ? engine : ring, problem().initial, o);
+    evaluations += last.stats.boxes_evaluated;
+  }
+  report(state, last, evaluations);
+}
+BENCHMARK(BM_IssueTightness)
+    ->ArgNames({"engine"})
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
