@@ -1,11 +1,18 @@
 // The setloc command: parses arguments, calls the library, prints.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <iterator>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
+
+#if defined(__linux__) && defined(__GLIBC__)
+#include <malloc.h>
+#include <sys/mman.h>
+#endif
 
 #include "cli/exit_codes.hpp"
 #include "cli/gdop_map.hpp"
@@ -39,10 +46,35 @@ int print_version() {
   return setloc::cli::kExitInternal;
 }
 
+// The first write to a fresh 4 KiB page is a page fault, and on some virtual machines (this
+// project's CI among them) a fault costs about 12 us, while populating the same pages in one
+// madvise(MADV_POPULATE_WRITE) costs about 1 us each. A run of `locate` on a small scene
+// otherwise faults 60-110 heap pages in one by one. So the heap's first kWarmHeap bytes are
+// populated at once and kept: allocations below kMmapThreshold come from the heap, and its top
+// is not given back while below kTrimThreshold. Where the call is unknown (Linux before 5.14,
+// other systems) nothing changes but the two thresholds. Figures: docs/benchmarks.md.
+void warm_heap() {
+#if defined(__linux__) && defined(__GLIBC__) && defined(MADV_POPULATE_WRITE)
+  constexpr std::size_t kWarmHeap = std::size_t{512} << 10;
+  constexpr int kMmapThreshold = 1 << 20, kTrimThreshold = 4 << 20;
+  if (mallopt(M_MMAP_THRESHOLD, kMmapThreshold) != 1) return;
+  if (mallopt(M_TRIM_THRESHOLD, kTrimThreshold) != 1) return;
+  void* block = std::malloc(kWarmHeap);
+  if (block == nullptr) return;
+  constexpr std::uintptr_t kPage = 4096;
+  const auto at = reinterpret_cast<std::uintptr_t>(block);
+  const std::uintptr_t begin = (at + kPage - 1) & ~(kPage - 1);
+  const std::uintptr_t end = (at + kWarmHeap) & ~(kPage - 1);
+  (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);  // advice
+  std::free(block);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace setloc::cli;
+  warm_heap();
   CLI::App app{
       "setloc: guaranteed localization of vehicles from beacon angles.\n"
       "Exit codes: 0 success, 2 unusable input or arguments, 3 resource limit hit\n"
