@@ -47,11 +47,11 @@ EnclosureFrames enclosure_frames(const std::array<Eigen::Vector3d, 3>& beacons,
                                  const Mounting& mounting,
                                  const BeaconUncertainty& uncertainty = {});
 
-// The sensor position is empty only when the box is proven to hold no pose (no real solution of
-// the trilateration, or the rotation's and the distances' positions disjoint); a part that went
-// through an indeterminate form is bounded instead (a rotation entry by [-1, 1], the position by
-// the other estimate or |C - B1| <= r1), never NaN.
-
+// Every pose of association m with distances in r and directions in the boxes (the file's
+// first comment). The sensor position is empty only when the box is proven to hold no pose (no
+// real solution of the trilateration, or the rotation's and the distances' positions disjoint);
+// a part that went through an indeterminate form is bounded instead (a rotation entry by
+// [-1, 1], the position by the other estimate or |C - B1| <= r1), never NaN.
 PoseEnclosure enclose_pose(const EnclosureFrames& frames,
                            const std::array<DirectionBox, 3>& directions, const Association& m,
                            const DistanceBox& r);
