@@ -494,7 +494,6 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
 }
 
 int run_locate(const LocateCommandOptions& options) {
-  const ThreadLimit limit(options.engine.threads);
   if (!options.recording.site.empty()) {
     if (options.jsonl) throw InvalidInput("--site: reads one recording, not with --jsonl");
     std::vector<std::string> warnings;
@@ -516,8 +515,13 @@ int run_locate(const LocateCommandOptions& options) {
   const std::string name = display_name(options.input);
   if (options.jsonl) {
     if (!options.picture.empty()) throw InvalidInput("--picture: not available with --jsonl");
+    // The scenes run in parallel on TBB's workers: the limit holds them to --threads.
+    const ThreadLimit limit(options.engine.threads);
     return run_jsonl(options, in.get(), name);
   }
+  // One scene: the engine gets the thread count itself (LocateOptions::threads, a task arena of
+  // that size when a paving goes parallel), and a run on one thread never starts TBB, which a
+  // global limit would (docs/benchmarks.md, "A fresh process").
   return run_single(options, in.get(), name);
 }
 
