@@ -44,13 +44,15 @@ class Lattice {
  public:
   static constexpr int kMaxLevels = kMaxCellDepth * N;
 
-  Lattice() : Lattice(Box<N>::filled(Interval(0.0, 1.0))) {}
+  // The tree of [0, 1]^N, built once (a default Paving holds one, and most are overwritten).
+  Lattice() : Lattice(unit()) {}
   explicit Lattice(const Box<N>& initial, double ratio = 0.5) : x0_(initial), ratio_(ratio) {
     if (initial.is_empty() || !initial.is_bounded())
       throw InvalidInput("sivia::Lattice", "the initial box must be non-empty and bounded");
     if (!(ratio > 0.0 && ratio < 1.0))
       throw InvalidInput("sivia::Lattice", "the bisection ratio must lie in (0, 1)");
-    for (int d = 0; d <= kMaxCellDepth + 1; ++d) inv_pow2_[d] = std::ldexp(1.0, -d);
+    inv_pow2_[0] = 1.0;
+    for (int d = 1; d <= kMaxCellDepth + 1; ++d) inv_pow2_[d] = 0.5 * inv_pow2_[d - 1];  // exact
     for (int k = 0; k < N; ++k) {
       lo0_[k] = initial[k].lo();
       hi0_[k] = initial[k].hi();
@@ -194,6 +196,11 @@ class Lattice {
     return v < hi0_[k] ? v : hi0_[k];
   }
   double cut_of(double lo, double hi) const { return std::clamp(lo + ratio_ * (hi - lo), lo, hi); }
+
+  static const Lattice& unit() {
+    static const Lattice u(Box<N>::filled(Interval(0.0, 1.0)));
+    return u;
+  }
 
   Box<N> x0_;
   double ratio_;
