@@ -4,6 +4,7 @@
 
 #include <Eigen/LU>
 
+#include "setloc/interval_matrix.hpp"
 #include "setloc/locate/pose.hpp"
 #include "setloc/measurement.hpp"
 
@@ -60,9 +61,11 @@ Step krawczyk_step(const IVector3& x, const IVector3& a, const IVector3& d2, IVe
     const Interval mi(m[kBeaconPairs[p][0]]), mj(m[kBeaconPairs[p][1]]);
     f[p] = (sqr(mi) + sqr(mj) - d2[p]) / (mi * mj) - a[p];
   }
-  const IMatrix3 Yi = Y->cast<Interval>();
+  // Y is a point matrix: its products take point_times(), the bounds of Y.cast<Interval>() * ...
+  // bit for bit.
   const IVector3 mi = ivector(m);
-  *k = mi - Yi * f + (IMatrix3::Identity() - Yi * interval_jacobian(x, d2)) * (x - mi);
+  *k = mi - point_times(*Y, f) +
+       (IMatrix3::Identity() - point_times(*Y, interval_jacobian(x, d2))) * (x - mi);
   bool inside = true, disjoint = false;
   for (int r = 0; r < 3; ++r) {
     if (!(*k)[r].interior_subset_of(x[r])) inside = false;
@@ -77,7 +80,7 @@ Step krawczyk_step(const IVector3& x, const IVector3& a, const IVector3& d2, IVe
 bool jacobian_regular(const IVector3& x, const IVector3& d2) {
   const auto Y = preconditioner(x, d2);
   if (!Y) return false;
-  const IMatrix3 E = IMatrix3::Identity() - Y->cast<Interval>() * interval_jacobian(x, d2);
+  const IMatrix3 E = IMatrix3::Identity() - point_times(*Y, interval_jacobian(x, d2));
   for (int r = 0; r < 3; ++r) {
     Interval row_sum(0.0);
     for (int c = 0; c < 3; ++c) row_sum += Interval(E(r, c).mag());

@@ -6,8 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
+#include <vector>
 
 namespace setloc {
 namespace {
@@ -91,6 +95,61 @@ TEST(IntervalMatrix, PointOperandsGiveTheExactResultOrItsNeighbours) {
       EXPECT_LE(y[i].width(), 16 * std::numeric_limits<double>::epsilon() * 3.0);
     }
   }
+}
+
+// scale() and point_times() against Interval(y) * v and Eigen's product of Y.cast<Interval>(),
+// bit for bit: every sign of y and of the bounds, zeros of both signs, infinite bounds, empty
+// and NaN, and seeded matrices.
+TEST(IntervalMatrix, PointTimesIsEigensProductBitForBit) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<double> ys = {0.0,     -0.0,  1.0,    -1.0, 0.1,  -3.7e10, 5e-320,
+                                  -5e-320, 1e308, -1e308, inf,  -inf, nan};
+  const std::vector<Interval> vs = {
+      Interval(0.0),          Interval(-0.0, 0.0),       Interval(0.0, 2.5),   Interval(-2.5, 0.0),
+      Interval(-1.0, 3.0),    Interval(1.0, 3.0),        Interval(-3.0, -1.0), Interval(0.7),
+      Interval(-inf, 1.0),    Interval(-1.0, inf),       Interval(0.0, inf),   Interval::entire(),
+      Interval(1e308, 1e308), Interval(-4e-320, 3e-320), Interval::empty()};
+  const auto same = [](const Interval& a, const Interval& b) {
+    if (a.is_empty() || b.is_empty()) return a.is_empty() && b.is_empty();
+    return std::bit_cast<std::uint64_t>(a.lo()) == std::bit_cast<std::uint64_t>(b.lo()) &&
+           std::bit_cast<std::uint64_t>(a.hi()) == std::bit_cast<std::uint64_t>(b.hi());
+  };
+  for (const double y : ys)
+    for (const Interval& v : vs)
+      EXPECT_TRUE(same(scale(y, v), Interval(y) * v)) << y << " times " << v;
+
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> kind(0, 9);
+  auto value = [&]() {
+    const int k = kind(rng);
+    if (k == 0) return 0.0;
+    if (k == 1) return -0.0;
+    return std::ldexp(u(rng), kind(rng) * 30 - 150);
+  };
+  int compared = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Eigen::Matrix3d Y;
+    IMatrix3 M;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        Y(i, j) = value();
+        double a = value(), b = value();
+        if (a > b) std::swap(a, b);
+        M(i, j) = kind(rng) == 0 ? Interval(a) : Interval(a, b);
+      }
+    const IMatrix3 fast = point_times(Y, M);
+    const IMatrix3 eigen = Y.cast<Interval>() * M;
+    const IVector3 fast_v = point_times(Y, IVector3(M.col(0)));
+    const IVector3 eigen_v = Y.cast<Interval>() * IVector3(M.col(0));
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_TRUE(same(fast_v[i], eigen_v[i])) << trial;
+      for (int j = 0; j < 3; ++j) EXPECT_TRUE(same(fast(i, j), eigen(i, j))) << trial;
+    }
+    ++compared;
+  }
+  EXPECT_EQ(compared, 20000);
 }
 
 TEST(IntervalMatrix, IdentityZeroAndDecimalsByName) {

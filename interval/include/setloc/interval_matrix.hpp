@@ -6,6 +6,8 @@
 // enclosures.
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -57,6 +59,31 @@ inline IVector3 normalized(const IVector3& v) {
   const Interval n = sqrt(squared_norm(v));
   const Interval unit(-1.0, 1.0);
   return {intersect(v[0] / n, unit), intersect(v[1] / n, unit), intersect(v[2] / n, unit)};
+}
+
+// y [v] for a point y: the bounds of Interval(y) * v, bit for bit (the same rounded products of
+// the same operands, Boost's case for a degenerate factor), without the sign cases a product of
+// two intervals goes through. Empty when v is, or y is NaN; [0, 0] when y or v is zero.
+inline Interval scale(double y, const Interval& v) {
+  if (std::isnan(y) || v.is_empty()) return Interval::empty();
+  if (y == 0.0 || (v.lo() == 0.0 && v.hi() == 0.0)) return Interval(0.0);
+  if (y > 0.0) return {detail::next_down(y * v.lo()), detail::next_up(y * v.hi())};
+  return {detail::next_down(y * v.hi()), detail::next_up(y * v.lo())};
+}
+
+// Y [v] and Y [M] for a point matrix Y: Y.cast<Interval>() * v and * M bit for bit (each
+// coefficient the sum Eigen forms, p0 + (p1 + p2), of products by scale()), at a fraction of
+// their cost. The Krawczyk test's preconditioned products (certificate.cpp).
+inline IVector3 point_times(const Eigen::Matrix3d& Y, const IVector3& v) {
+  IVector3 out;
+  for (int r = 0; r < 3; ++r)
+    out[r] = scale(Y(r, 0), v[0]) + (scale(Y(r, 1), v[1]) + scale(Y(r, 2), v[2]));
+  return out;
+}
+inline IMatrix3 point_times(const Eigen::Matrix3d& Y, const IMatrix3& M) {
+  IMatrix3 out;
+  for (int c = 0; c < 3; ++c) out.col(c) = point_times(Y, IVector3(M.col(c)));
+  return out;
 }
 
 // Whether every coefficient of m holds the matching coefficient of x.
