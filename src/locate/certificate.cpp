@@ -44,11 +44,12 @@ std::optional<Eigen::Matrix3d> preconditioner(const IVector3& x, const IVector3&
 
 // J([x]) of g (pose.hpp, distance_jacobian) in interval arithmetic.
 IMatrix3 interval_jacobian(const IVector3& x, const IVector3& d2) {
+  const Interval x2[3] = {sqr(x[0]), sqr(x[1]), sqr(x[2])};  // each square once
   IMatrix3 J = IMatrix3::Zero();
   for (int p = 0; p < 3; ++p) {
     const int i = kBeaconPairs[p][0], j = kBeaconPairs[p][1];
-    J(p, i) = (sqr(x[i]) - sqr(x[j]) + d2[p]) / (sqr(x[i]) * x[j]);
-    J(p, j) = (sqr(x[j]) - sqr(x[i]) + d2[p]) / (sqr(x[j]) * x[i]);
+    J(p, i) = (x2[i] - x2[j] + d2[p]) / (x2[i] * x[j]);
+    J(p, j) = (x2[j] - x2[i] + d2[p]) / (x2[j] * x[i]);
   }
   return J;
 }
