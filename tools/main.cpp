@@ -46,13 +46,13 @@ int print_version() {
   return setloc::cli::kExitInternal;
 }
 
-// The first write to a fresh 4 KiB page is a page fault, and on some virtual machines (this
-// project's CI among them) a fault costs about 12 us, while populating the same pages in one
-// madvise(MADV_POPULATE_WRITE) costs about 1 us each. A run of `locate` on a small scene
-// otherwise faults 60-110 heap pages in one by one. So the heap's first kWarmHeap bytes are
-// populated at once and kept: allocations below kMmapThreshold come from the heap, and its top
-// is not given back while below kTrimThreshold. Where the call is unknown (Linux before 5.14,
-// other systems) nothing changes but the two thresholds. Figures: docs/benchmarks.md.
+// The first write to a fresh 4 KiB page is a page fault, dear on some virtual machines (this
+// project's CI among them), while populating many pages in one madvise(MADV_POPULATE_WRITE) is
+// cheap per page; a small `locate` would otherwise fault its heap in page by page. So the
+// heap's first kWarmHeap bytes are populated at once and kept: allocations below
+// kMmapThreshold come from the heap, and its top is not given back while below kTrimThreshold.
+// Where the call is unknown (Linux before 5.14) the advice fails and nothing changes but the two
+// thresholds. Figures: docs/benchmarks.md, "A fresh process on a quiet machine".
 void warm_heap() {
 #if defined(__linux__) && defined(__GLIBC__) && defined(MADV_POPULATE_WRITE)
   constexpr std::size_t kWarmHeap = std::size_t{512} << 10;

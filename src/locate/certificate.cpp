@@ -32,7 +32,7 @@ Eigen::Vector3d mid(const IVector3& x) { return {x[0].mid(), x[1].mid(), x[2].mi
 
 // Y ~ J(mid [x])^-1 in point arithmetic (any Y keeps the test sound: every zero in [x] lies in
 // K([x]) for every Y, and K([x]) inside [x] makes Y regular); none when singular. The cofactor
-// form of the 3 x 3 inverse, not an LU factorisation: a tenth of its cost.
+// form of the 3 x 3 inverse, cheaper than an LU factorisation.
 std::optional<Eigen::Matrix3d> preconditioner(const IVector3& x, const IVector3& d2) {
   const Eigen::Matrix3d J = distance_jacobian(mid(x), mid(d2));
   Eigen::Matrix3d Y;

@@ -72,8 +72,8 @@ inline Interval scale(double y, const Interval& v) {
 }
 
 // Y [v] and Y [M] for a point matrix Y: Y.cast<Interval>() * v and * M bit for bit (each
-// coefficient the sum Eigen forms, p0 + (p1 + p2), of products by scale()), at a fraction of
-// their cost. The Krawczyk test's preconditioned products (certificate.cpp).
+// coefficient the sum Eigen forms, p0 + (p1 + p2), of products by scale()). The Krawczyk
+// test's preconditioned products (certificate.cpp).
 inline IVector3 point_times(const Eigen::Matrix3d& Y, const IVector3& v) {
   IVector3 out;
   for (int r = 0; r < 3; ++r)
