@@ -139,43 +139,54 @@ SETLOC_HOT void add(Range* hull, double lo, double hi) {
   hull->hi = max(hull->hi, hi);
 }
 
-// The range of h(t) = (t^2 + c^2 - D) / (c t) over t in [t1, t2] for the point
-// c > 0 and D in [d_lo, d_hi], as edge_range() for t, c > 0.
-SETLOC_HOT Range edge_range(double c, double t1, double t2, double d_lo, double d_hi) {
-  const double c2l = down_nonneg(c * c), c2h = up_nonneg(c * c);
+// One end of the range of h(t) = (t^2 + c^2 - D) / (c t) over t in [t1, t2], for the point c > 0
+// and D in [d_lo, d_hi], as edge_range() gives it for t, c > 0: h decreases in D, is convex in t
+// (so its maximum is at an end point) and its minimum is at an end point or, when c^2 > D, at
+// t = sqrt(c^2 - D), where it is 2 sqrt(c^2 - D) / c.
+SETLOC_HOT double edge_min(double c, double t1, double t2, double d_hi) {
+  const double c2l = down_nonneg(c * c);
   const auto h_lo = [&](double t) {  // at D = d_hi
     const double num = down(down_nonneg(down_nonneg(t * t) + c2l) - d_hi);
     return num >= 0.0 ? down_nonneg(num / up_nonneg(c * t)) : down(num / down_nonneg(c * t));
   };
+  double lo = min(h_lo(t1), h_lo(t2));
+  const double k_lo = down(c2l - d_hi), k_hi = up(up_nonneg(c * c) - d_hi);
+  if (k_hi > 0.0) {
+    const double root_lo = k_lo > 0.0 ? down_nonneg(std::sqrt(k_lo)) : 0.0;
+    const double root_hi = up_nonneg(std::sqrt(k_hi));
+    if (root_lo <= t2 && t1 <= root_hi) lo = min(lo, down_nonneg(2.0 * root_lo / c));
+  }
+  return lo;
+}
+
+SETLOC_HOT double edge_max(double c, double t1, double t2, double d_lo) {
+  const double c2h = up_nonneg(c * c);
   const auto h_hi = [&](double t) {  // at D = d_lo
     const double num = up(up_nonneg(up_nonneg(t * t) + c2h) - d_lo);
     return num >= 0.0 ? up_nonneg(num / down_nonneg(c * t)) : up(num / up_nonneg(c * t));
   };
-  Range r{min(h_lo(t1), h_lo(t2)), max(h_hi(t1), h_hi(t2))};
-  // The interior minimum 2 sqrt(c^2 - D) / c at t = sqrt(c^2 - D), when c^2 > D.
-  const double k_lo = down(c2l - d_hi), k_hi = up(c2h - d_hi);
-  if (k_hi > 0.0) {
-    const double root_lo = k_lo > 0.0 ? down_nonneg(std::sqrt(k_lo)) : 0.0;
-    const double root_hi = up_nonneg(std::sqrt(k_hi));
-    if (root_lo <= t2 && t1 <= root_hi) r.lo = min(r.lo, down_nonneg(2.0 * root_lo / c));
-  }
-  return r;
+  return max(h_hi(t1), h_hi(t2));
 }
 
-// d2_mid: the midpoint of [d2] (the cheap test's point); a_lo_in, a_hi_in: DistanceProjection's.
+// d2_mid: the midpoint of [d2] (the sample points' D); a_lo_in, a_hi_in: DistanceProjection's.
+// "Yes" is always safe, so the sample points are classified in plain doubles: a point whose g
+// falls inside [a] answers yes, and so do two points on either side of [a], since h is
+// continuous for t > 0 and takes every value between them at D = d2_mid. Only when every sample
+// lies on one side does a "no" need proof, and then only that side's end of the rigorous range.
 SETLOC_HOT bool edge_feasible(double c, const Interval& rj, const DistanceConstraint& k,
                               double d2_mid, double a_lo_in, double a_hi_in) {
+  bool below = false, above = false;
   for (double r : {rj.lo(), rj.hi(), rj.mid()}) {
     const double num = r * r + c * c - d2_mid, den = c * r;
-    // den >= 2^-400 is normal, so the product by a_lo_in rounds to at least a_lo den, and
-    // num >= it gives num / den >= a_lo and the same for its rounding (a_lo is a double): the
-    // point passes the division's test below; likewise at a_hi.
-    if (a_lo_in * den <= num && num <= a_hi_in * den) return true;
-    const double g = num / den;
-    if (k.a.lo() <= g && g <= k.a.hi()) return true;
+    const bool is_below = num < a_lo_in * den;
+    const bool is_above = num > a_hi_in * den;
+    if (!is_below && !is_above) return true;
+    below = below || is_below;
+    above = above || is_above;
+    if (below && above) return true;
   }
-  const Range g = edge_range(c, rj.lo(), rj.hi(), k.d2.lo(), k.d2.hi());
-  return g.lo <= k.a.hi() && k.a.lo() <= g.hi;
+  return above ? edge_min(c, rj.lo(), rj.hi(), k.d2.hi()) <= k.a.hi()
+               : edge_max(c, rj.lo(), rj.hi(), k.d2.lo()) >= k.a.lo();
 }
 
 // The roots x in [x_lo, x_hi] of x^2 - A y x + y^2 - D = 0 for the points A, y, D.

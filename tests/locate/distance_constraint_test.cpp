@@ -174,13 +174,14 @@ TEST(DistanceConstraint, ProjectionOfABoxWithoutSolutionsIsEmpty) {
   EXPECT_TRUE(project_distance(Interval(99.0, 101.0), Interval(99.0, 101.0), c).is_empty());
 }
 
-TEST(DistanceConstraint, ProjectionIsTightOnAThinSolutionCurve) {
-  // Point a: the feasible set is a curve; the projection must come close to
-  // the extreme r_i of the curve inside the box (within 1e-6 relative).
+// Point a (no angle error): the feasible set is a curve, every sample point of an edge misses
+// [a], and the fast projection's margins around [a] cross (a_lo_in > a_hi_in). The projection
+// must still come close to the extreme r_i of the curve inside the box (within 1e-6 relative).
+TEST_P(ProjectionOf, IsTightOnAThinSolutionCurve) {
   const double d = 30.0;
   const DistanceConstraint c{Interval(1.2), sqr(Interval(d))};
   const Interval ri(10.0, 200.0), rj(20.0, 21.0);
-  const Interval p = project_distance(ri, rj, c);
+  const Interval p = GetParam()(ri, rj, c);
   double lo = INFINITY, hi = -INFINITY;
   for (int s = 0; s <= 100000; ++s) {
     const double y = 20.0 + s * 1e-5;
