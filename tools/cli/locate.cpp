@@ -68,9 +68,9 @@ void add_covariance(const PoseWithCovariance& p, json* pose) {
   for (int i = 0; i < 6; ++i) {
     json row = json::array();
     for (int k = 0; k < 6; ++k) row.push_back(C(i, k));
-    rows.push_back(row);
+    rows.push_back(std::move(row));
   }
-  (*pose)["covariance"] = rows;
+  (*pose)["covariance"] = std::move(rows);
   (*pose)["covariance_from"] = to_string(p.covariance.from);
   (*pose)["ros"] = {{"frame", "world"},
                     {"position", vec_json(p.world_T_vehicle.translation())},
@@ -80,18 +80,18 @@ void add_covariance(const PoseWithCovariance& p, json* pose) {
 
 // world_T_vehicle with the distances and the association it was computed for, and its
 // covariance when there is one.
-json pose_json(const Pose& world_T_vehicle, const json& r, const json& m,
+json pose_json(const Pose& world_T_vehicle, json r, json m,
                const std::optional<PoseCovariance>& covariance = std::nullopt) {
   const Eigen::Matrix3d& R = world_T_vehicle.rotation();
   const Eigen::Quaterniond q = world_T_vehicle.quaternion();
   json rot = json::array();
   for (int i = 0; i < 3; ++i) rot.push_back(json::array({R(i, 0), R(i, 1), R(i, 2)}));
   json j = {{"position", vec_json(world_T_vehicle.translation())},
-            {"rotation", rot},
+            {"rotation", std::move(rot)},
             {"rpy_deg", vec_json(world_T_vehicle.rpy_deg())},
             {"quaternion", json::array({q.w(), q.x(), q.y(), q.z()})},
-            {"r", r},
-            {"association", m}};
+            {"r", std::move(r)},
+            {"association", std::move(m)}};
   if (covariance) add_covariance({world_T_vehicle, *covariance}, &j);
   return j;
 }
@@ -374,7 +374,7 @@ json result_to_json(const LocateResult& r) {
   for (const StopResult& s : r.stops) {
     json cands = json::array();
     for (const Candidate& c : s.candidates) cands.push_back(candidate_json(c));
-    json js = {{"boxes", s.boxes}, {"candidates", cands}};
+    json js = {{"boxes", s.boxes}, {"candidates", std::move(cands)}};
     if (s.planar) {
       js["planar"] = true;
       json fixes = json::array();
@@ -385,14 +385,14 @@ json result_to_json(const LocateResult& r) {
           jf["pose"] = pose_json(f.world_T_vehicle, vec_json(f.r), association_json(f.association));
           jf["reliability"] = f.reliability;
         }
-        fixes.push_back(jf);
+        fixes.push_back(std::move(jf));
       }
-      js["planar_fixes"] = fixes;
+      js["planar_fixes"] = std::move(fixes);
     }
-    stops.push_back(js);
+    stops.push_back(std::move(js));
   }
   json j = {{"status", to_string(r.status)},
-            {"stops", stops},
+            {"stops", std::move(stops)},
             {"stats",
              {{"boxes_evaluated", r.stats.boxes_evaluated},
               {"bisections", r.stats.bisections},
