@@ -116,7 +116,10 @@ bool exists_for_every_a(const IVector3& x, const IVector3& a, const IVector3& d2
       const Step st = krawczyk_step(xh, ah, d2, &k);
       if (st == Step::kInside) ok = true;
       if (st == Step::kDisjoint) return false;
-      xh = intersect(k, xh);
+      const IVector3 next = intersect(k, xh);
+      // A step on the same box gives the same K: the iterations left would repeat this one.
+      if (!ok && next == xh) break;
+      xh = next;
     }
     if (!ok && !exists_for_every_a(xh, ah, d2, depth - 1)) return false;
   }
