@@ -152,8 +152,8 @@ SETLOC_HOT double edge_min(double c, double t1, double t2, double d_hi) {
   double lo = min(h_lo(t1), h_lo(t2));
   const double k_lo = down(c2l - d_hi), k_hi = up(up_nonneg(c * c) - d_hi);
   if (k_hi > 0.0) {
-    const double root_lo = k_lo > 0.0 ? down_nonneg(std::sqrt(k_lo)) : 0.0;
-    const double root_hi = up_nonneg(std::sqrt(k_hi));
+    const double root_lo = k_lo > 0.0 ? down_nonneg(sivia::sqrt_rn(k_lo)) : 0.0;
+    const double root_hi = up_nonneg(sivia::sqrt_rn(k_hi));
     if (root_lo <= t2 && t1 <= root_hi) lo = min(lo, down_nonneg(2.0 * root_lo / c));
   }
   return lo;
@@ -200,8 +200,8 @@ SETLOC_HOT void add_edge_roots(double A, double D, double y, double x_lo, double
   const double disc_lo = down(down(ay2_l - 4.0 * y2_h) + 4.0 * D);
   const double disc_hi = up(up(ay2_h - 4.0 * y2_l) + 4.0 * D);
   if (disc_hi < 0.0) return;
-  const double s_lo = disc_lo > 0.0 ? down_nonneg(std::sqrt(disc_lo)) : 0.0;
-  const double s_hi = up_nonneg(std::sqrt(disc_hi));
+  const double s_lo = disc_lo > 0.0 ? down_nonneg(sivia::sqrt_rn(disc_lo)) : 0.0;
+  const double s_hi = up_nonneg(sivia::sqrt_rn(disc_hi));
   const double plus_lo = down(down(ay_l + s_lo) * 0.5), plus_hi = up(up(ay_h + s_hi) * 0.5);
   const double minus_lo = down(down(ay_l - s_hi) * 0.5), minus_hi = up(up(ay_h - s_lo) * 0.5);
   add(hull, max(plus_lo, x_lo), min(plus_hi, x_hi));
@@ -219,8 +219,8 @@ Tangent tangent(double A, double D) {
   // 4 - A^2 > 0 for every double A < 2; a rounding that leaves no positive lower
   // bound leaves x* unbounded above.
   t.exists = true;
-  t.xs_lo = 2.0 * down_nonneg(std::sqrt(down_nonneg(D / q_hi)));
-  t.xs_hi = q_lo > 0.0 ? 2.0 * up_nonneg(std::sqrt(up_nonneg(D / q_lo))) : detail::kInf;
+  t.xs_lo = 2.0 * down_nonneg(sivia::sqrt_rn(down_nonneg(D / q_hi)));
+  t.xs_hi = q_lo > 0.0 ? 2.0 * up_nonneg(sivia::sqrt_rn(up_nonneg(D / q_lo))) : detail::kInf;
   t.ys_lo = down_nonneg(down_nonneg(A * t.xs_lo) * 0.5);
   t.ys_hi = t.xs_hi == detail::kInf ? detail::kInf : up_nonneg(up_nonneg(A * t.xs_hi) * 0.5);
   return t;

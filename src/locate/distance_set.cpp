@@ -92,12 +92,12 @@ SETLOC_HOT bool narrow_to_ring(double* lo, double* hi, double w2_lo, double w2_h
                                double max2) {
   if (max2 < 0.0) return false;
   if (w2_hi > max2) {
-    const double s = up_nonneg(std::sqrt(max2));
+    const double s = up_nonneg(sivia::sqrt_rn(max2));
     *lo = *lo > -s ? *lo : -s;
     *hi = *hi < s ? *hi : s;
   }
   if (min2 > 0.0 && w2_lo < min2) {
-    const double t = down_nonneg(std::sqrt(min2));
+    const double t = down_nonneg(sivia::sqrt_rn(min2));
     if (*lo > -t) *lo = *lo > t ? *lo : t;   // the negative half-line is gone
     if (*hi < t) *hi = *hi < -t ? *hi : -t;  // the positive half-line is gone
   }

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 #include <quadmath.h>
 
+#include <bit>
 #include <cfenv>
 #include <cmath>
+#include <cstdint>
 #include <iterator>
 #include <limits>
 #include <random>
@@ -157,6 +159,40 @@ TEST(FastInterval, NonNegativeProductsMatchTheCoreAndFallBackOtherwise) {
   EXPECT_TRUE(within(10.0, Interval(-10.0, 10.0)));
   EXPECT_FALSE(within(10.0, Interval::empty()));
   EXPECT_FALSE(within(10.0, Interval(0.0, INFINITY)));
+}
+
+// sqrt_rn is std::sqrt bit for bit in every rounding mode (both are the IEEE square root), on
+// doubles over the whole range and at the edges by name: zeros of both signs, the smallest
+// subnormal, the largest double, infinity; negative arguments and NaN give NaN.
+TEST(FastInterval, SqrtRnIsTheCorrectlyRoundedRootInEveryRoundingMode) {
+  std::mt19937_64 rng(testing::seed_from_test_name());
+  const double edges[] = {0.0,
+                          -0.0,
+                          std::numeric_limits<double>::denorm_min(),
+                          std::numeric_limits<double>::min(),
+                          1.0,
+                          2.0,
+                          0x1p-1022 * 3.0,
+                          std::numeric_limits<double>::max(),
+                          std::numeric_limits<double>::infinity()};
+  for (int mode : kModes) {
+    const RoundingMode rm(mode);
+    for (const double x : edges) {
+      volatile double vx = x;
+      const double expected = std::sqrt(vx);
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(sqrt_rn(vx)), std::bit_cast<std::uint64_t>(expected))
+          << x << " mode " << mode;
+    }
+    for (const double x : {-1.0, -0.5e-300, -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()})
+      EXPECT_TRUE(std::isnan(sqrt_rn(x))) << x;
+    for (int i = 0; i < 200000; ++i) {
+      volatile double vx = std::fabs(random_double(rng));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(sqrt_rn(vx)),
+                std::bit_cast<std::uint64_t>(std::sqrt(vx)))
+          << vx << " mode " << mode;
+    }
+  }
 }
 
 }  // namespace

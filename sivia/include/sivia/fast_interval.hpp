@@ -6,6 +6,9 @@
 #pragma once
 
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "setloc/interval.hpp"
 
@@ -25,6 +28,17 @@ inline double down(double x) { return x - (std::fabs(x) * 0x1p-52 + 0x1p-1074); 
 // is, and rounding is monotonic with 0 representable). Same range as up()/down().
 inline double up_nonneg(double x) { return x * (1.0 + 0x1p-52) + 0x1p-1074; }
 inline double down_nonneg(double x) { return x * (1.0 - 0x1p-52) - 0x1p-1074; }
+
+// The correctly rounded square root, as std::sqrt gives it, without libm's errno path: GCC
+// evaluates both arms of a `x > 0 ? sqrt(x) : 0` and calls libm for every x < 0 it meets there
+// to set errno. A NaN argument or a negative one gives NaN. One instruction where SSE2 has it.
+inline double sqrt_rn(double x) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(x)));
+#else
+  return std::sqrt(x);
+#endif
+}
 
 // Outward bounds of x² over x in [lo, hi] (lo <= hi, |lo|, |hi| <= kFastBound): the square of the
 // end nearer to 0, or 0 when the interval holds 0, and of the farther one.
