@@ -174,6 +174,37 @@ TEST(DistanceConstraint, ProjectionOfABoxWithoutSolutionsIsEmpty) {
   EXPECT_TRUE(project_distance(Interval(99.0, 101.0), Interval(99.0, 101.0), c).is_empty());
 }
 
+// The edge r_i = 50 meets the set only near t* = 40, the minimum of g along it (g(t*) = 1.6, [a]
+// 2e-4 wide around it), and each of its sample points (r_j = 39, 43 and the midpoint 41) lies
+// above [a]: the edge must be kept by the range along it, not dropped for its samples. The edge
+// r_i = 60 misses the set (g > 1.76 on it): the upper bound must come down to the curve.
+TEST_P(ProjectionOf, KeepsAnEdgeThatMeetsTheSetOnlyBetweenItsSamplePoints) {
+  const DistanceConstraint c{Interval(1.6 - 1e-4, 1.6 + 1e-4), sqr(Interval(30.0))};
+  const Interval ri(50.0, 60.0), rj(39.0, 43.0);
+  for (const double t : {39.0, 41.0, 43.0}) EXPECT_GT(g(50.0, t, 900.0), c.a.hi());
+  EXPECT_LE(g(50.0, 40.0, 900.0), c.a.hi());
+  const Interval p = GetParam()(ri, rj, c);
+  EXPECT_EQ(p.lo(), 50.0);
+  EXPECT_LT(p.hi(), 60.0);
+  // Every sampled solution of the box lies in p, and p reaches close to the largest.
+  double top = 0.0;
+  for (int s = 0; s <= 4000; ++s) {
+    const double y = 39.0 + s * 1e-3;
+    for (const double a : {c.a.lo(), c.a.hi()}) {
+      const double disc = a * a * y * y - 4.0 * (y * y - 900.0);
+      if (disc < 0.0) continue;
+      for (const double sign : {1.0, -1.0}) {
+        const double x = 0.5 * (a * y + sign * std::sqrt(disc));
+        if (x < 50.0 || x > 60.0) continue;
+        EXPECT_TRUE(p.contains(x) || std::fabs(x - p.hi()) < 1e-9 * x) << x;
+        top = std::fmax(top, x);
+      }
+    }
+  }
+  EXPECT_GT(top, 50.0);
+  EXPECT_NEAR(p.hi(), top, 1e-3);
+}
+
 // Point a (no angle error): the feasible set is a curve, every sample point of an edge misses
 // [a], and the fast projection's margins around [a] cross (a_lo_in > a_hi_in). The projection
 // must still come close to the extreme r_i of the curve inside the box (within 1e-6 relative).
