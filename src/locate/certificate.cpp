@@ -54,22 +54,43 @@ IMatrix3 interval_jacobian(const IVector3& x, const IVector3& d2) {
   return J;
 }
 
-// One Krawczyk step on [x]: K([x]) in *k; kInside when K lies in the interior.
-Step krawczyk_step(const IVector3& x, const IVector3& a, const IVector3& d2, IVector3* k) {
+// The part of a Krawczyk step that depends on [x] alone, not on [a]: the midpoint m, g(m) (so
+// that F(m, [a]) = g(m) - [a]), the preconditioner Y and E ([x] - m) with E = I - Y J([x]). The
+// steps on one box for several pieces of [a], and the test that J is regular there, share it (the
+// same values as computing it for each, bit for bit).
+struct LinearPart {
+  bool ok = false;  // Y exists
+  Eigen::Vector3d m;
+  IVector3 g_m;
+  Eigen::Matrix3d Y;
+  IMatrix3 E;
+  IVector3 spread;  // E ([x] - m)
+};
+
+LinearPart linear_part(const IVector3& x, const IVector3& d2) {
+  LinearPart p;
   const auto Y = preconditioner(x, d2);
-  if (!Y) return Step::kUndecided;
-  const Eigen::Vector3d m = mid(x);
-  // F(m, [a]) in interval arithmetic.
-  IVector3 f;
-  for (int p = 0; p < 3; ++p) {
-    const Interval mi(m[kBeaconPairs[p][0]]), mj(m[kBeaconPairs[p][1]]);
-    f[p] = (sqr(mi) + sqr(mj) - d2[p]) / (mi * mj) - a[p];
+  if (!Y) return p;
+  p.ok = true;
+  p.Y = *Y;
+  p.m = mid(x);
+  for (int q = 0; q < 3; ++q) {
+    const Interval mi(p.m[kBeaconPairs[q][0]]), mj(p.m[kBeaconPairs[q][1]]);
+    p.g_m[q] = (sqr(mi) + sqr(mj) - d2[q]) / (mi * mj);
   }
   // Y is a point matrix: its products take point_times(), the bounds of Y.cast<Interval>() * ...
   // bit for bit.
-  const IVector3 mi = ivector(m);
-  *k = mi - point_times(*Y, f) +
-       (IMatrix3::Identity() - point_times(*Y, interval_jacobian(x, d2))) * (x - mi);
+  p.E = IMatrix3::Identity() - point_times(p.Y, interval_jacobian(x, d2));
+  p.spread = p.E * (x - ivector(p.m));
+  return p;
+}
+
+// One Krawczyk step on [x], whose linear part is p: K([x]) in *k; kInside when K lies in the
+// interior.
+Step krawczyk_step(const LinearPart& p, const IVector3& x, const IVector3& a, IVector3* k) {
+  if (!p.ok) return Step::kUndecided;
+  const IVector3 f = p.g_m - a;  // F(m, [a]) in interval arithmetic
+  *k = ivector(p.m) - point_times(p.Y, f) + p.spread;
   bool inside = true, disjoint = false;
   for (int r = 0; r < 3; ++r) {
     if (!(*k)[r].interior_subset_of(x[r])) inside = false;
@@ -81,13 +102,11 @@ Step krawczyk_step(const IVector3& x, const IVector3& a, const IVector3& d2, IVe
 
 // ||I - Y J([x])||_inf < 1 with Y = J(mid)^-1: every matrix of J([x]) is
 // regular, so g is one-to-one on the convex box [x] (mean value theorem, row by row).
-bool jacobian_regular(const IVector3& x, const IVector3& d2) {
-  const auto Y = preconditioner(x, d2);
-  if (!Y) return false;
-  const IMatrix3 E = IMatrix3::Identity() - point_times(*Y, interval_jacobian(x, d2));
+bool jacobian_regular(const LinearPart& p) {
+  if (!p.ok) return false;
   for (int r = 0; r < 3; ++r) {
     Interval row_sum(0.0);
-    for (int c = 0; c < 3; ++c) row_sum += Interval(E(r, c).mag());
+    for (int c = 0; c < 3; ++c) row_sum += Interval(p.E(r, c).mag());
     if (!(row_sum.hi() < 1.0)) return false;
   }
   return true;
@@ -97,11 +116,12 @@ IVector3 intersect(const IVector3& a, const IVector3& b) {
   return {intersect(a[0], b[0]), intersect(a[1], b[1]), intersect(a[2], b[2])};
 }
 
-// Existence of a solution in [x] for every a in [a], by Krawczyk on pieces of
+// Existence of a solution in [x] (linear part p) for every a in [a], by Krawczyk on pieces of
 // [a]: each piece gets a box around its own solution, inside [x].
-bool exists_for_every_a(const IVector3& x, const IVector3& a, const IVector3& d2, int depth) {
+bool exists_for_every_a(const LinearPart& p, const IVector3& x, const IVector3& a,
+                        const IVector3& d2, int depth) {
   IVector3 k;
-  if (krawczyk_step(x, a, d2, &k) == Step::kInside) return true;
+  if (krawczyk_step(p, x, a, &k) == Step::kInside) return true;
   if (depth == 0) return false;
   // Split the widest a, shrink [x] around each half's solutions.
   int w = 0;
@@ -111,17 +131,22 @@ bool exists_for_every_a(const IVector3& x, const IVector3& a, const IVector3& d2
     IVector3 ah = a;
     ah[w] = half ? Interval(a[w].mid(), a[w].hi()) : Interval(a[w].lo(), a[w].mid());
     IVector3 xh = x;
+    LinearPart own;
+    const LinearPart* ph = &p;  // of xh
     bool ok = false;
-    for (int iteration = 0; iteration < 8 && !ok; ++iteration) {
-      const Step st = krawczyk_step(xh, ah, d2, &k);
+    for (int iteration = 0; iteration < 8; ++iteration) {
+      const Step st = krawczyk_step(*ph, xh, ah, &k);
       if (st == Step::kInside) ok = true;
       if (st == Step::kDisjoint) return false;
+      if (ok) break;
       const IVector3 next = intersect(k, xh);
       // A step on the same box gives the same K: the iterations left would repeat this one.
-      if (!ok && next == xh) break;
+      if (next == xh) break;
       xh = next;
+      own = linear_part(xh, d2);
+      ph = &own;
     }
-    if (!ok && !exists_for_every_a(xh, ah, d2, depth - 1)) return false;
+    if (!ok && !exists_for_every_a(*ph, xh, ah, d2, depth - 1)) return false;
   }
   return true;
 }
@@ -137,7 +162,7 @@ Uniqueness krawczyk_distances(const DistanceBox& x0, const IVector3& a, const IV
   // which is the only one of [x0].
   IVector3 x{x0[0], x0[1], x0[2]}, k;
   for (int iteration = 0; iteration < 12; ++iteration) {
-    const Step s = krawczyk_step(x, a, d2, &k);
+    const Step s = krawczyk_step(linear_part(x, d2), x, a, &k);
     if (s == Step::kInside) return Uniqueness::kProven;
     if (s == Step::kDisjoint) return Uniqueness::kNoSolution;
     bool progress = false;
@@ -150,7 +175,8 @@ Uniqueness krawczyk_distances(const DistanceBox& x0, const IVector3& a, const IV
   }
   // Wide, ill-conditioned components: one-to-one on the whole box, and a
   // solution for every piece of [a].
-  if (jacobian_regular(x, d2) && exists_for_every_a(x, a, d2, 6)) return Uniqueness::kProven;
+  const LinearPart p = linear_part(x, d2);
+  if (jacobian_regular(p) && exists_for_every_a(p, x, a, d2, 6)) return Uniqueness::kProven;
   return Uniqueness::kUnproven;
 }
 
