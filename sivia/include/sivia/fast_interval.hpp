@@ -29,9 +29,10 @@ inline double down(double x) { return x - (std::fabs(x) * 0x1p-52 + 0x1p-1074); 
 inline double up_nonneg(double x) { return x * (1.0 + 0x1p-52) + 0x1p-1074; }
 inline double down_nonneg(double x) { return x * (1.0 - 0x1p-52) - 0x1p-1074; }
 
-// The correctly rounded square root, as std::sqrt gives it, without libm's errno path: GCC
-// evaluates both arms of a `x > 0 ? sqrt(x) : 0` and calls libm for every x < 0 it meets there
-// to set errno. A NaN argument or a negative one gives NaN. One instruction where SSE2 has it.
+// The correctly rounded square root, as std::sqrt gives it, without libm's errno path: since
+// std::sqrt may set errno, GCC keeps calls to libm's sqrt in the fast steps, in some places in
+// place of the instruction and elsewhere for negative arguments. A NaN argument or a negative
+// one gives NaN. One instruction where SSE2 has it.
 inline double sqrt_rn(double x) {
 #if defined(__SSE2__)
   return _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(x)));
