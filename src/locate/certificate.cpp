@@ -161,21 +161,21 @@ Uniqueness krawczyk_distances(const DistanceBox& x0, const IVector3& a, const IV
   // all; K inside the interior of the current [x] then proves exactly one,
   // which is the only one of [x0].
   IVector3 x{x0[0], x0[1], x0[2]}, k;
+  LinearPart p = linear_part(x, d2);  // of x
   for (int iteration = 0; iteration < 12; ++iteration) {
-    const Step s = krawczyk_step(linear_part(x, d2), x, a, &k);
+    const Step s = krawczyk_step(p, x, a, &k);
     if (s == Step::kInside) return Uniqueness::kProven;
     if (s == Step::kDisjoint) return Uniqueness::kNoSolution;
     bool progress = false;
-    for (int i = 0; i < 3; ++i) {
-      const Interval next = intersect(k[i], x[i]);
-      if (next.width() < 0.9 * x[i].width()) progress = true;
-      x[i] = next;
-    }
+    const IVector3 next = intersect(k, x);
+    for (int i = 0; i < 3; ++i)
+      if (next[i].width() < 0.9 * x[i].width()) progress = true;
+    if (!(next == x)) p = linear_part(next, d2);
+    x = next;
     if (!progress) break;
   }
   // Wide, ill-conditioned components: one-to-one on the whole box, and a
   // solution for every piece of [a].
-  const LinearPart p = linear_part(x, d2);
   if (jacobian_regular(p) && exists_for_every_a(p, x, a, d2, 6)) return Uniqueness::kProven;
   return Uniqueness::kUnproven;
 }
