@@ -116,7 +116,8 @@ using sivia::down_nonneg;
 using sivia::up;
 using sivia::up_nonneg;
 
-constexpr double kMin = 0x1p-200, kMaxBound = 0x1p200, kMinD2 = 0x1p-400, kMaxD2 = 0x1p400;
+constexpr double kMin = DistanceProjection::kFastMin, kMaxBound = DistanceProjection::kFastMax;
+constexpr double kMinD2 = 0x1p-400, kMaxD2 = 0x1p400;
 
 struct Range {
   double lo, hi;
@@ -298,16 +299,13 @@ DistanceProjection::DistanceProjection(const DistanceConstraint& c)
   }
 }
 
-bool DistanceProjection::fast_on(const DistanceBox& r) const {
-  if (!fast_) return false;
-  for (int k = 0; k < 3; ++k)
-    if (!(r[k].lo() >= fast::kMin && r[k].hi() <= fast::kMaxBound)) return false;
-  return true;
-}
-
 Interval DistanceProjection::operator()(const Interval& ri, const Interval& rj) const {
   if (ri.is_empty() || rj.is_empty()) return Interval::empty();
   if (!fast_ || !fast::box_applies(ri, rj)) return project_distance(ri, rj, c_);
+  return fast_steps(ri, rj);
+}
+
+Interval DistanceProjection::fast_steps(const Interval& ri, const Interval& rj) const {
   const bool lo_ok = fast::edge_feasible(ri.lo(), rj, c_, d2_mid_, a_lo_in_, a_hi_in_);
   const bool hi_ok = fast::edge_feasible(ri.hi(), rj, c_, d2_mid_, a_lo_in_, a_hi_in_);
   if (lo_ok && hi_ok) return ri;

@@ -1,6 +1,7 @@
 #include "setloc/locate/distance_set.hpp"
 
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "setloc/measurement.hpp"
@@ -167,6 +168,47 @@ Ring make_ring(int i, int j, const Interval& a_in, const Interval& d2) {
   return q;
 }
 
+// The exact projection of each equation on both of its variables (distance_constraint.cpp, which
+// takes r = 0 as a limit), until no width shrinks by more than 10% (at most 4 rounds). With kFast
+// (every projection takes the fast steps on r, and so on every box inside it) the projections are
+// idempotent for fixed inputs, so one whose two distances are unchanged since it last ran is
+// skipped: it would return its input.
+template <bool kFast>
+void exact_rounds(const std::array<DistanceProjection, 3>& projections, DistanceBox& r,
+                  const std::array<bool, 3>& held) {
+  using Zero = std::integral_constant<int, 0>;
+  using One = std::integral_constant<int, 1>;
+  using Two = std::integral_constant<int, 2>;
+  std::array<unsigned, 3> changes{};              // of each distance so far
+  std::array<std::array<unsigned, 2>, 6> ran_at;  // changes of (u, v) when each projection ran
+  for (auto& at : ran_at) at = {~0u, ~0u};
+  for (int round = 0; round < 4; ++round) {
+    bool shrunk = false;
+    // r[u] from r[v] by pair p's equation (u its side's distance); false when nothing is left.
+    const auto step = [&](auto pair, auto side) {
+      constexpr int p = decltype(pair)::value, s = decltype(side)::value;
+      constexpr int u = kBeaconPairs[p][s], v = kBeaconPairs[p][1 - s];
+      std::array<unsigned, 2>& at = ran_at[2 * p + s];
+      if (kFast && at[0] == changes[u] && at[1] == changes[v]) return true;
+      const Interval before = r[u];
+      r[u] = kFast ? projections[p].fast_steps(r[u], r[v]) : projections[p](r[u], r[v]);
+      if (r[u].is_empty()) return false;
+      if (!(r[u] == before)) ++changes[u];
+      at = {changes[u], changes[v]};
+      if (r[u].width() < 0.9 * before.width()) shrunk = true;
+      return true;
+    };
+    const auto both_sides = [&](auto pair) {
+      return held[decltype(pair)::value] || (step(pair, Zero{}) && step(pair, One{}));
+    };
+    if (!(both_sides(Zero{}) && both_sides(One{}) && both_sides(Two{}))) {
+      r = DistanceBox::empty();
+      return;
+    }
+    if (!shrunk) return;
+  }
+}
+
 #undef SETLOC_HOT
 
 }  // namespace
@@ -178,6 +220,9 @@ DistanceSet::DistanceSet(const IVector3& a, const IVector3& d2, Projection proje
     projections_[p] = DistanceProjection(constraints_[p]);
     rings_[p] = make_ring(kBeaconPairs[p][0], kBeaconPairs[p][1], a[p], d2[p]);
   }
+  fast_projections_ = projections_[0].constraint_is_fast() &&
+                      projections_[1].constraint_is_fast() &&
+                      projections_[2].constraint_is_fast();
 }
 
 Verdict DistanceSet::test(const DistanceBox& r) const {
@@ -185,39 +230,13 @@ Verdict DistanceSet::test(const DistanceBox& r) const {
   return fast_box(r) ? fast_verdict(rings_, r, {}) : core_verdict(rings_, r);
 }
 
-// Boxes touching 0 (a sensor next to a beacon) or beyond the fast range: the exact projection of
-// each equation on both of its variables (distance_constraint.cpp, which takes r = 0 as a limit),
-// until no width shrinks by more than 10% (at most 4 rounds). Where the projections take the fast
-// steps they are idempotent for fixed inputs, so one whose two distances are unchanged since it
-// last ran is skipped: it would return its input.
+// Boxes touching 0 (a sensor next to a beacon) or beyond the fast range take the projections with
+// the core's operators where they need them, and every projection every round.
 void DistanceSet::contract_exact(DistanceBox& r, const std::array<bool, 3>& held) const {
-  const bool skip_unchanged =
-      projections_[0].fast_on(r) && projections_[1].fast_on(r) && projections_[2].fast_on(r);
-  std::array<unsigned, 3> changes{};              // of each distance so far
-  std::array<std::array<unsigned, 2>, 6> ran_at;  // changes of (u, v) when each projection ran
-  for (auto& at : ran_at) at = {~0u, ~0u};
-  for (int round = 0; round < 4; ++round) {
-    bool shrunk = false;
-    for (int p = 0; p < 3; ++p) {
-      if (held[p]) continue;
-      const int i = kBeaconPairs[p][0], j = kBeaconPairs[p][1];
-      for (int side = 0; side < 2; ++side) {
-        const int u = side ? j : i, v = side ? i : j;
-        std::array<unsigned, 2>& at = ran_at[2 * p + side];
-        if (skip_unchanged && at[0] == changes[u] && at[1] == changes[v]) continue;
-        const Interval before = r[u];
-        r[u] = projections_[p](r[u], r[v]);
-        if (r[u].is_empty()) {
-          r = DistanceBox::empty();
-          return;
-        }
-        if (!(r[u] == before)) ++changes[u];
-        at = {changes[u], changes[v]};
-        if (r[u].width() < 0.9 * before.width()) shrunk = true;
-      }
-    }
-    if (!shrunk) return;
-  }
+  if (fast_projections_ && DistanceProjection::in_fast_range(r))
+    exact_rounds<true>(projections_, r, held);
+  else
+    exact_rounds<false>(projections_, r, held);
 }
 
 void DistanceSet::contract(DistanceBox& r) const {

@@ -40,10 +40,24 @@ class DistanceProjection {
   // project_distance_fast(ri, rj, c).
   Interval operator()(const Interval& ri, const Interval& rj) const;
 
+  // operator() where fast_on() holds for a box that contains [ri] x [rj] (both non-empty): the
+  // same result, without the checks that choose the steps.
+  Interval fast_steps(const Interval& ri, const Interval& rj) const;
+
   // Whether every projection among the distances of r takes the fast steps. There, for a fixed
   // [rj], a projection is idempotent: p(p(ri, rj), rj) == p(ri, rj), bit for bit (each of its
   // candidates depends on [rj] and lies within its result).
-  bool fast_on(const DistanceBox& r) const;
+  bool fast_on(const DistanceBox& r) const { return fast_ && in_fast_range(r); }
+
+  // The two halves of fast_on(): the constraint allows the fast steps, and every bound of the box
+  // lies in [kFastMin, kFastMax].
+  bool constraint_is_fast() const { return fast_; }
+  static constexpr double kFastMin = 0x1p-200, kFastMax = 0x1p200;
+  static bool in_fast_range(const DistanceBox& r) {
+    for (int k = 0; k < 3; ++k)
+      if (!(r[k].lo() >= kFastMin && r[k].hi() <= kFastMax)) return false;
+    return true;
+  }
 
   // The tangent x* = 2 sqrt(D / (4 - A^2)), y* = A x* / 2 of one curve, as outward bounds.
   struct Tangent {

@@ -78,6 +78,7 @@ class DistanceSet {
   void contract_exact(DistanceBox& r, const std::array<bool, 3>& held = {}) const;
 
   Projection projection_;
+  bool fast_projections_ = false;  // every constraint allows its projection's fast steps
   std::array<DistanceConstraint, 3> constraints_;
   std::array<DistanceProjection, 3> projections_;
   std::array<Ring, 3> rings_;
