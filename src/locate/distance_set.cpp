@@ -221,8 +221,7 @@ DistanceSet::DistanceSet(const IVector3& a, const IVector3& d2, Projection proje
     rings_[p] = make_ring(kBeaconPairs[p][0], kBeaconPairs[p][1], a[p], d2[p]);
   }
   fast_projections_ = projections_[0].constraint_is_fast() &&
-                      projections_[1].constraint_is_fast() &&
-                      projections_[2].constraint_is_fast();
+                      projections_[1].constraint_is_fast() && projections_[2].constraint_is_fast();
 }
 
 Verdict DistanceSet::test(const DistanceBox& r) const {
