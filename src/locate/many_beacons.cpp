@@ -737,13 +737,16 @@ bool pair_reachable(const Interval& a, const Interval& d2, double range_min, dou
 
 void decide_status(LocateResult* result, bool incomplete, const std::string& why,
                    const std::string& contradicted) {
-  const StopResult& last = result->stops.back();
   const int last_stop = static_cast<int>(result->stops.size()) - 1;
   if (incomplete) {
     result->status = LocateStatus::kIncomplete;
-    result->message = why + "; the candidates of the stops listed (0 to " +
-                      std::to_string(last_stop) + ") are guaranteed supersets";
-  } else if (last.candidates.empty()) {
+    result->message = last_stop < 0 ? why + "; no stop is listed, so nothing may be concluded"
+                                    : why + "; the candidates of the stops listed (0 to " +
+                                          std::to_string(last_stop) + ") are guaranteed supersets";
+    return;
+  }
+  const StopResult& last = result->stops.back();
+  if (last.candidates.empty()) {
     result->status = LocateStatus::kEmpty;
     result->message = "no pose is consistent with the data at stop " + std::to_string(last_stop) +
                       ": the measurements" + (last_stop > 0 ? " or the odometry" : "") +
@@ -840,12 +843,11 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
     }
     stats.paving_ms += ms_since(t0);
     if (parts.incomplete) {
+      // A search cut short has not paved every base triple, and those left may hold the pose:
+      // its candidates are no superset, so the stop is not reported, stop 0 included.
       incomplete = true;
-      why = parts.why;
-      if (stop > 0) {
-        why += " during stop " + std::to_string(stop) + " (not reported)";
-        break;
-      }
+      why = parts.why + " during stop " + std::to_string(stop) + " (not reported)";
+      break;
     }
     StopResult sr;
     std::size_t pi = 0;
@@ -889,7 +891,6 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
       ++pi;
     }
     result.stops.push_back(std::move(sr));
-    if (incomplete) break;
   }
   decide_status(&result, incomplete, why, "the stated error bounds or the number of outliers");
   return result;

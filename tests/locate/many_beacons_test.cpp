@@ -154,11 +154,14 @@ struct SiteRun {
   int unbounded = 0;                // candidates' sensor-position bounds that are NaN
 };
 
-SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool vary) {
+// max_boxes: the box limit of every run (0: the default).
+SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool vary,
+                  std::size_t max_boxes = 0) {
   std::mt19937_64 rng(seed);
   SiteRun out;
   LocateOptions lo;
   lo.all_stops = true;
+  if (max_boxes > 0) lo.max_boxes = max_boxes;
   for (int trial = 0; trial < count; ++trial) {
     SiteOptions o = base;
     if (vary) {
@@ -185,10 +188,9 @@ SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool v
           r.stats.boxes_evaluated);
     }
     EXPECT_NE(r.status, LocateStatus::kEmpty) << "trial " << trial;
-    if (r.status == LocateStatus::kIncomplete) {
-      ++out.incomplete;  // a limit was reached: the last stop need not hold the truth
-      continue;
-    }
+    // A limit reached: the stops listed are still guaranteed supersets (a stop cut short is not
+    // listed), so they are checked as those of a complete run.
+    if (r.status == LocateStatus::kIncomplete) ++out.incomplete;
     for (std::size_t s = 0; s < r.stops.size(); ++s) {
       ++out.stops;
       // A box whose enclosure is proven empty holds no pose and makes no candidate; no other
@@ -261,6 +263,24 @@ TEST(ManyBeacons, MixedSitesTrackedAndUntrackedWithNearPassesCoverTheTruthAtEver
   EXPECT_LE(r.undecided * 50, r.spurious + 50);
   EXPECT_EQ(r.unbounded, 0);
   EXPECT_EQ(r.wrong_unique, 0);
+}
+
+// A box limit that cuts a stop short never leaves a listed stop without the truth: stop 0 cut
+// short is not listed (its base triples not yet paved may hold the pose), nor is a later one.
+TEST(ManyBeacons, EveryStopListedUnderABoxLimitCoversTheTruth) {
+  SiteOptions o;
+  o.stops = 3;
+  int incomplete = 0, unlisted = 0;
+  for (const std::size_t limit : {1u, 30u, 300u, 1000u, 3000u, 10000u, 30000u}) {
+    const SiteRun r = run_sites(o, scaled(12), 26, true, limit);
+    EXPECT_EQ(r.covered, r.stops) << "limit " << limit;
+    EXPECT_EQ(r.unbounded, 0) << "limit " << limit;
+    EXPECT_EQ(r.wrong_unique, 0) << "limit " << limit;
+    incomplete += r.incomplete;
+    unlisted += r.incomplete > 0 && r.stops < 3 * scaled(12);
+  }
+  EXPECT_GT(incomplete, 0);  // the limits did cut runs short
+  EXPECT_GT(unlisted, 0);
 }
 
 // Bisect (the natural inclusion function) covers the same truths, and an empty contract stop is
