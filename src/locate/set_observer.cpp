@@ -287,8 +287,12 @@ struct SetObserver::Impl {
         *cut_why = set.why;
       }
       for (const auto& comp : set.components) {
-        out.boxes += comp.count;
         Candidate cand = make_candidate(c, m, set.paving, comp, roots[association_index(m)]);
+        // An empty sensor position is a proof that no pose of association m has its distances
+        // in the component's hull (enclosure.hpp): the component is no pose hypothesis.
+        const IVector3& at = cand.enclosure.sensor_position;
+        if (at[0].is_empty() || at[1].is_empty() || at[2].is_empty()) continue;
+        out.boxes += comp.count;
         cand.parent = parent;
         out.candidates.push_back(std::move(cand));
       }

@@ -17,6 +17,7 @@ using testing::scaled;
 
 struct Tally {
   int scenes = 0, stops_checked = 0, missed = 0, unique = 0, wrong_unique = 0, empty = 0;
+  int candidates = 0, empty_positions = 0;  // candidates whose position box is empty
 };
 
 Tally run(std::uint64_t seed, int scenes, SimulationOptions o, LocateOptions lo) {
@@ -32,6 +33,11 @@ Tally run(std::uint64_t seed, int scenes, SimulationOptions o, LocateOptions lo)
     for (std::size_t s = 0; s < r.stops.size(); ++s) {
       ++t.stops_checked;
       if (!covered(r.stops[s], sim.association[s], sim.r[s])) ++t.missed;
+      for (const Candidate& c : r.stops[s].candidates) {
+        ++t.candidates;
+        const IVector3& p = c.enclosure.position;
+        t.empty_positions += p[0].is_empty() || p[1].is_empty() || p[2].is_empty();
+      }
     }
     if (r.status == LocateStatus::kUnique) {
       ++t.unique;
@@ -59,6 +65,8 @@ TEST(Observer, TrackedTruthIsInACandidateAtEveryStopAndNoUniqueAnswerIsWrong) {
   EXPECT_EQ(t.wrong_unique, 0);
   EXPECT_EQ(t.empty, 0);
   EXPECT_GT(t.unique, t.scenes / 2) << "six stops resolve most scenes";
+  // A component proven to hold no pose (an empty sensor position) is no candidate.
+  EXPECT_EQ(t.empty_positions, 0) << "of " << t.candidates << " candidates";
 }
 
 TEST(Observer, StoppingAtTheFirstUniqueCandidateGivesTheTruth) {
@@ -72,6 +80,7 @@ void expect_covered_at_every_stop(std::uint64_t seed, int scenes, const Simulati
   lo.all_stops = true;
   const Tally t = run(seed, scenes, o, lo);
   EXPECT_EQ(t.missed, 0) << "of " << t.stops_checked << " stops";
+  EXPECT_EQ(t.empty_positions, 0) << "of " << t.candidates << " candidates";
   EXPECT_EQ(t.wrong_unique, 0);
 }
 
