@@ -69,7 +69,26 @@ TEST(HostileJson, DeeplyNestedJsonIsRejectedWithoutOverflowingTheStack) {
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
   const auto r = run_setloc("locate -", deep);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("nesting deeper than 64"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 1, column 65: nesting deeper than 64"), std::string::npos) << r.err;
+  // Brackets inside strings are not nesting.
+  json j = example();
+  j["note"] = std::string(200, '[');
+  EXPECT_NE(run_setloc("locate -", j.dump()).err.find("unknown key"), std::string::npos);
+}
+
+// An array of 10^5 objects, far beyond the 16 measurements a stop may have, is refused by its
+// JSON path: the parse is linear in the text (an array of n objects cost n^2 with the parser's
+// callback, seconds here and minutes for 10^6).
+TEST(HostileJson, AHundredThousandMeasurementsAreRefusedByTheirPath) {
+  json j = example();
+  json& m = j["stops"][0]["measurements"];
+  const json first = m[0];
+  while (m.size() < 100000) m.push_back(first);
+  const auto r = run_setloc("locate -", j.dump());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("stops[0].measurements: expected at most 16 measurements, got 100000"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(HostileJson, InvalidUtf8InAStringIsASyntaxErrorWithItsPlace) {

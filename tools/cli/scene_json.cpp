@@ -175,14 +175,51 @@ Direction measurement_of(const json& mj, const std::string& p, const Scene& s,
 
 }  // namespace
 
-json parse_json_text(std::string_view text) {
-  try {
-    return json::parse(text.begin(), text.end(), [](int depth, json::parse_event_t, json&) {
-      if (depth > kMaxDepth) {
-        throw InvalidInput("nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+namespace {
+
+// The nesting limit, checked in one pass over the text before parsing: nlohmann's parser with a
+// callback (the other way to check it) scans the enclosing array at the end of every object, which
+// makes an array of n objects cost n^2 (10^5 measurements took seconds). Brackets inside strings
+// do not count; a malformed text is left to the parser's message.
+void check_nesting(std::string_view text) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  std::size_t line = 1, column = 0;
+  for (const char ch : text) {
+    ++column;
+    if (ch == '\n') {
+      ++line;
+      column = 0;
+    }
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (ch == '\\') {
+        escaped = true;
+      } else if (ch == '"') {
+        in_string = false;
       }
-      return true;
-    });
+      continue;
+    }
+    if (ch == '"') {
+      in_string = true;
+    } else if (ch == '[' || ch == '{') {
+      if (++depth > kMaxDepth) {
+        throw InvalidInput("line " + std::to_string(line) + ", column " + std::to_string(column) +
+                           ": nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+      }
+    } else if ((ch == ']' || ch == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
+}  // namespace
+
+json parse_json_text(std::string_view text) {
+  check_nesting(text);
+  try {
+    return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     // e.byte is 1-based; name the line and column as well.
     std::size_t line = 1, column = 1;
