@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace setloc::cli {
@@ -22,8 +23,46 @@ TEST(CsvSplit, SplitsAtUnquotedCommasOnly) {
 TEST(CsvSplit, AnUnterminatedQuoteIsAnError) {
   std::vector<std::string_view> f;
   std::string err;
-  EXPECT_FALSE(split_csv_line(R"(1,"2,3)", &f, &err));
-  EXPECT_NE(err.find("unterminated"), std::string::npos);
+  std::size_t at = 0;
+  EXPECT_FALSE(split_csv_line(R"(1,"2,3)", &f, &err, &at));
+  EXPECT_NE(err.find("unterminated quoted field (the quote at column 3"), std::string::npos);
+  EXPECT_EQ(at, 6u);
+}
+
+TEST(CsvSplit, AQuoteInsideAnUnquotedFieldIsNamedAsSuchAtItsPlace) {
+  std::vector<std::string_view> f;
+  std::string err;
+  std::size_t at = 0;
+  EXPECT_FALSE(split_csv_line(R"(ab"c,1,2)", &f, &err, &at));
+  EXPECT_NE(err.find("a quote inside an unquoted field"), std::string::npos) << err;
+  EXPECT_EQ(at, 2u);
+  EXPECT_FALSE(split_csv_line(R"(1,"ab"c,2)", &f, &err, &at));
+  EXPECT_NE(err.find("text after the closing quote"), std::string::npos) << err;
+  EXPECT_EQ(at, 6u);
+}
+
+TEST(CsvSplit, BlanksAroundAQuotedFieldAndLineEndsInsideItAreAccepted) {
+  std::vector<std::string_view> f;
+  std::string err;
+  ASSERT_TRUE(split_csv_line("a, \"b,c\" ,\"x\ny\"", &f, &err)) << err;
+  ASSERT_EQ(f.size(), 3u);
+  EXPECT_EQ(unquote(f[1]), "b,c");
+  EXPECT_EQ(unquote(f[2]), "x\ny");
+}
+
+TEST(CsvRecord, AQuotedFieldSpansLinesOnlyWhenALaterLineClosesItAsAFieldEnds) {
+  constexpr std::size_t kMax = 1000;
+  EXPECT_EQ(csv_record_size("a,b\nc\n", true, kMax), 4u);
+  EXPECT_EQ(csv_record_size("\"multi\nline\",1\nnext\n", true, kMax), 15u);
+  EXPECT_EQ(csv_record_size("\"a\nb\nc\",1\n", true, kMax), 10u);
+  // A stray opening quote costs its own line only: no later line closes it as a field ends.
+  EXPECT_EQ(csv_record_size("\"abc,1\nx,1\nab\"c,1\n", true, kMax), 7u);
+  EXPECT_EQ(csv_record_size("\"abc,1\nx,1\n", true, kMax), 7u);
+  // ... nor beyond max_bytes.
+  EXPECT_EQ(csv_record_size("\"abc,1\nxxxxxxxx\",1\n", true, 8), 7u);
+  // More text is needed to decide.
+  EXPECT_EQ(csv_record_size("\"abc,1\nx,1\n", false, kMax), std::string_view::npos);
+  EXPECT_EQ(csv_record_size("a,b", true, kMax), std::string_view::npos);
 }
 
 TEST(CsvNumber, ParsesDecimalsWithBlanksAndRejectsTheRest) {
@@ -37,8 +76,32 @@ TEST(CsvNumber, ParsesDecimalsWithBlanksAndRejectsTheRest) {
   EXPECT_FALSE(parse_number("abc"));
   EXPECT_FALSE(parse_number("1,5"));
   EXPECT_FALSE(parse_number("1e400"));  // out of range is not a silent infinity
+  for (const char* text : {"+-5", "-+5", "++5", "+", "-", "+ 5", "0x10"}) {
+    NumberProblem problem = NumberProblem::kNone;
+    EXPECT_FALSE(parse_number(text, &problem)) << text;
+    EXPECT_EQ(problem, NumberProblem::kNotANumber) << text;
+  }
   EXPECT_TRUE(std::isnan(parse_number("nan").value()));
   EXPECT_TRUE(std::isinf(parse_number("inf").value()));
+}
+
+TEST(CsvNumber, ADecimalBelowTheSmallestSubnormalIsZeroAndOneAboveTheLargestDoubleIsRefused) {
+  NumberProblem problem = NumberProblem::kNone;
+  for (const char* tiny : {"1e-400", "2e-324", "0.000001e-320", "123456e-340", "1e-99999999999"}) {
+    const auto v = parse_number(tiny, &problem);
+    ASSERT_TRUE(v) << tiny;
+    EXPECT_EQ(*v, 0.0) << tiny;
+    EXPECT_FALSE(std::signbit(*v)) << tiny;
+    EXPECT_EQ(problem, NumberProblem::kNone);
+  }
+  EXPECT_TRUE(std::signbit(parse_number("-1e-400").value()));
+  EXPECT_EQ(parse_number("+4e-324").value(), std::numeric_limits<double>::denorm_min());
+  for (const char* huge : {"1e400", "-1e400", "+1.8e308", "1000e306", "0.01e311"}) {
+    EXPECT_FALSE(parse_number(huge, &problem)) << huge;
+    EXPECT_EQ(problem, NumberProblem::kOutOfRange) << huge;
+  }
+  EXPECT_FALSE(parse_number("  ", &problem));
+  EXPECT_EQ(problem, NumberProblem::kEmpty);
 }
 
 TEST(CsvNumber, PrintedNumbersReadBackExactly) {

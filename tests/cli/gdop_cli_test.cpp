@@ -63,6 +63,27 @@ TEST(GdopCli, TheDefaultRegionIsTheBeaconBoxEnlargedByHalf) {
   EXPECT_EQ(row.at("quantity"), "position") << "the default for triangulation";
 }
 
+TEST(GdopCli, SizeIsTheSampleGridAndTheImageDrawsEachSampleAsASquareOfPixels) {
+  const std::string png = scratch_path("map.png");
+  const auto r = run_setloc(
+      "gdop --beacons 0,0,30,0,15,20 --model triangulation --size 200,150 "
+      "--out " +
+      png);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto row = summary_of(r.out);
+  EXPECT_EQ(row.at("width"), "200");
+  EXPECT_EQ(row.at("height"), "150");
+  std::string error;
+  const auto image = read_png(png, &error);
+  ASSERT_TRUE(image.has_value()) << error;
+  // 200 x 150 samples at 3 x 3 pixels (600 >= 480 on the long side), with the margins around.
+  EXPECT_GT(image->width, 600);
+  EXPECT_GT(image->height, 450);
+  EXPECT_LT(image->width, 600 + 400);
+  const auto help = run_setloc("gdop --help");
+  EXPECT_NE(help.out.find("the map's sample grid"), std::string::npos) << help.out;
+}
+
 TEST(GdopCli, RangeGdopIsAtLeastOneAndReachesOneOnThalesCircle) {
   // 1/|sin theta| >= 1, with equality where the lines of sight are perpendicular:
   // the circle on the baseline as diameter crosses the region.

@@ -51,7 +51,9 @@ TEST(HostileCsv, NanInfAndHugeValuesAreHandledRowByRow) {
   EXPECT_NE(lines[4].find(','), std::string::npos);  // 1e308 is a real angle (mod 360)
   EXPECT_EQ(lines[5], ",,,invalid");
   EXPECT_NE(r.err.find("line 2: lambda1 is not finite"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("line 6: lambda1 is not a number: '1e400'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("line 6: lambda1 is out of range (beyond the largest double): '1e400'"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(HostileCsv, InvalidUtf8IsCopiedInPassthroughAndRejectedInNumbers) {

@@ -271,6 +271,11 @@ TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
       {good + "110002+00000002 21.102+29681645 22.102+10364692 31..04+00001000\n", "2:54",
        "distance unit code '4'"},
       {good + "110002+00000002 21.102+29681645 21.102+10364692\n", "2:33", "twice in one block"},
+      // a last word cut short, with the blank that ends every word
+      {good + "110002+00000002 21.102+29681645 22.102+1036469 \n", "2:33",
+       "a GSI-8 word has 15 characters, this one 14"},
+      {good + "110002+00000002 21.102+29681645 22.102+10364692 31..00-00001000\n", "2:55",
+       "slope distance: must be >= 0"},
   };
   const std::string site = scratch_path("site.json"), gsi = scratch_path("bad.gsi");
   write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
@@ -304,6 +309,10 @@ TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
       {head + "0,\"331.8,100.8,\n", "2:16", "unterminated quoted field"},
       {head + "0,331.8,100.8,\n0,1,1,\xfe\n", "3:7", "not valid UTF-8"},
       {head + "0,331.8,100.8,\n0,1,1,\xc3\n", "3:7", "not valid UTF-8"},
+      {head + "0,+-331.8,100.8,\n", "2:3", "hz: expected a finite number"},
+      {head + "0,331.8,1e400,\n", "2:9", "v: out of range (beyond the largest double)"},
+      {head + "0,33\"1.8,100.8,\n", "2:5", "a quote inside an unquoted field"},
+      {head, "2:1", "no measurements: no row after the header"},
   };
   const std::string site = scratch_path("site.json"), csv = scratch_path("bad.csv");
   write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
@@ -317,6 +326,74 @@ TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
     EXPECT_EQ(r.err.rfind(csv + ":" + c.where + ": ", 0), 0u) << r.err;
     EXPECT_TRUE(has(r.err, c.why)) << r.err;
   }
+}
+
+TEST(Import, EmptyRecordingsAreNamedByFileLineAndColumn) {
+  const std::string site = scratch_path("site.json");
+  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
+                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
+                      "odometry_error": 0.01})");
+  const BadCase cases[] = {
+      {"", "1:1", "no measurements: the recording holds no GSI word"},
+      {"\n   \n\n", "1:1", "no measurements: the recording holds no GSI word"},
+      {"\xEF\xBB\xBF", "1:1", "no measurements: the recording holds no GSI word"},
+      {"410001+00000001\n", "1:1", "no measurements: no block with Hz and V (words 21, 22)"},
+  };
+  const std::string gsi = scratch_path("rec.gsi");
+  for (const BadCase& c : cases) {
+    write_file(gsi, c.text);
+    const auto r = run_setloc("import --site " + site + " " + gsi);
+    EXPECT_EQ(r.exit_code, 2) << c.text;
+    EXPECT_TRUE(r.out.empty());
+    EXPECT_EQ(r.err.rfind(gsi + ":" + c.where + ": ", 0), 0u) << r.err;
+    EXPECT_TRUE(has(r.err, c.why)) << r.err;
+  }
+}
+
+TEST(Import, ValuesTheSceneRefusesAreNamedInTheRecording) {
+  const std::string site = scratch_path("site.json"), csv = scratch_path("rec.csv");
+  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 100],
+                      "angle_error_arcsec": {"azimuth": 30, "elevation": 30},
+                      "odometry_error": 0.01,
+                      "angles": {"unit": "dms", "horizontal": "cw", "vertical": "zenith"}})");
+  write_file(csv, "stop,v,hz\n0,84.00558,181.4500\n0,85.51223,82.05043\n0,85.5,10.6000\n");
+  auto r = run_setloc("import --site " + site + " " + csv);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty());
+  EXPECT_EQ(r.err, csv + ":4:8: hz: not a DDD.MMSS angle: 60 minutes or more\n");
+  // A site file that cannot be opened is named once.
+  r = run_setloc("import --site " + site + ".missing " + csv);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, site + ".missing: cannot open: No such file or directory\n");
+}
+
+TEST(Import, CountsAndSeedsAreWholeNumbersWithReadableMessages) {
+  const std::string site = scratch_path("site.json"), gsi = scratch_path("rec.gsi");
+  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
+                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
+                      "odometry_error": 0.01})");
+  write_file(gsi, "110001+00000001 21.102+33184202 22.102+10085188\n");
+  auto r = run_setloc("import --help");
+  EXPECT_TRUE(has(r.out, "--per-stop INT:POSITIVE ")) << r.out;
+  EXPECT_FALSE(has(r.out, "--per-stop INT:POSITIVE=")) << r.out;
+  for (const char* bad : {"0", "-3", "1.5", "x"}) {
+    r = run_setloc("import --per-stop " + std::string(bad) + " --site " + site + " " + gsi);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_TRUE(
+        has(r.err, "--per-stop: must be a positive whole number, not '" + std::string(bad) + "'"))
+        << r.err;
+  }
+  const std::string out = scratch_path("out");
+  for (const char* cmd : {"simulate2d --step 50", "study3d --scenes 1"}) {
+    r = run_setloc(std::string(cmd) + " --seed -1 --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << cmd;
+    EXPECT_TRUE(has(r.err, "--seed: must be a whole number >= 0, not '-1'")) << r.err;
+  }
+  r = run_setloc("locate --threads -1 -", "{}");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, "--threads: must be a whole number >= 0 (0: all cores), not '-1'"))
+      << r.err;
+  EXPECT_FALSE(has(r.err, "17976931348623157")) << r.err;
 }
 
 TEST(Import, TheSitesUnitMustAgreeWithTheRecordings) {

@@ -1,11 +1,16 @@
 #include "cli/common.hpp"
 
+#include <sys/stat.h>
 #include <tbb/global_control.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <string_view>
+
+#include <CLI/CLI.hpp>
+#include <climits>
 
 #include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
@@ -16,7 +21,11 @@ FilePtr open_input(const std::string& name) {
   if (name.empty() || name == "-") return FilePtr(stdin);
   std::FILE* f = std::fopen(name.c_str(), "rb");
   if (!f) throw InvalidInput(name + ": cannot open: " + std::strerror(errno));
-  return FilePtr(f);
+  FilePtr file(f);
+  struct stat st {};
+  if (::fstat(::fileno(f), &st) == 0 && S_ISDIR(st.st_mode))
+    throw InvalidInput(name + ": is a directory, not a file");
+  return file;
 }
 
 std::string display_name(const std::string& name) {
@@ -30,10 +39,13 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   while (true) {
     const std::size_t comma = rest.find(',');
     const std::string_view item = rest.substr(0, comma);
-    const auto v = parse_number(item);
+    NumberProblem problem = NumberProblem::kNone;
+    const auto v = parse_number(item, &problem);
     if (!v || !std::isfinite(*v)) {
       throw InvalidInput(what + ": item " + std::to_string(index + 1) + " ('" + std::string(item) +
-                         "') is not a finite number");
+                         (problem == NumberProblem::kOutOfRange
+                              ? "') is out of range (beyond the largest double)"
+                              : "') is not a finite number"));
     }
     out.push_back(*v);
     ++index;
@@ -41,6 +53,30 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     rest.remove_prefix(comma + 1);
   }
   return out;
+}
+
+CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::string& requirement) {
+  // Described in --help as CLI11's own checks are: INT:POSITIVE, INT:NONNEGATIVE.
+  return CLI::Validator(
+      [min, max, requirement](std::string& text) -> std::string {
+        std::string_view digits(text);
+        if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+        std::uint64_t v = 0;
+        const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+        const bool whole = !digits.empty() && digits.front() != '-' && ec == std::errc() &&
+                           ptr == digits.data() + digits.size();
+        if (whole && v >= min && v <= max) return {};
+        return requirement + ", not '" + text + "'";
+      },
+      min == 0   ? "NONNEGATIVE"
+      : min == 1 ? "POSITIVE"
+                 : "",
+      "whole number");
+}
+
+CLI::Option* add_threads_option(CLI::App* cmd, int* threads) {
+  return cmd->add_option("--threads", *threads, "Worker threads (0: all cores)")
+      ->check(whole_number(0, INT_MAX, "must be a whole number >= 0 (0: all cores)"));
 }
 
 struct ThreadLimit::Impl {

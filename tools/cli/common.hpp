@@ -1,10 +1,18 @@
-// Pieces shared by the subcommands: input opening, number lists, threads.
+// Pieces shared by the subcommands: input opening, number lists, whole-number
+// options, threads.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace CLI {
+class App;
+class Option;
+class Validator;
+}  // namespace CLI
 
 namespace setloc::cli {
 
@@ -23,6 +31,13 @@ std::string display_name(const std::string& name);
 
 // "1,2.5,-3" -> numbers; throws InvalidInput "<what>: ..." on anything else.
 std::vector<double> parse_number_list(const std::string& text, const std::string& what);
+
+// Accepts a whole number from min to max written in decimal digits (a leading + allowed);
+// refuses anything else as "--name: <requirement>, not 'TEXT'" (exit 2).
+CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::string& requirement);
+
+// Adds --threads N (0: all cores), refusing anything but a whole number >= 0.
+CLI::Option* add_threads_option(CLI::App* cmd, int* threads);
 
 // Caps TBB's parallelism for the lifetime of the object (0 or less: all cores).
 class ThreadLimit {

@@ -267,8 +267,12 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
       ->required();
   auto* region = cmd->add_option(
       "--region", *region_text, "X0,Y0,X1,Y1 (default: the beacons' bounding box enlarged by 50%)");
-  auto* size = cmd->add_option("--size", *size_text,
-                               "W,H pixels (default: 800 on the long side, square pixels)");
+  auto* size = cmd->add_option(
+      "--size", *size_text,
+      "W,H: the map's sample grid, W columns by H rows over the region (default: 800 on the "
+      "long side, in the region's aspect). The image draws each sample as a square of pixels "
+      "(enlarged to 480 or more on the long side) and adds title, axes, colour bar and notes; "
+      "a W:H other than the region's stretches the map");
   cmd->add_option("--resolution", options->resolution,
                   "World units per pixel, instead of --size (0: from the size)")
       ->excludes(size);
@@ -290,8 +294,7 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
   smax->default_str("");
   cmd->add_option("--compression", options->compression, "zlib level of the PNG")
       ->check(CLI::Range(0, 9));
-  cmd->add_option("--threads", options->threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, &options->threads);
   cmd->final_callback([=] {
     const std::vector<double> b = parse_number_list(*beacons_text, "--beacons");
     if (b.size() % 2 != 0 || b.size() < 4) {

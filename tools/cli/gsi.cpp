@@ -78,9 +78,13 @@ class Reader {
         ++pos;
         continue;
       }
-      if (line.size() - pos < length || (line.size() - pos > length && line[pos + length] != ' ')) {
-        std::size_t end = line.find(' ', pos);
-        if (end == std::string_view::npos) end = line.size();
+      std::size_t end = line.find(' ', pos);
+      if (end == std::string_view::npos) end = line.size();
+      // A word cut short at the end of a line still has the blank that ends every word.
+      const bool cut_short_at_end =
+          end < pos + length && line.find_first_not_of(' ', end) == std::string_view::npos;
+      if (line.size() - pos < length || cut_short_at_end ||
+          (line.size() - pos > length && line[pos + length] != ' ')) {
         fail(pos, "a " + std::string(gsi16 ? "GSI-16" : "GSI-8") + " word has " +
                       std::to_string(length) + " characters, this one " +
                       std::to_string(end - pos));
@@ -92,6 +96,7 @@ class Reader {
       pos += length;
     }
     if (words.empty()) return;
+    any_word_ = true;
     classify(words, first);
   }
 
@@ -102,6 +107,11 @@ class Reader {
                                         std::to_string(options_.per_stop) + " groups them");
     }
     if (!current_.readings.empty() || current_.odometry || current_.station) close_stop();
+    if (recording_.stops.empty()) {
+      fail_at(file_, 1, 1,
+              any_word_ ? "no measurements: no block with Hz and V (words 21, 22)"
+                        : "no measurements: the recording holds no GSI word");
+    }
     recording_.unit = unit_;
     return std::move(recording_);
   }
@@ -192,7 +202,10 @@ class Reader {
     std::optional<double> hz, v, sd;
     if (has(21)) hz = angle(words.at(21));
     if (has(22)) v = angle(words.at(22));
-    if (has(31)) sd = distance(words.at(31));
+    if (has(31)) {
+      sd = distance(words.at(31));
+      if (words.at(31).sign == '-') fail(words.at(31).column + 6, "slope distance: must be >= 0");
+    }
     for (int i : {81, 82, 83, 84, 85, 86})
       if (has(i)) distance(words.at(i));
     const bool station = has(84) || has(85) || has(86);
@@ -231,6 +244,8 @@ class Reader {
     r.v = *v;
     r.slope_distance = sd;
     r.where = where(col0);
+    r.hz_where = where(words.at(21).column);
+    r.v_where = where(words.at(22).column);
     if (has(11)) {
       std::string p = words.at(11).data;
       const std::size_t nz = p.find_first_not_of('0');
@@ -272,6 +287,7 @@ class Reader {
   std::string file_;
   GsiOptions options_;
   std::size_t line_ = 0;
+  bool any_word_ = false;
   std::optional<AngleUnit> unit_;
   Recording recording_;
   RecordedStop current_;

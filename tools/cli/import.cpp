@@ -4,12 +4,14 @@
 #include <string_view>
 
 #include <CLI/CLI.hpp>
+#include <climits>
 #include <nlohmann/json.hpp>
 
 #include "cli/choice.hpp"
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/gsi.hpp"
+#include "cli/recording.hpp"
 #include "cli/recording_csv.hpp"
 #include "cli/scene_json.hpp"
 #include "setloc/error.hpp"
@@ -53,7 +55,8 @@ void add_recording_options(CLI::App* cmd, RecordingOptions* o, bool site_require
   cmd->add_option("--per-stop", o->per_stop,
                   "GSI: this many measurements make a stop (default: a stop begins at each code "
                   "block 41 and each station block 84-86)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1, INT_MAX, "must be a positive whole number"))
+      ->default_str("");
   cmd->add_option("--odometry", o->odometry,
                   "D1,D2,...: the distance travelled before stop 1, 2, ... (metres), when the "
                   "recording does not give it");
@@ -76,8 +79,9 @@ nlohmann::json import_recording(const RecordingOptions& o, const std::string& in
   if (o.per_stop > 0 && format != RecordingFormat::kGsi)
     throw InvalidInput("--per-stop: only for GSI recordings");
   nlohmann::json site;
+  const std::string site_text = read_all(o.site);  // its errors name the file
   try {
-    site = parse_json_text(read_all(o.site));
+    site = parse_json_text(site_text);
   } catch (const InvalidInput& e) {
     throw InvalidInput(display_name(o.site) + ": " + e.what());
   }
@@ -100,7 +104,15 @@ nlohmann::json import_recording(const RecordingOptions& o, const std::string& in
     for (const auto& w : in.warnings)
       warnings->push_back("warning: " + display_name(o.site) + ": " + w);
   } catch (const InvalidInput& e) {
-    throw InvalidInput(display_name(o.site) + " with " + name + ": " + e.what());
+    // A check on a value of the recording (a DMS angle's minutes, ...) names its place there.
+    // The scene's messages begin with the JSON path.
+    const std::string what = e.what();
+    const std::size_t colon = what.find(": ");
+    if (colon != std::string::npos) {
+      const std::string place = recording_place(rec, what.substr(0, colon));
+      if (!place.empty()) throw InvalidInput(place + what.substr(colon));
+    }
+    throw InvalidInput(display_name(o.site) + " with " + name + ": " + what);
   }
   return scene;
 }

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <string_view>
 
+#include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
 
 namespace setloc::cli {
@@ -37,18 +39,41 @@ bool LineReader::read_header(std::string* line) {
   return true;
 }
 
+std::size_t LineReader::records_end() const {
+  constexpr std::size_t npos = std::string::npos;
+  const std::string_view text(buf_);
+  const std::size_t last_nl = text.rfind('\n');
+  if (last_nl == npos) return 0;
+  if (unit_ == Unit::kLines) return last_nl + 1;
+  // A line without a quote is a record of its own; a record may span lines only from a line
+  // with a quote, which csv_record_size follows.
+  std::size_t pos = 0;
+  while (pos <= last_nl) {
+    const std::size_t quote = text.find('"', pos);
+    if (quote == npos || quote > last_nl) return last_nl + 1;
+    const std::size_t nl = text.rfind('\n', quote);
+    const std::size_t start = nl == npos || nl < pos ? pos : nl + 1;
+    const std::size_t size = csv_record_size(text.substr(start), eof_, kMaxLineBytes);
+    if (size == npos) return start;
+    pos = start + size;
+  }
+  return pos;
+}
+
 bool LineReader::next(LineChunk* chunk) {
   chunk->text.clear();
   chunk->overlong = false;
   chunk->first_line = next_line_;
   for (;;) {
-    const std::size_t last_nl = buf_.rfind('\n');
-    if (last_nl != std::string::npos && (buf_.size() >= kChunkBytes || eof_)) {
-      chunk->text.assign(buf_, 0, last_nl + 1);
-      buf_.erase(0, last_nl + 1);
-      break;
+    if (buf_.size() >= kChunkBytes || eof_) {
+      const std::size_t cut = records_end();
+      if (cut > 0) {
+        chunk->text.assign(buf_, 0, cut);
+        buf_.erase(0, cut);
+        break;
+      }
     }
-    if (last_nl == std::string::npos && buf_.size() > kMaxLineBytes) {
+    if (buf_.find('\n') == std::string::npos && buf_.size() > kMaxLineBytes) {
       // One line too long to keep: drop it up to its end.
       chunk->overlong = true;
       buf_.clear();

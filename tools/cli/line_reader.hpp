@@ -1,6 +1,7 @@
-// Reads a text stream in chunks of whole lines, in bounded memory: a chunk is
-// at most about kChunkBytes, and a line longer than kMaxLineBytes is not kept
-// but reported as overlong (so one bad line cannot exhaust memory).
+// Reads a text stream in chunks of whole lines (or whole CSV records, which a
+// quoted field may make span lines: csv_record_size), in bounded memory: a chunk
+// is about kChunkBytes, and a line longer than kMaxLineBytes is not kept but
+// reported as overlong (so one bad line cannot exhaust memory).
 #pragma once
 
 #include <cstddef>
@@ -13,14 +14,15 @@ inline constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 inline constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
 
 struct LineChunk {
-  std::string text;  // whole lines, each ending in '\n' (added to a last unterminated one)
+  std::string text;  // whole records, each ending in '\n' (added to a last unterminated one)
   std::size_t first_line = 0;  // 1-based number of the first line of text
   bool overlong = false;       // text is empty; line first_line exceeded kMaxLineBytes
 };
 
 class LineReader {
  public:
-  explicit LineReader(std::FILE* in) : in_(in) {}
+  enum class Unit { kLines, kCsvRecords };
+  explicit LineReader(std::FILE* in, Unit unit = Unit::kLines) : in_(in), unit_(unit) {}
 
   // Reads the first line (without its end); false at end of input. Strips a
   // UTF-8 byte-order mark and a '\r' before the '\n'.
@@ -33,7 +35,9 @@ class LineReader {
 
  private:
   bool fill();
+  std::size_t records_end() const;  // of the last whole record in buf_, 0 if none
   std::FILE* in_;
+  Unit unit_;
   std::string buf_;  // bytes read but not yet handed out
   std::size_t next_line_ = 1;
   bool eof_ = false;

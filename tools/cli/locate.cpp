@@ -470,8 +470,7 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
                   "terminal or with --summary, else nothing");
   cmd->add_flag("--all-stops", o->engine.all_stops,
                 "Process every stop, even after a unique candidate");
-  cmd->add_option("--threads", o->engine.threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, &o->engine.threads);
   cmd->add_option("--max-boxes", o->engine.max_boxes,
                   "Stop with status incomplete (exit 3) after evaluating this many boxes")
       ->check(CLI::PositiveNumber);

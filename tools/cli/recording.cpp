@@ -1,5 +1,7 @@
 #include "cli/recording.hpp"
 
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.hpp"
@@ -49,6 +51,46 @@ std::size_t invalid_utf8_at(std::string_view s) {
     i += n + 1;
   }
   return std::string_view::npos;
+}
+
+namespace {
+
+// The index in "[N]" at the start of *rest, which it then leaves; nullopt if there is none.
+std::optional<std::size_t> take_index(std::string_view* rest) {
+  if (rest->empty() || rest->front() != '[') return std::nullopt;
+  std::size_t i = 1, v = 0;
+  for (; i < rest->size() && (*rest)[i] >= '0' && (*rest)[i] <= '9'; ++i)
+    v = v * 10 + static_cast<std::size_t>((*rest)[i] - '0');
+  if (i == 1 || i >= rest->size() || (*rest)[i] != ']') return std::nullopt;
+  rest->remove_prefix(i + 1);
+  return v;
+}
+
+}  // namespace
+
+std::string recording_place(const Recording& recording, const std::string& path) {
+  std::string_view rest(path);
+  constexpr std::string_view kStops = "stops", kMeasurements = ".measurements";
+  if (rest.substr(0, kStops.size()) != kStops) return {};
+  rest.remove_prefix(kStops.size());
+  const auto stop = take_index(&rest);
+  if (!stop || *stop >= recording.stops.size()) return {};
+  const RecordedStop& s = recording.stops[*stop];
+  std::string where = s.where;
+  if (rest.substr(0, kMeasurements.size()) == kMeasurements) {
+    rest.remove_prefix(kMeasurements.size());
+    const auto m = take_index(&rest);
+    if (!m || *m >= s.readings.size()) return {};
+    const RecordedReading& r = s.readings[*m];
+    where = r.where;
+    if (rest == ".hz" && !r.hz_where.empty()) where = r.hz_where;
+    if (rest == ".v" && !r.v_where.empty()) where = r.v_where;
+  } else if (rest == ".odometry" && !s.odometry_where.empty()) {
+    where = s.odometry_where;
+  }
+  if (where.empty()) return {};
+  if (!rest.empty() && rest.front() == '.') rest.remove_prefix(1);
+  return rest.empty() ? where : where + ": " + std::string(rest);
 }
 
 void fail_at(const std::string& file, std::size_t line, std::size_t column,

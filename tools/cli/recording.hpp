@@ -23,6 +23,8 @@ struct RecordedReading {
   std::optional<double> slope_distance;  // metres (GSI word 31)
   std::string time;                      // as written (CSV column time)
   std::string where;                     // FILE:LINE:COLUMN of the reading
+  std::string hz_where;                  // FILE:LINE:COLUMN of hz, and of v
+  std::string v_where;
 };
 
 struct RecordedStop {
@@ -45,6 +47,11 @@ bool next_line(std::string_view* text, std::size_t* number, std::string_view* li
 
 // The offset of the first byte of text that is not well-formed UTF-8, or npos.
 std::size_t invalid_utf8_at(std::string_view text);
+
+// The place in the recording of what a scene's JSON path names, for a scene made by
+// scene_of_recording: "FILE:LINE:COLUMN: hz" for "stops[0].measurements[2].hz"; empty when the
+// path is not in the stops.
+std::string recording_place(const Recording& recording, const std::string& path);
 
 // "FILE:LINE:COLUMN: why" as an InvalidInput.
 [[noreturn]] void fail_at(const std::string& file, std::size_t line, std::size_t column,

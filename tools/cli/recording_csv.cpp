@@ -31,7 +31,8 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
     if (blank(line)) continue;
     if (const std::size_t bad = invalid_utf8_at(line); bad != std::string_view::npos)
       fail_at(file, n, bad + 1, "not valid UTF-8");
-    if (!split_csv_line(line, &fields, &error)) fail_at(file, n, line.size() + 1, error);
+    std::size_t error_at = 0;
+    if (!split_csv_line(line, &fields, &error, &error_at)) fail_at(file, n, error_at + 1, error);
     auto col = [&](std::size_t i) {
       return static_cast<std::size_t>(fields[i].data() - line.data()) + 1;
     };
@@ -60,7 +61,10 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
     }
     auto number_at = [&](const char* name) {
       const std::size_t i = column.at(name);
-      const auto v = parse_number(fields[i]);
+      NumberProblem problem = NumberProblem::kNone;
+      const auto v = parse_number(fields[i], &problem);
+      if (problem == NumberProblem::kOutOfRange)
+        fail_at(file, n, col(i), std::string(name) + ": out of range (beyond the largest double)");
       if (!v || !std::isfinite(*v))
         fail_at(file, n, col(i), std::string(name) + ": expected a finite number");
       return *v;
@@ -100,11 +104,14 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
     r.hz = number_at("hz");
     r.v = number_at("v");
     r.where = file + ":" + std::to_string(n) + ":1";
+    r.hz_where = file + ":" + std::to_string(n) + ":" + std::to_string(col(column.at("hz")));
+    r.v_where = file + ":" + std::to_string(n) + ":" + std::to_string(col(column.at("v")));
     if (column.count("point")) r.point = unquote(fields[column.at("point")]);
     if (column.count("time")) r.time = unquote(fields[column.at("time")]);
     s.readings.push_back(r);
   }
   if (header) fail_at(file, 1, 1, "empty recording: expected a header row stop,hz,v");
+  if (rec.stops.empty()) fail_at(file, n + 1, 1, "no measurements: no row after the header");
   return rec;
 }
 

@@ -8,6 +8,7 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -212,7 +213,8 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
   cmd->add_option("--resolution-deg", options->model.resolution_deg,
                   "Goniometer resolution in degrees: bearings in [0, 360) are rounded to a "
                   "multiple of it (0: exact bearings)");
-  cmd->add_option("--seed", options->model.seed, "Seed of the random headings");
+  cmd->add_option("--seed", options->model.seed, "Seed of the random headings")
+      ->check(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
   add_choice(cmd, "--method", &options->model.method,
              {{"ggt", planar::Method::kGgt}, {"total", planar::Method::kTotal}},
              "ggt: improved Generalized Geometric Triangulation; total: ToTal");
@@ -222,8 +224,7 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
                   "saturates");
   cmd->add_option("--compression", options->compression, "zlib level of the PNGs")
       ->check(CLI::Range(0, 9));
-  cmd->add_option("--threads", options->threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, &options->threads);
   return cmd;
 }
 

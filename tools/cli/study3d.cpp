@@ -100,14 +100,14 @@ CLI::App* add_study3d_command(CLI::App& app, Study3dOptions* o) {
   cmd->add_option("--scenes", o->scenes, "Number of scenes")->check(CLI::Range(1, 10000000));
   cmd->add_option("--stops", o->stops, "Stops per scene (one-metre moves between them)")
       ->check(CLI::Range(1, 100));
-  cmd->add_option("--seed", o->seed, "Seed of the first scene (scene i uses seed * 1000003 + i)");
+  cmd->add_option("--seed", o->seed, "Seed of the first scene (scene i uses seed * 1000003 + i)")
+      ->check(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
   cmd->add_option("--angle-error-arcsec", o->angle_error_arcsec,
                   "Bound on azimuth and elevation errors")
       ->check(CLI::Range(0.0, 36000.0));
   cmd->add_option("--epsilon", o->epsilon, "Paving precision (metres)")->check(CLI::PositiveNumber);
   cmd->add_flag("--untracked", o->untracked, "Measurements in arbitrary order at every stop");
-  cmd->add_option("--threads", o->threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, &o->threads);
   return cmd;
 }
 

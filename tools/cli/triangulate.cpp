@@ -3,10 +3,13 @@
 #include <tbb/info.h>
 #include <tbb/parallel_pipeline.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -27,6 +30,17 @@ namespace {
 
 constexpr std::array<const char*, 3> kBearingColumns = {"lambda1", "lambda2", "lambda3"};
 
+// A field as split_csv_line leaves it, to the output: byte for byte, but a quoted field without
+// the blanks around its quotes, which a reader would take as part of an unquoted field.
+void append_field(std::string* out, std::string_view field) {
+  const std::size_t first = field.find_first_not_of(" \t");
+  if (first != std::string_view::npos && field[first] == '"') {
+    field.remove_prefix(first);
+    field = field.substr(0, field.find_last_not_of(" \t") + 1);
+  }
+  out->append(field);
+}
+
 struct Layout {
   std::size_t fields = 0;                // columns in the header
   std::array<std::size_t, 3> bearing{};  // column of lambda1..3
@@ -36,8 +50,10 @@ struct Layout {
 Layout parse_header(const std::string& header, const std::string& input_name, std::FILE* out) {
   std::vector<std::string_view> fields;
   std::string error;
-  if (!split_csv_line(header, &fields, &error)) {
-    throw InvalidInput(input_name + ": line 1: " + error);
+  std::size_t error_at = 0;
+  if (!split_csv_line(header, &fields, &error, &error_at)) {
+    throw InvalidInput(input_name + ": line 1: column " + std::to_string(error_at + 1) + ": " +
+                       error);
   }
   Layout layout;
   layout.fields = fields.size();
@@ -65,7 +81,7 @@ Layout parse_header(const std::string& header, const std::string& input_name, st
   }
   std::string line;
   for (std::size_t i : layout.passthrough) {
-    line.append(fields[i]);
+    append_field(&line, fields[i]);
     line.push_back(',');
   }
   line.append("x,y,theta,status\n");
@@ -103,6 +119,59 @@ void solve_fixes(PlanarMethod method, const planar::Beacons& beacons,
 }
 
 namespace {
+
+// A beacon whose bearing from a fix is not the measured one.
+struct UnseenBearing {
+  std::size_t beacon = 0;  // 0, 1, 2
+  double from_fix = 0.0;   // radians
+  double measured = 0.0;
+};
+
+// The first beacon whose bearing from the fix differs from the measured one by more than a quarter
+// turn, if any. The solvers intersect full circles, which hold the points that see two beacons
+// at an angle or at that angle less half a turn; a fix then reproduces each bearing exactly (up to
+// rounding), or half a turn off when no pose gives them. A quarter turn parts the two with room.
+// Beacon 1's bearing is compared in full (one atan2); for beacons 2 and 3 the angle alpha from
+// beacon 1's direction to theirs is the measured beta = lambda_k - lambda_1 or beta + pi, so one
+// sign parts them, with no trigonometry: of cos alpha (the dot product) where |cos beta| >=
+// sin(pi/4), else of sin alpha (the cross product); either is then at least 0.7 of its bound.
+std::optional<UnseenBearing> unseen_bearing(const planar::Beacons& beacons, const planar::Fix& fix,
+                                            const planar::Bearings& measured) {
+  constexpr double pi = std::numbers::pi;
+  const auto from_fix = [&](std::size_t k) {
+    return std::atan2(beacons[k].y - fix.y, beacons[k].x - fix.x) - fix.theta;
+  };
+  const double first = from_fix(0);
+  if (std::fabs(std::remainder(first - measured[0], 2.0 * pi)) > 0.5 * pi) {
+    return UnseenBearing{0, first, measured[0]};
+  }
+  const double x0 = beacons[0].x - fix.x, y0 = beacons[0].y - fix.y;
+  for (std::size_t k = 1; k < 3; ++k) {
+    const double xk = beacons[k].x - fix.x, yk = beacons[k].y - fix.y;
+    double beta = measured[k] - measured[0];  // bearings are within (-2 pi, 2 pi)
+    while (beta > pi) beta -= 2.0 * pi;
+    while (beta <= -pi) beta += 2.0 * pi;
+    const double b = std::fabs(beta);
+    const bool by_cos = b < 0.25 * pi || b > 0.75 * pi;
+    const bool expected_positive = by_cos ? b < 0.5 * pi : beta > 0.0;
+    const double actual = by_cos ? x0 * xk + y0 * yk : x0 * yk - y0 * xk;
+    if ((actual > 0.0) != expected_positive) return UnseenBearing{k, from_fix(k), measured[k]};
+  }
+  return std::nullopt;
+}
+
+// "(from the fix, beacon 3 is at 280 deg, not 100 deg)", bearings in [0, 360).
+std::string describe(const UnseenBearing& u) {
+  const auto degrees = [](double rad) {
+    double deg = std::fmod(rad * (180.0 / std::numbers::pi), 360.0);
+    if (deg < 0.0) deg += 360.0;
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", deg >= 360.0 ? 0.0 : deg);
+    return std::string(buf);
+  };
+  return "(from the fix, beacon " + std::to_string(u.beacon + 1) + " is at " + degrees(u.from_fix) +
+         " deg, not " + degrees(u.measured) + " deg)";
+}
 
 // A chunk of rows in three passes: parse each row, staging its passthrough
 // columns; solve the rows that parsed in one batch (four fixes per vector);
@@ -159,12 +228,13 @@ class RowSolver {
       std::string_view text(w->in.text);
       std::size_t line_no = w->in.first_line;
       while (!text.empty()) {
-        const std::size_t nl = text.find('\n');
-        std::string_view line = text.substr(0, nl);
-        text.remove_prefix(nl + 1);
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        stage_line(s, line, line_no, &fields, &error);
-        ++line_no;
+        // The chunk holds whole records (LineReader), each ending in '\n'.
+        const std::size_t size = csv_record_size(text, true, kMaxLineBytes);
+        std::string_view record = text.substr(0, size - 1);
+        text.remove_prefix(size);
+        if (!record.empty() && record.back() == '\r') record.remove_suffix(1);
+        stage_line(s, record, line_no, &fields, &error);
+        line_no += static_cast<std::size_t>(std::count(record.begin(), record.end(), '\n')) + 1;
       }
     }
     s->fixes.resize(s->bearings.size());
@@ -179,8 +249,13 @@ class RowSolver {
       stage_unsolved(s, {}, line_no, "empty row");
       return;
     }
-    if (!split_csv_line(line, fields, error)) {
-      stage_unsolved(s, *fields, line_no, *error);
+    std::size_t error_at = 0;
+    if (!split_csv_line(line, fields, error, &error_at)) {
+      // Its fields are unknown: the passthrough columns stay empty.
+      stage_unsolved(s, {}, line_no,
+                     error_at < line.size()
+                         ? "column " + std::to_string(error_at + 1) + ": " + *error
+                         : *error);
       return;
     }
     if (fields->size() != layout_.fields) {
@@ -192,13 +267,16 @@ class RowSolver {
     std::array<double, 3> degrees{};
     for (std::size_t k = 0; k < 3; ++k) {
       const std::string_view field = (*fields)[layout_.bearing[k]];
-      const auto v = parse_number(field);
+      NumberProblem problem = NumberProblem::kNone;
+      const auto v = parse_number(field, &problem);
       if (!v) {
-        stage_unsolved(
-            s, *fields, line_no,
-            std::string(kBearingColumns[k]) +
-                (unquote(field).empty() ? " is empty"
-                                        : " is not a number: '" + std::string(field) + "'"));
+        const char* why = problem == NumberProblem::kEmpty        ? " is empty"
+                          : problem == NumberProblem::kOutOfRange ? " is out of range (beyond "
+                                                                    "the largest double): '"
+                                                                  : " is not a number: '";
+        stage_unsolved(s, *fields, line_no,
+                       std::string(kBearingColumns[k]) + why +
+                           (problem == NumberProblem::kEmpty ? "" : std::string(field) + "'"));
         return;
       }
       if (!std::isfinite(*v)) {
@@ -232,6 +310,13 @@ class RowSolver {
         continue;
       }
       const planar::Fix& fix = s.fixes[row.solved];
+      if (fix.status == planar::FixStatus::kOk) {
+        if (const auto seen = unseen_bearing(options_.beacons, fix, s.bearings[row.solved])) {
+          row_without_fix(w, row.line_no, "invalid",
+                          "no pose sees the beacons at these bearings " + describe(*seen));
+          continue;
+        }
+      }
       if (fix.status != planar::FixStatus::kOk) {
         row_without_fix(w, row.line_no, planar::to_string(fix.status),
                         fix.status == planar::FixStatus::kSingular
@@ -251,7 +336,7 @@ class RowSolver {
 
   void append_passthrough(std::string* out, const std::vector<std::string_view>& fields) const {
     for (std::size_t i : layout_.passthrough) {
-      if (i < fields.size()) out->append(fields[i]);
+      if (i < fields.size()) append_field(out, fields[i]);
       out->push_back(',');
     }
   }
@@ -280,12 +365,43 @@ planar::Beacons beacons_from(const std::vector<double>& v) {
   }
   planar::Beacons b{};
   for (std::size_t k = 0; k < 3; ++k) b[k] = {v[2 * k], v[2 * k + 1]};
-  for (std::size_t i = 0; i < 3; ++i) {
-    for (std::size_t j = i + 1; j < 3; ++j) {
-      if (b[i].x == b[j].x && b[i].y == b[j].y) {
-        throw InvalidInput("--beacons: beacons " + std::to_string(i + 1) + " and " +
-                           std::to_string(j + 1) + " coincide");
-      }
+  // The solvers need the triangle's scale S (the largest distance between two beacons) and its
+  // powers up to the sixth as normal doubles, and call beacons closer than
+  // coincident_tolerance * S coincident: such beacons would make every row invalid.
+  const auto pair_name = [](std::size_t i, std::size_t j) {
+    return "beacons " + std::to_string(i + 1) + " and " + std::to_string(j + 1);
+  };
+  const auto number = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return std::string(buf);
+  };
+  std::array<double, 3> distance{};  // between beacons 1-2, 1-3, 2-3
+  const std::array<std::array<std::size_t, 2>, 3> pairs = {{{0, 1}, {0, 2}, {1, 2}}};
+  for (std::size_t p = 0; p < 3; ++p) {
+    const auto [i, j] = pairs[p];
+    if (b[i].x == b[j].x && b[i].y == b[j].y)
+      throw InvalidInput("--beacons: " + pair_name(i, j) + " coincide");
+    distance[p] = std::hypot(b[i].x - b[j].x, b[i].y - b[j].y);
+    if (!std::isfinite(distance[p])) {
+      throw InvalidInput("--beacons: " + pair_name(i, j) +
+                         " are farther apart than a double can hold");
+    }
+  }
+  const double scale = std::max({distance[0], distance[1], distance[2]});
+  if (scale < kMinBeaconScale || scale > kMaxBeaconScale) {
+    throw InvalidInput("--beacons: the largest distance between two beacons is " + number(scale) +
+                       "; it must be between " + number(kMinBeaconScale) + " and " +
+                       number(kMaxBeaconScale) + " (the solvers compute its sixth power)");
+  }
+  const double tolerance = planar::FixOptions{}.coincident_tolerance;
+  for (std::size_t p = 0; p < 3; ++p) {
+    if (distance[p] <= tolerance * scale) {
+      const auto [i, j] = pairs[p];
+      throw InvalidInput("--beacons: " + pair_name(i, j) + " are " + number(distance[p]) +
+                         " apart, less than " + number(tolerance) +
+                         " times the largest distance between two beacons (" + number(scale) +
+                         "): they nearly coincide");
     }
   }
   return b;
@@ -308,10 +424,14 @@ CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options) {
              {{"ggt", PlanarMethod::kGgt}, {"total", PlanarMethod::kTotal}},
              "ggt: improved Generalized Geometric Triangulation (Esteves, Carvalho & Couto "
              "2006); total: ToTal (Pierlot & Van Droogenbroeck 2014)");
-  cmd->add_option("--threads", options->threads, "Worker threads (0: all cores)")
-      ->check(CLI::NonNegativeNumber);
+  add_threads_option(cmd, &options->threads);
   cmd->add_option("input", options->input, "CSV file, or - for standard input (default)");
   cmd->final_callback([options, beacons_text] {
+    if (beacons_text->find(',') == std::string::npos) {
+      // Also what an empty --beacons= gives: the parser then takes the next argument as the value.
+      throw InvalidInput("--beacons: expected 6 numbers X1,Y1,X2,Y2,X3,Y3, got '" + *beacons_text +
+                         "' (an empty --beacons= takes the next argument as its value)");
+    }
     options->beacons = beacons_from(parse_number_list(*beacons_text, "--beacons"));
   });
   return cmd;
@@ -319,9 +439,16 @@ CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options) {
 
 int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
                        const std::string& input_name, std::FILE* out, std::FILE* err) {
-  LineReader reader(in);
+  LineReader reader(in, LineReader::Unit::kCsvRecords);
   std::string header;
-  if (!reader.read_header(&header)) {
+  bool have_header = false;
+  try {
+    have_header = reader.read_header(&header);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(input_name + ": " + e.what());
+  }
+  if (!have_header) {
+    if (reader.error()) throw InvalidInput(input_name + ": read error");
     throw InvalidInput(input_name +
                        ": empty input: expected a header row with lambda1,lambda2,lambda3");
   }
