@@ -78,6 +78,26 @@ TEST(HostileJson, DeeplyNestedJsonIsRejectedWithoutOverflowingTheStack) {
   EXPECT_NE(run_setloc("locate -", j.dump()).err.find("unknown key"), std::string::npos);
 }
 
+// A key written twice in one object is refused with its place (the parser would keep the last
+// value silently); the same key in different objects, and a key-like string inside a value, are
+// not repeats.
+TEST(HostileJson, AKeyWrittenTwiceInOneObjectIsRefusedWithItsPlace) {
+  const std::string scene = example().dump();
+  const std::string twice = "{\"range\": [1, 50], " + scene.substr(1);
+  const auto r = run_setloc("locate -", twice);
+  EXPECT_EQ(r.exit_code, 2);
+  // Named where it is written the second time.
+  const std::size_t second = twice.find("\"range\"", 2);
+  EXPECT_NE(r.err.find("line 1, column " + std::to_string(second + 1) +
+                       ": the key \"range\" appears twice in one object"),
+            std::string::npos)
+      << r.err;
+  json j = example();
+  j["stops"][0]["measurements"][0]["note"] = "\"range\": 1";
+  EXPECT_EQ(run_setloc("locate -", j.dump()).err.find("appears twice"), std::string::npos);
+  EXPECT_EQ(run_setloc("locate -", scene).exit_code, 0);
+}
+
 // An array of 10^5 objects, far beyond the 16 measurements a stop may have, is refused by its
 // JSON path: the parse is linear in the text (an array of n objects cost n^2 with the parser's
 // callback, seconds here and minutes for 10^6).

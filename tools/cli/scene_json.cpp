@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <set>
+#include <string_view>
+#include <unordered_set>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -177,39 +180,58 @@ Direction measurement_of(const json& mj, const std::string& p, const Scene& s,
 
 namespace {
 
-// The nesting limit, checked in one pass over the text before parsing: nlohmann's parser with a
-// callback (the other way to check it) scans the enclosing array at the end of every object, which
-// makes an array of n objects cost n^2 (10^5 measurements took seconds). Brackets inside strings
-// do not count; a malformed text is left to the parser's message.
-void check_nesting(std::string_view text) {
-  int depth = 0;
-  bool in_string = false, escaped = false;
-  std::size_t line = 1, column = 0;
-  for (const char ch : text) {
-    ++column;
-    if (ch == '\n') {
+// "line L, column C" of text[at].
+std::string place(std::string_view text, std::size_t at) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
       ++line;
-      column = 0;
+      column = 1;
+    } else {
+      ++column;
     }
-    if (in_string) {
-      if (escaped) {
-        escaped = false;
-      } else if (ch == '\\') {
-        escaped = true;
-      } else if (ch == '"') {
-        in_string = false;
-      }
-      continue;
-    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// In one pass over the text before parsing: the nesting limit, and a key written twice in one
+// object (the parser would keep the last one, silently). nlohmann's parser with a callback (the
+// other way to check the nesting) scans the enclosing array at the end of every object, which
+// makes an array of n objects cost n^2 (10^5 measurements took seconds). Brackets inside strings
+// do not count; keys are compared as written (one spelt with an escape is another key here); a
+// malformed text is left to the parser's message.
+void check_structure(std::string_view text) {
+  std::vector<bool> is_object;                             // per open bracket
+  std::vector<std::unordered_set<std::string_view>> keys;  // per open bracket (objects only)
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const char ch = text[i];
     if (ch == '"') {
-      in_string = true;
-    } else if (ch == '[' || ch == '{') {
-      if (++depth > kMaxDepth) {
-        throw InvalidInput("line " + std::to_string(line) + ", column " + std::to_string(column) +
-                           ": nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+      const std::size_t open = i;
+      for (++i; i < n && text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;
+      if (i >= n) return;  // an unterminated string: the parser says where
+      std::size_t after = i + 1;
+      while (after < n && (text[after] == ' ' || text[after] == '\t' || text[after] == '\n' ||
+                           text[after] == '\r'))
+        ++after;
+      if (after < n && text[after] == ':' && !is_object.empty() && is_object.back()) {
+        const std::string_view key = text.substr(open + 1, i - open - 1);
+        if (!keys.back().insert(key).second) {
+          throw InvalidInput(place(text, open) + ": the key \"" + std::string(key.substr(0, 64)) +
+                             "\" appears twice in one object");
+        }
       }
-    } else if ((ch == ']' || ch == '}') && depth > 0) {
-      --depth;
+    } else if (ch == '[' || ch == '{') {
+      if (is_object.size() >= static_cast<std::size_t>(kMaxDepth)) {
+        throw InvalidInput(place(text, i) + ": nesting deeper than " + std::to_string(kMaxDepth) +
+                           " levels");
+      }
+      is_object.push_back(ch == '{');
+      keys.emplace_back();
+    } else if ((ch == ']' || ch == '}') && !is_object.empty()) {
+      is_object.pop_back();
+      keys.pop_back();
     }
   }
 }
@@ -217,7 +239,7 @@ void check_nesting(std::string_view text) {
 }  // namespace
 
 json parse_json_text(std::string_view text) {
-  check_nesting(text);
+  check_structure(text);
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
