@@ -1,5 +1,6 @@
 #include "cli/scene_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <string_view>
@@ -244,20 +245,11 @@ json parse_json_text(std::string_view text) {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     // e.byte is 1-based; name the line and column as well.
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
+    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
     std::string what = e.what();
     const auto pos = what.find("error: ");
     if (pos != std::string::npos) what = what.substr(pos + 7);
-    throw InvalidInput("line " + std::to_string(line) + ", column " + std::to_string(column) +
-                       ": invalid JSON: " + what);
+    throw InvalidInput(place(text, at) + ": invalid JSON: " + what);
   } catch (const json::exception& e) {
     // out_of_range for a number beyond double (found by fuzz_scene), and the like.
     std::string what = e.what();
