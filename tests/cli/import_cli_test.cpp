@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -256,9 +257,34 @@ struct BadCase {
   std::string why;
 };
 
+// Each case written to `file` and run through every command with --site `site`: exit 2, nothing
+// on standard output, and standard error starting with FILE:LINE:COLUMN and holding the reason.
+void expect_refused(const std::string& file, const std::string& site,
+                    const std::vector<BadCase>& cases, const std::vector<std::string>& commands) {
+  for (const BadCase& c : cases) {
+    write_file(file, c.text);
+    for (const std::string& cmd : commands) {
+      const auto r = run_setloc(cmd + " --site " + site + " " + file);
+      EXPECT_EQ(r.exit_code, 2) << cmd << ": " << c.text;
+      EXPECT_TRUE(r.out.empty()) << cmd << ": " << c.text;
+      EXPECT_EQ(r.err.rfind(file + ":" + c.where + ": ", 0), 0u) << cmd << ": " << r.err;
+      EXPECT_TRUE(has(r.err, c.why)) << cmd << ": " << r.err;
+    }
+  }
+}
+
+// A site of three beacons for the recordings below.
+std::string bad_case_site() {
+  const std::string site = scratch_path("site.json");
+  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
+                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
+                      "odometry_error": 0.01})");
+  return site;
+}
+
 TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
   const std::string good = "110001+00000001 21.102+33184202 22.102+10085188\n";
-  const BadCase cases[] = {
+  const std::vector<BadCase> cases = {
       {good + "110002+00000002 21.102*29681645 22.102+10364692\n", "2:23", "expected the sign"},
       {good + "110002+00000002 21.109+29681645 22.102+10364692\n", "2:22", "angle unit code '9'"},
       {good + "110002+00000002 21.103+29681645 22.103+10364692\n", "2:22",
@@ -276,27 +302,17 @@ TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
        "a GSI-8 word has 15 characters, this one 14"},
       {good + "110002+00000002 21.102+29681645 22.102+10364692 31..00-00001000\n", "2:55",
        "slope distance: must be >= 0"},
+      // a '*' alone: a GSI-16 block with nothing in it
+      {good + "*\n", "2:1", "a GSI-16 block ('*') with no word after it"},
+      {good + "*   \n", "2:1", "a GSI-16 block ('*') with no word after it"},
   };
-  const std::string site = scratch_path("site.json"), gsi = scratch_path("bad.gsi");
-  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
-                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
-                      "odometry_error": 0.01})");
-  for (const BadCase& c : cases) {
-    write_file(gsi, c.text);
-    for (const char* cmd : {"import", "locate"}) {
-      const auto r = run_setloc(std::string(cmd) + " --site " + site + " " + gsi);
-      EXPECT_EQ(r.exit_code, 2) << c.text;
-      EXPECT_TRUE(r.out.empty());
-      EXPECT_EQ(r.err.rfind(gsi + ":" + c.where + ": ", 0), 0u) << r.err;
-      EXPECT_TRUE(has(r.err, c.why)) << r.err;
-    }
-  }
+  expect_refused(scratch_path("bad.gsi"), bad_case_site(), cases, {"import", "locate"});
 }
 
 TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
   const std::string head = "stop,hz,v,odometry\n";
   const std::string stop0 = "0,331.8,100.8,\n0,296.8,103.6,\n0,379.8,98.5,\n";
-  const BadCase cases[] = {
+  const std::vector<BadCase> cases = {
       {head + "0,331.8,abc,\n", "2:9", "v: expected a finite number"},
       {head + stop0 + "1,331.8,100.8,\n", "5:15", "odometry: missing"},
       {head + "0,331.8,100.8,1.0\n", "2:15", "must be empty at the first stop"},
@@ -314,40 +330,17 @@ TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
       {head + "0,33\"1.8,100.8,\n", "2:5", "a quote inside an unquoted field"},
       {head, "2:1", "no measurements: no row after the header"},
   };
-  const std::string site = scratch_path("site.json"), csv = scratch_path("bad.csv");
-  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
-                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
-                      "odometry_error": 0.01})");
-  for (const BadCase& c : cases) {
-    write_file(csv, c.text);
-    const auto r = run_setloc("import --site " + site + " " + csv);
-    EXPECT_EQ(r.exit_code, 2) << c.text;
-    EXPECT_TRUE(r.out.empty());
-    EXPECT_EQ(r.err.rfind(csv + ":" + c.where + ": ", 0), 0u) << r.err;
-    EXPECT_TRUE(has(r.err, c.why)) << r.err;
-  }
+  expect_refused(scratch_path("bad.csv"), bad_case_site(), cases, {"import"});
 }
 
 TEST(Import, EmptyRecordingsAreNamedByFileLineAndColumn) {
-  const std::string site = scratch_path("site.json");
-  write_file(site, R"({"beacons": [[0,0,0.5],[32,6,2.5],[9,27,1.2]], "range": [1, 200],
-                      "angle_error_arcsec": {"azimuth": 100, "elevation": 100},
-                      "odometry_error": 0.01})");
-  const BadCase cases[] = {
+  const std::vector<BadCase> cases = {
       {"", "1:1", "no measurements: the recording holds no GSI word"},
       {"\n   \n\n", "1:1", "no measurements: the recording holds no GSI word"},
       {"\xEF\xBB\xBF", "1:1", "no measurements: the recording holds no GSI word"},
       {"410001+00000001\n", "1:1", "no measurements: no block with Hz and V (words 21, 22)"},
   };
-  const std::string gsi = scratch_path("rec.gsi");
-  for (const BadCase& c : cases) {
-    write_file(gsi, c.text);
-    const auto r = run_setloc("import --site " + site + " " + gsi);
-    EXPECT_EQ(r.exit_code, 2) << c.text;
-    EXPECT_TRUE(r.out.empty());
-    EXPECT_EQ(r.err.rfind(gsi + ":" + c.where + ": ", 0), 0u) << r.err;
-    EXPECT_TRUE(has(r.err, c.why)) << r.err;
-  }
+  expect_refused(scratch_path("rec.gsi"), bad_case_site(), cases, {"import"});
 }
 
 TEST(Import, ValuesTheSceneRefusesAreNamedInTheRecording) {

@@ -95,7 +95,11 @@ class Reader {
         fail(pos, "word index " + std::to_string(w.index) + " twice in one block");
       pos += length;
     }
-    if (words.empty()) return;
+    if (words.empty()) {
+      // A blank line is no block; a '*' alone starts a GSI-16 block that holds nothing.
+      if (gsi16) fail(0, "a GSI-16 block ('*') with no word after it");
+      return;
+    }
     any_word_ = true;
     classify(words, first);
   }
