@@ -147,15 +147,43 @@ TEST(TriangulateCli, HeaderOnlyGivesHeaderOnly) {
   EXPECT_EQ(r.out, "t,x,y,theta,status\n");
 }
 
+// The header and the fields of the one result row of a one-row input, which must exit 0.
+struct OneRow {
+  std::string header;
+  std::vector<std::string> row;
+  std::string err;
+};
+
+OneRow triangulate_one_row(const std::string& input) {
+  const auto r = run_setloc("triangulate " + kBeacons, input);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const auto lines = lines_of(r.out);
+  EXPECT_EQ(lines.size(), 2u) << r.out;
+  if (lines.size() < 2) return {"", {}, r.err};
+  return {lines[0], split(lines[1]), r.err};
+}
+
+TEST(TriangulateCli, ACopiedColumnNamedLikeAResultColumnIsCopiedWithAWarning) {
+  const std::string good = bearing_row({3.0, 2.0, 10.0});
+  const OneRow r = triangulate_one_row("status,lambda1,lambda2,lambda3,x\nkept," + good + ",7\n");
+  EXPECT_EQ(r.header, "status,x,x,y,theta,status");
+  ASSERT_EQ(r.row.size(), 6u);
+  EXPECT_EQ(r.row[0], "kept");
+  EXPECT_EQ(r.row[1], "7");
+  EXPECT_EQ(r.row[5], "ok");
+  EXPECT_EQ(r.err,
+            "warning: <stdin>: line 1: copied column status has the name of a result column: the "
+            "output header names it twice, the copy first\n"
+            "warning: <stdin>: line 1: copied column x has the name of a result column: the output "
+            "header names it twice, the copy first\n");
+}
+
 TEST(TriangulateCli, ByteOrderMarkAndCrlfLineEndsAreAccepted) {
   const std::string good = bearing_row({3.0, 2.0, 10.0});
-  const auto r = run_setloc("triangulate " + kBeacons,
-                            "\xEF\xBB\xBFlambda1,lambda2,lambda3\r\n" + good + "\r\n");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto lines = lines_of(r.out);
-  ASSERT_EQ(lines.size(), 2u);
-  EXPECT_EQ(lines[0], "x,y,theta,status");
-  EXPECT_EQ(split(lines[1]).back(), "ok");
+  const OneRow r = triangulate_one_row("\xEF\xBB\xBFlambda1,lambda2,lambda3\r\n" + good + "\r\n");
+  EXPECT_EQ(r.header, "x,y,theta,status");
+  ASSERT_FALSE(r.row.empty());
+  EXPECT_EQ(r.row.back(), "ok");
 }
 
 TEST(TriangulateCli, BadBeaconArgumentsAreUnusableArguments) {

@@ -72,6 +72,14 @@ Layout parse_header(const std::string& header, const std::string& input_name, st
       }
     }
     if (!is_bearing) layout.passthrough.push_back(i);
+    for (const char* result : {"x", "y", "theta", "status"}) {
+      if (!is_bearing && name == result) {
+        std::fprintf(stderr,
+                     "warning: %s: line 1: copied column %s has the name of a result column: "
+                     "the output header names it twice, the copy first\n",
+                     input_name.c_str(), result);
+      }
+    }
   }
   for (std::size_t k = 0; k < 3; ++k) {
     if (!seen[k]) {
