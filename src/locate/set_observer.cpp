@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "budget.hpp"
@@ -137,9 +138,12 @@ bool holds_point(const sivia::Paving<3>& paving, const sivia::Component<3>& c,
   return false;
 }
 
-Candidate make_candidate(const StopContext& ctx, const Association& m,
-                         const sivia::Paving<3>& paving, const sivia::Component<3>& comp,
-                         const std::vector<Eigen::Vector3d>& roots) {
+// None when the component holds no pose: an empty sensor position is a proof that no pose of
+// association m has its distances in the component's hull (enclosure.hpp).
+std::optional<Candidate> make_candidate(const StopContext& ctx, const Association& m,
+                                        const sivia::Paving<3>& paving,
+                                        const sivia::Component<3>& comp,
+                                        const std::vector<Eigen::Vector3d>& roots) {
   Candidate c;
   c.association = m;
   c.r_hull = comp.hull;
@@ -154,6 +158,8 @@ Candidate make_candidate(const StopContext& ctx, const Association& m,
     }
   }
   c.enclosure = enclose_pose(ctx.frames, ctx.intervals.directions, m, c.r_hull);
+  const IVector3& at = c.enclosure.sensor_position;
+  if (at[0].is_empty() || at[1].is_empty() || at[2].is_empty()) return std::nullopt;
   // Newton-Raphson on the measured (central) a, from the root or the hull's centre.
   Eigen::Vector3d a;
   for (int p = 0; p < 3; ++p) {
@@ -287,14 +293,12 @@ struct SetObserver::Impl {
         *cut_why = set.why;
       }
       for (const auto& comp : set.components) {
-        Candidate cand = make_candidate(c, m, set.paving, comp, roots[association_index(m)]);
-        // An empty sensor position is a proof that no pose of association m has its distances
-        // in the component's hull (enclosure.hpp): the component is no pose hypothesis.
-        const IVector3& at = cand.enclosure.sensor_position;
-        if (at[0].is_empty() || at[1].is_empty() || at[2].is_empty()) continue;
+        std::optional<Candidate> cand =
+            make_candidate(c, m, set.paving, comp, roots[association_index(m)]);
+        if (!cand) continue;  // no pose hypothesis
         out.boxes += comp.count;
-        cand.parent = parent;
-        out.candidates.push_back(std::move(cand));
+        cand->parent = parent;
+        out.candidates.push_back(std::move(*cand));
       }
     };
     if (first) {
