@@ -275,13 +275,14 @@ Verdict DistanceSet::separate(DistanceBox& r) const {
     if (held[n] || !q.ellipses) continue;
     if (!project_ring(q, s, &r[q.i], &r[q.j])) return Verdict::kOutside;
   }
-  const Verdict v = fast_verdict(rings_, r, held);
-  if (v != Verdict::kUnknown || projection_ == Projection::kRing) return v;
-  const DistanceBox ringed = r;
+  if (projection_ == Projection::kRing) return fast_verdict(rings_, r, held);
+  // No test between the two projections: it leaves nearly every box undecided, and one after
+  // both gives what it would have given. On a box the test puts inside, the exact projection
+  // finds every edge feasible and returns the box as it is; on one it puts outside, the exact
+  // projection empties it or keeps a part that the test (monotonic in the box) puts outside too.
   contract_exact(r, held);
   if (r.is_empty()) return Verdict::kOutside;
-  if (r == ringed) return Verdict::kUnknown;  // the same box, the same verdict
-  return fast_box(r) ? fast_verdict(rings_, r, held) : core_verdict(rings_, r);
+  return fast_verdict(rings_, r, held);  // r is within the box fast_box() took
 }
 
 Verdict NaturalDistanceTest::test(const DistanceBox& r) const {

@@ -225,8 +225,7 @@ TEST_F(DistanceSetWorkload, PavingIsTheSameForOneTwoAndFourThreads) {
 // With the ring alone, separate() is contract() then the test, box by box: the same contracted
 // box and verdict, on boxes of every size around the solutions (where pairs hold the whole box,
 // or are cut) and anywhere in the initial box, for the true association and a wrong one. With the
-// exact step (the engine's), separate() leaves a box that holds contract()'s and a verdict that
-// never contradicts contract-then-test.
+// exact step (the engine's) too: the same verdict, and the same box unless it is proven outside.
 TEST_F(DistanceSetWorkload, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
   std::mt19937_64 rng(testing::seed_from_test_name());
   std::array<int, 3> verdicts{};  // by Verdict
@@ -268,12 +267,10 @@ TEST_F(DistanceSetWorkload, SeparatorGivesTheContractorsBoxAndTheTestsVerdict) {
       engine.contract(e_contracted);
       const Verdict ew = e_contracted.is_empty() ? Verdict::kOutside : engine.test(e_contracted);
       ASSERT_TRUE(e_separated.subset_of(separated)) << n;
+      ASSERT_EQ(ev, ew) << n;
       if (ev != Verdict::kOutside) {
-        ASSERT_TRUE(e_contracted.subset_of(e_separated)) << n;
+        ASSERT_EQ(e_separated, e_contracted) << n;
       }
-      ASSERT_FALSE((ev == Verdict::kInside && ew == Verdict::kOutside) ||
-                   (ev == Verdict::kOutside && ew == Verdict::kInside))
-          << n;
       if (v == Verdict::kUnknown && !(e_separated == separated)) ++exact_cut;
     }
   }

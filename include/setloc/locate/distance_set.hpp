@@ -54,9 +54,8 @@ class DistanceSet {
   void contract(DistanceBox& r) const;
 
   // contract(), then test() on what is left, sharing the work: a pair whose ring holds the whole
-  // box is neither projected nor tested again (sivia/separator.hpp), and the exact projection
-  // runs only when the ring leaves the box undecided (so a decided box may be left larger than
-  // contract() leaves it; the verdict is the same or sharper).
+  // box is neither projected nor tested again (sivia/separator.hpp). The box left is contract()'s
+  // except on a box proven outside, which may be left larger; the verdict is the same.
   sivia::Verdict separate(DistanceBox& r) const;
 
   const std::array<DistanceConstraint, 3>& constraints() const { return constraints_; }
