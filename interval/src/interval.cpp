@@ -189,9 +189,19 @@ bool interval_self_check(const char** message) {
   volatile double tiny = 0x1p-1060;
   volatile double one = 1.0;
   volatile double eps = 0x1p-60;
+  volatile double half_ulp = 0x1p-53;
   if (!(tiny * one > 0.0)) return fail("subnormals are flushed to zero (FTZ/DAZ is on)");
+  // 1 + 2^-53 is no double: the sum rounds to 1 or to 1 + 2^-52 in every mode, so 2^-53 comes
+  // back only from a sum kept wider than a double.
+  const double sum = one + half_ulp;
+  if (sum - one == half_ulp) return fail("excess precision: sums are kept wider than doubles");
+  // 1 + 2^-60 lies strictly between 1 and its successor, 1 - 2^-60 between 1 and its predecessor:
+  // an enclosure of each reaches the double on either side, in whatever mode the caller left (the
+  // upward mode rounds the sum itself up to the successor, and one step down is then exactly 1).
   const Interval s = Interval(one) + Interval(eps);
-  if (!(s.lo() < 1.0) || !(s.hi() > 1.0))
+  const Interval d = Interval(one) - Interval(eps);
+  if (!(s.lo() <= 1.0 && s.hi() >= 0x1.0000000000001p0 && d.lo() <= 0x1.fffffffffffffp-1 &&
+        d.hi() >= 1.0))
     return fail("outward rounding of addition is not effective");
   const Interval p = Interval::around(0.1) * Interval(41.0);
   if (!(p.lo() < 4.1 && p.hi() > 4.1)) return fail("outward rounding of products is not effective");

@@ -2,6 +2,7 @@
 // to zero, contraction into FMA, or a rounding policy that stopped widening.
 #include <gtest/gtest.h>
 
+#include <cfenv>
 #include <cfloat>
 #include <cmath>
 
@@ -15,6 +16,20 @@ namespace {
 TEST(IntervalBuild, SelfCheckPassesOnTheTestThread) {
   const char* why = nullptr;
   EXPECT_TRUE(interval_self_check(&why)) << why;
+}
+
+// The check holds in whatever rounding mode a caller leaves: it measures enclosures, not the
+// nearest mode's results (in the upward mode 1 + 2^-60 rounds to 1's successor, and the lower
+// bound is then 1 exactly, still an enclosure).
+TEST(IntervalBuild, SelfCheckPassesInEveryRoundingMode) {
+  const int saved = std::fegetround();
+  for (const int mode : {FE_TONEAREST, FE_UPWARD, FE_DOWNWARD, FE_TOWARDZERO}) {
+    ASSERT_EQ(std::fesetround(mode), 0);
+    const char* why = nullptr;
+    const bool ok = interval_self_check(&why);
+    std::fesetround(saved);
+    EXPECT_TRUE(ok) << "mode " << mode << ": " << why;
+  }
 }
 
 TEST(IntervalBuild, DoublesAreEvaluatedWithoutExcessPrecision) { EXPECT_EQ(FLT_EVAL_METHOD, 0); }

@@ -161,6 +161,51 @@ TEST(FastInterval, NonNegativeProductsMatchTheCoreAndFallBackOtherwise) {
   EXPECT_FALSE(within(10.0, Interval(0.0, INFINITY)));
 }
 
+// sqr_bounds holds the exact range of x² (__float128 holds every square of a double exactly),
+// finite, on intervals of either sign and straddling 0 with ends up to kFastSqrBound, at that bound
+// by name (where the square is 2^1000 = kFastBound), in every rounding mode.
+TEST(FastInterval, SqrBoundsEncloseTheSquaresUpToTheirBoundInEveryRoundingMode) {
+  std::mt19937_64 rng(testing::seed_from_test_name());
+  std::uniform_int_distribution<int> exponent(-1074, 499);
+  std::uniform_real_distribution<double> mantissa(1.0, 2.0);
+  const auto draw = [&] {
+    const double m = std::ldexp(mantissa(rng), exponent(rng));
+    return rng() & 1 ? -m : m;
+  };
+  const double b = kFastSqrBound;
+  const double named[][2] = {{b, b},
+                             {-b, -b},
+                             {-b, b},
+                             {0.0, b},
+                             {-b, 0.0},
+                             {0.0, 0.0},
+                             {-0.0, 0.0},
+                             {std::nextafter(b, 0.0), b},
+                             {std::numeric_limits<double>::denorm_min(), 1.0}};
+  for (const int mode : kModes) {
+    const RoundingMode in(mode);
+    for (int n = 0; n < 20000 + static_cast<int>(std::size(named)); ++n) {
+      double lo, hi;
+      if (n < static_cast<int>(std::size(named))) {
+        lo = named[n][0];
+        hi = named[n][1];
+      } else {
+        lo = draw();
+        hi = draw();
+        if (hi < lo) std::swap(lo, hi);
+      }
+      double sq_lo, sq_hi;
+      sqr_bounds(lo, hi, &sq_lo, &sq_hi);
+      const __float128 l = lo, h = hi;
+      const __float128 top = l * l > h * h ? l * l : h * h;
+      const __float128 bottom = lo <= 0.0 && hi >= 0.0 ? 0 : (l * l < h * h ? l * l : h * h);
+      ASSERT_TRUE(std::isfinite(sq_lo) && std::isfinite(sq_hi)) << lo << " " << hi;
+      ASSERT_LE(static_cast<__float128>(sq_lo), bottom) << lo << " " << hi << " mode " << mode;
+      ASSERT_GE(static_cast<__float128>(sq_hi), top) << lo << " " << hi << " mode " << mode;
+    }
+  }
+}
+
 // sqrt_rn is std::sqrt bit for bit in every rounding mode (both are the IEEE square root), on
 // doubles over the whole range and at the edges by name: zeros of both signs, the smallest
 // subnormal, the largest double, infinity; negative arguments and NaN give NaN.

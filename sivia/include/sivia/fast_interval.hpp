@@ -41,8 +41,12 @@ inline double sqrt_rn(double x) {
 #endif
 }
 
-// Outward bounds of x² over x in [lo, hi] (lo <= hi, |lo|, |hi| <= kFastBound): the square of the
-// end nearer to 0, or 0 when the interval holds 0, and of the farther one.
+// Magnitude up to which sqr_bounds() is valid: its squares stay within kFastBound.
+inline constexpr double kFastSqrBound = 0x1p500;
+
+// Outward bounds of x² over x in [lo, hi] (lo <= hi, |lo|, |hi| <= kFastSqrBound): the square of
+// the end nearer to 0, or 0 when the interval holds 0, and of the farther one. Beyond, a square
+// may overflow and its steps with it: the core's sqr() holds there.
 inline void sqr_bounds(double lo, double hi, double* sq_lo, double* sq_hi) {
   if (lo >= 0.0) {
     *sq_lo = down_nonneg(lo * lo);
