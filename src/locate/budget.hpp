@@ -22,9 +22,17 @@ class Budget {
   // count. Without `adaptive` (many small pavings), threads = 0 is one thread.
   Budget(const LocateOptions& o, Clock::time_point start, bool adaptive)
       : remaining_(o.max_boxes),
-        deadline_(start + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(o.deadline_seconds))),
+        deadline_(deadline_after(start, o.deadline_seconds)),
         adaptive_(adaptive) {}
+
+  // start + seconds; beyond kNoDeadline seconds (+inf included), no deadline: the clock's
+  // nanoseconds would overflow from about 9.2e9 s on.
+  static constexpr double kNoDeadline = 1e9;  // about 32 years
+  static Clock::time_point deadline_after(Clock::time_point start, double seconds) {
+    if (!(seconds < kNoDeadline)) return Clock::time_point::max();
+    return start +
+           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  }
 
   sivia::PaverOptions paver_options(const LocateOptions& o, PavingMethod method) const {
     sivia::PaverOptions p;

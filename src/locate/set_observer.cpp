@@ -4,10 +4,13 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "budget.hpp"
 #include "prediction.hpp"
+#include "setloc/error.hpp"
 #include "setloc/locate/distance_set.hpp"
 #include "setloc/locate/target_error.hpp"
 #include "setloc/p3p.hpp"
@@ -267,6 +270,7 @@ struct SetObserver::Impl {
   StopContext ctx;  // of the current stop
   StopResult current;
   std::vector<Predicted> predictions;
+  bool predicted = false;  // predict() ran since the last stop was kept
   bool incomplete = false;
   std::string why;
 
@@ -370,20 +374,53 @@ struct SetObserver::Impl {
     ctx = std::move(c);
     current = std::move(next);
     predictions.clear();
+    predicted = false;
     return !cut;
   }
 };
 
+namespace {
+
+// The scene and options as locate() takes them, three beacons only (locate() runs scenes of
+// more through its own engine); throws InvalidInput otherwise.
+const Scene& checked(const Scene& scene, const LocateOptions& options) {
+  validate(scene);
+  if (const std::string why = options.invalid_reason(); !why.empty()) {
+    throw InvalidInput("options", why);
+  }
+  if (!scene.is_three_beacon()) {
+    throw InvalidInput("scene",
+                       "the set observer runs the three-beacon engine (three beacons, "
+                       "three measurements per stop); locate() takes this scene");
+  }
+  return scene;
+}
+
+}  // namespace
+
 SetObserver::SetObserver(const Scene& scene, const LocateOptions& options, Clock::time_point start)
-    : impl_(std::make_unique<Impl>(scene, options, start)) {}
+    : impl_(std::make_unique<Impl>(checked(scene, options), options, start)) {}
 
 SetObserver::~SetObserver() = default;
 
-bool SetObserver::init() { return impl_->advance(0, true); }
+bool SetObserver::init() {
+  if (impl_->ctx.stop != -1) throw std::logic_error("SetObserver::init(): called twice");
+  return impl_->advance(0, true);
+}
 
 void SetObserver::predict(const Interval& delta, const Interval& alpha) {
   Impl& s = *impl_;
+  if (s.ctx.stop == -1) throw std::logic_error("SetObserver::predict(): before init()");
+  if (delta.is_empty() || !delta.is_bounded()) {
+    throw InvalidInput("predict: delta", "the travelled distance must be a bounded interval");
+  }
+  if (alpha.is_empty() || !(alpha.hi() >= 0.0) || !std::isfinite(alpha.hi())) {
+    throw InvalidInput("predict: alpha", "the model noise bound alpha.hi() must be finite, >= 0");
+  }
+  // A drift of at most alpha.hi() either way (eq. 13).
+  const Interval noise(-alpha.hi(), alpha.hi());
   s.predictions.clear();
+  s.predicted = true;
   for (std::size_t ci = 0; ci < s.current.candidates.size(); ++ci) {
     const Candidate& cand = s.current.candidates[ci];
     // x-components of beacon k's direction at the current stop.
@@ -405,9 +442,9 @@ void SetObserver::predict(const Interval& delta, const Interval& alpha) {
           const double t = target_angle(target_error, b[k]);
           ct[k] = intersect(c[k] + Interval(-t, t), Interval(-1.0, 1.0));
         }
-        p.boxes.push_back(locate_detail::predict(b, ct, delta, alpha));
+        p.boxes.push_back(locate_detail::predict(b, ct, delta, noise));
       } else {
-        p.boxes.push_back(locate_detail::predict(b, c, delta, alpha));
+        p.boxes.push_back(locate_detail::predict(b, c, delta, noise));
       }
       p.hull = hull(p.hull, p.boxes.back());
     }
@@ -419,7 +456,18 @@ void SetObserver::predict(const Interval& delta, const Interval& alpha) {
   }
 }
 
-bool SetObserver::update(int stop) { return impl_->advance(stop, false); }
+bool SetObserver::update(int stop) {
+  Impl& s = *impl_;
+  if (s.ctx.stop == -1) throw std::logic_error("SetObserver::update(): before init()");
+  if (!s.predicted) throw std::logic_error("SetObserver::update(): without predict() first");
+  if (stop <= s.ctx.stop || stop >= static_cast<int>(s.scene->stops.size())) {
+    throw InvalidInput("update: stop", "must be after the current stop (" +
+                                           std::to_string(s.ctx.stop) + ") and before " +
+                                           std::to_string(s.scene->stops.size()) + ", not " +
+                                           std::to_string(stop));
+  }
+  return s.advance(stop, false);
+}
 
 const StopResult& SetObserver::candidates() const { return impl_->current; }
 int SetObserver::stop() const { return impl_->ctx.stop; }

@@ -268,6 +268,27 @@ TEST(LocateCli, ABoxLimitExitsThreeWithThePartialResult) {
   EXPECT_NE(r.err.find("incomplete"), std::string::npos);
 }
 
+// --deadline takes seconds > 0; 1e9 or more, inf among them, is none (the run is not cut).
+TEST(LocateCli, AnInfiniteDeadlineIsNoneAndANonPositiveOneIsRefused) {
+  const json j = example();
+  const auto reference = locate_json(j);
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  for (const char* seconds : {"inf", "1e10", "1e300"}) {
+    const auto r = locate_json(j, std::string("--deadline ") + seconds);
+    EXPECT_EQ(r.exit_code, 0) << seconds << ": " << r.err;
+    EXPECT_EQ(json::parse(r.out)["status"], json::parse(reference.out)["status"]) << seconds;
+  }
+  for (const char* seconds : {"0", "-1", "nan", "soon"}) {
+    const auto r = locate_json(j, std::string("--deadline ") + seconds);
+    EXPECT_EQ(r.exit_code, 2) << seconds;
+    EXPECT_NE(r.err.find(std::string("--deadline: must be a number of seconds > 0 (inf: none), "
+                                     "not '") +
+                         seconds + "'"),
+              std::string::npos)
+        << r.err;
+  }
+}
+
 TEST(LocateCli, EmptyInputAndMissingFilesExitTwo) {
   auto r = run_setloc("locate -", "");
   EXPECT_EQ(r.exit_code, 2);

@@ -4,10 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
 
 #include "locate_testing.hpp"
 #include "prediction.hpp"
+#include "setloc/error.hpp"
 #include "setloc/simulation.hpp"
 
 namespace setloc {
@@ -24,6 +28,14 @@ LocateOptions one_thread() {
   LocateOptions o;
   o.threads = 1;
   return o;
+}
+
+// A seeded scene of `stops` stops with the simulation's defaults.
+SimulatedScene one_scene(std::uint64_t seed, int stops) {
+  std::mt19937_64 rng(seed);
+  SimulationOptions so;
+  so.stops = stops;
+  return simulate_scene(so, &rng);
 }
 
 TEST(SetObserver, HoldsTheTruthAfterEveryPredictAndUpdate) {
@@ -92,10 +104,7 @@ TEST(SetObserver, GivesTheCandidatesLocateReports) {
 }
 
 TEST(SetObserver, AnOdometryOutsideItsBoundEmptiesTheSetOnlyAfterBisectAgrees) {
-  std::mt19937_64 rng(1403);
-  SimulationOptions so;
-  so.stops = 2;
-  const SimulatedScene sim = simulate_scene(so, &rng);
+  const SimulatedScene sim = one_scene(1403, 2);
   SetObserver obs(sim.scene, one_thread());
   ASSERT_TRUE(obs.init());
   ASSERT_FALSE(obs.candidates().candidates.empty());
@@ -108,10 +117,7 @@ TEST(SetObserver, AnOdometryOutsideItsBoundEmptiesTheSetOnlyAfterBisectAgrees) {
 }
 
 TEST(SetObserver, ALimitCutsTheStopShortAndKeepsThePreviousCandidates) {
-  std::mt19937_64 rng(1405);
-  SimulationOptions so;
-  so.stops = 2;
-  const SimulatedScene sim = simulate_scene(so, &rng);
+  const SimulatedScene sim = one_scene(1405, 2);
   LocateOptions lo = one_thread();
   SetObserver probe(sim.scene, lo);
   ASSERT_TRUE(probe.init());
@@ -126,6 +132,85 @@ TEST(SetObserver, ALimitCutsTheStopShortAndKeepsThePreviousCandidates) {
   EXPECT_NE(obs.why().find("limit"), std::string::npos) << obs.why();
   EXPECT_EQ(obs.stop(), 0);
   EXPECT_EQ(obs.candidates().candidates.size(), candidates);
+}
+
+// predict()'s alpha is a bound either way: a point interval [a, a] moves the distances by
+// [-a, a], as [-a, a] itself does (it used to add [a, a], a shift that lost the truth).
+TEST(SetObserver, ThePointModelNoiseIsABoundEitherWay) {
+  std::mt19937_64 rng(1406);
+  SimulationOptions so;
+  so.stops = 2;
+  int missed = 0;
+  for (int i = 0; i < scaled(30); ++i) {
+    const SimulatedScene sim = simulate_scene(so, &rng);
+    SetObserver point(sim.scene, one_thread()), either_way(sim.scene, one_thread());
+    ASSERT_TRUE(point.init());
+    ASSERT_TRUE(either_way.init());
+    point.predict(odometry_of(sim.scene, 1), Interval(0.3));
+    either_way.predict(odometry_of(sim.scene, 1), Interval(-0.3, 0.3));
+    ASSERT_TRUE(point.update(1));
+    ASSERT_TRUE(either_way.update(1));
+    if (!covered(point.candidates(), sim.association[1], sim.r[1])) ++missed;
+    const auto& a = point.candidates().candidates;
+    const auto& b = either_way.candidates().candidates;
+    ASSERT_EQ(a.size(), b.size()) << "scene " << i;
+    for (std::size_t k = 0; k < a.size(); ++k) EXPECT_EQ(a[k].r_hull, b[k].r_hull);
+  }
+  EXPECT_EQ(missed, 0);
+}
+
+// Calls out of order or with values the observer cannot use throw, instead of a crash or an
+// empty set that would read as a proof.
+TEST(SetObserver, MisuseThrowsInsteadOfAnEmptySet) {
+  const SimulatedScene sim = one_scene(1407, 3);
+  const Interval move = odometry_of(sim.scene, 1);
+  {
+    SetObserver obs(sim.scene, one_thread());
+    EXPECT_THROW(obs.predict(move, Interval(0.0)), std::logic_error);
+    EXPECT_THROW(obs.update(1), std::logic_error);
+    ASSERT_TRUE(obs.init());
+    EXPECT_THROW(obs.init(), std::logic_error);
+    EXPECT_THROW(obs.update(1), std::logic_error);  // no predict() yet
+    EXPECT_THROW(obs.predict(Interval::empty(), Interval(0.0)), InvalidInput);
+    EXPECT_THROW(obs.predict(Interval(1.0, detail::kInf), Interval(0.0)), InvalidInput);
+    EXPECT_THROW(obs.predict(move, Interval(-5.0)), InvalidInput);
+    EXPECT_THROW(obs.predict(move, Interval(std::nan(""))), InvalidInput);
+    EXPECT_THROW(obs.predict(move, Interval(0.0, detail::kInf)), InvalidInput);
+    EXPECT_THROW(obs.predict(move, Interval::empty()), InvalidInput);
+    obs.predict(move, Interval(0.0));
+    for (const int stop : {-1, 0, 3, 1000}) EXPECT_THROW(obs.update(stop), InvalidInput) << stop;
+    ASSERT_TRUE(obs.update(1));
+    obs.predict(odometry_of(sim.scene, 2), Interval(0.0));
+    EXPECT_THROW(obs.update(1), InvalidInput);  // not after the current stop
+    EXPECT_TRUE(obs.update(2));
+  }
+  // Scenes the three-beacon engine cannot take, and bad options.
+  EXPECT_THROW(SetObserver(Scene{}, one_thread()), InvalidInput);
+  std::mt19937_64 rng(1409);
+  SiteOptions site;
+  site.beacons = 8;
+  const SimulatedSite many = simulate_site(site, &rng);
+  EXPECT_THROW(SetObserver(many.scene, one_thread()), InvalidInput);
+  LocateOptions bad = one_thread();
+  bad.epsilon = 0.0;
+  EXPECT_THROW(SetObserver(sim.scene, bad), InvalidInput);
+}
+
+// A deadline beyond what the clock holds is no deadline (it used to overflow and stop the run
+// at once as incomplete).
+TEST(SetObserver, AHugeOrInfiniteDeadlineIsNone) {
+  const SimulatedScene sim = one_scene(1408, 2);
+  LocateOptions o = one_thread();
+  o.epsilon = 0.05;
+  const LocateResult reference = locate(sim.scene, o);
+  ASSERT_NE(reference.status, LocateStatus::kIncomplete);
+  for (const double seconds : {1e9, 1e10, 1e300, std::numeric_limits<double>::max(),
+                               std::numeric_limits<double>::infinity()}) {
+    o.deadline_seconds = seconds;
+    const LocateResult r = locate(sim.scene, o);
+    EXPECT_EQ(r.status, reference.status) << seconds;
+    EXPECT_EQ(r.stats.boxes_evaluated, reference.stats.boxes_evaluated) << seconds;
+  }
 }
 
 }  // namespace

@@ -74,6 +74,16 @@ CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::str
       "whole number");
 }
 
+CLI::Validator positive_seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        if (CLI::detail::lexical_cast(text, v) && v > 0.0) return {};
+        return "must be a number of seconds > 0 (inf: none), not '" + text + "'";
+      },
+      "POSITIVE", "seconds");
+}
+
 CLI::Option* add_threads_option(CLI::App* cmd, int* threads) {
   return cmd->add_option("--threads", *threads, "Worker threads (0: all cores)")
       ->check(whole_number(0, INT_MAX, "must be a whole number >= 0 (0: all cores)"));

@@ -36,6 +36,10 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 // refuses anything else as "--name: <requirement>, not 'TEXT'" (exit 2).
 CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::string& requirement);
 
+// Accepts a number of seconds > 0, inf included (no deadline); refuses anything else as
+// "--name: must be a number of seconds > 0 (inf: none), not 'TEXT'" (exit 2).
+CLI::Validator positive_seconds();
+
 // Adds --threads N (0: all cores), refusing anything but a whole number >= 0.
 CLI::Option* add_threads_option(CLI::App* cmd, int* threads);
 

@@ -475,8 +475,9 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
                   "Stop with status incomplete (exit 3) after evaluating this many boxes")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--deadline", o->engine.deadline_seconds,
-                  "Stop with status incomplete (exit 3) after this many seconds per scene")
-      ->check(CLI::PositiveNumber);
+                  "Stop with status incomplete (exit 3) after this many seconds per scene "
+                  "(1e9 or more, or inf: no deadline)")
+      ->check(positive_seconds());
   cmd->add_option(
       "--picture", o->picture,
       "Also draw the run to this file (SVG; PNG or PDF when its name ends in .png or .pdf): "

@@ -28,23 +28,28 @@ class SetObserver {
  public:
   using Clock = std::chrono::steady_clock;
 
-  // The scene must outlive the observer; it is validated by locate(), not here.
-  // The options' limits count from `start`.
+  // The scene must outlive the observer. It is validated as locate() validates it, and it must
+  // have three beacons (locate() runs scenes of more through its own engine): else, as for bad
+  // options, InvalidInput. The options' limits count from `start`.
   SetObserver(const Scene& scene, const LocateOptions& options,
               Clock::time_point start = Clock::now());
   ~SetObserver();
   SetObserver(const SetObserver&) = delete;
   SetObserver& operator=(const SetObserver&) = delete;
 
-  // Stop 0. False when a limit cut it short.
+  // Stop 0, once. False when a limit cut it short.
   bool init();
   // The current candidates predicted through a travelled distance in [delta]
-  // and a model noise of at most alpha.hi() (any [delta]: a negative one is a
-  // move backwards).
+  // and a model noise of at most alpha.hi() either way: the distances move by
+  // [-alpha.hi(), alpha.hi()], whatever alpha.lo() is (any bounded [delta]: a
+  // negative one is a move backwards). After init(); InvalidInput for an empty
+  // or unbounded [delta], or an alpha.hi() that is not a finite number >= 0.
   void predict(const Interval& delta, const Interval& alpha);
-  // The predictions updated with the measurements of `stop` (> the current
-  // stop). False when a limit cut it short: the candidates are then those of
-  // the previous stop.
+  // The predictions of the last predict() updated with the measurements of
+  // `stop` (after the current stop, within the scene; else InvalidInput).
+  // False when a limit cut it short: the candidates are then those of the
+  // previous stop. Calling init(), predict() or update() out of this order
+  // throws std::logic_error.
   bool update(int stop);
 
   // The candidates of stop(), with the boxes of each (Candidate::box_list).
