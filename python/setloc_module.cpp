@@ -19,6 +19,7 @@
 #include "cli/triangulate.hpp"
 #include "setloc/error.hpp"
 #include "setloc/locate/locate.hpp"
+#include "setloc/planar/bearings_check.hpp"
 #include "setloc/planar/fix.hpp"
 #include "setloc/version.hpp"
 
@@ -26,6 +27,18 @@ namespace py = pybind11;
 using nlohmann::json;
 
 namespace {
+
+// A Python str as UTF-8, or InvalidInput(where, "<what> is not valid UTF-8 text") for one that
+// has none (a lone surrogate such as '\ud800').
+std::string utf8(const py::handle& str, const std::string& where, const std::string& what) {
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(str.ptr(), &size);
+  if (data == nullptr) {
+    PyErr_Clear();
+    throw setloc::InvalidInput(where, what + " is not valid UTF-8 text");
+  }
+  return std::string(data, static_cast<std::size_t>(size));
+}
 
 // A Python value as JSON: dict, list, tuple, str, bool, int, float, None, and anything
 // with tolist() (numpy arrays and scalars). Non-finite floats stay numbers so that the
@@ -38,17 +51,24 @@ json to_json(const py::handle& v, const std::string& path, int depth = 0) {
     try {
       return v.cast<long long>();
     } catch (const py::cast_error&) {
-      return v.cast<double>();
     }
+    // Beyond long long: a double if it fits (PyLong_AsDouble raises OverflowError otherwise).
+    const double d = PyLong_AsDouble(v.ptr());
+    if (d == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      throw setloc::InvalidInput(path.empty() ? "scene" : path,
+                                 "integer out of the range of a double");
+    }
+    return d;
   }
   if (py::isinstance<py::float_>(v)) return v.cast<double>();
-  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
+  if (py::isinstance<py::str>(v)) return utf8(v, path.empty() ? "scene" : path, "the string");
   if (py::isinstance<py::dict>(v)) {
     json out = json::object();
     for (const auto& [key, value] : v.cast<py::dict>()) {
       if (!py::isinstance<py::str>(key))
         throw setloc::InvalidInput(path.empty() ? "scene" : path, "keys must be strings");
-      const std::string k = key.cast<std::string>();
+      const std::string k = utf8(key, path.empty() ? "scene" : path, "a key");
       out[k] = to_json(value, path.empty() ? k : path + "." + k, depth + 1);
     }
     return out;
@@ -62,7 +82,7 @@ json to_json(const py::handle& v, const std::string& path, int depth = 0) {
     }
     return out;
   }
-  if (py::hasattr(v, "tolist")) return to_json(v.attr("tolist")(), path, depth);
+  if (py::hasattr(v, "tolist")) return to_json(v.attr("tolist")(), path, depth + 1);
   throw setloc::InvalidInput(
       path.empty() ? "scene" : path,
       "expected a JSON value, got a Python " + std::string(py::str(v.get_type().attr("__name__"))));
@@ -71,7 +91,7 @@ json to_json(const py::handle& v, const std::string& path, int depth = 0) {
 py::object locate(const py::object& scene, std::optional<double> epsilon, const std::string& method,
                   bool all_stops, std::size_t max_boxes, double deadline_seconds, int threads) {
   const json j = py::isinstance<py::str>(scene)
-                     ? setloc::cli::parse_json_text(scene.cast<std::string>())
+                     ? setloc::cli::parse_json_text(utf8(scene, "scene", "the JSON text"))
                      : to_json(scene, "");
   const setloc::cli::SceneInput in = setloc::cli::scene_from_json(j);
   if (!in.warnings.empty()) {
@@ -104,14 +124,30 @@ constexpr double kStatusOk = 0.0, kStatusSingular = 1.0, kStatusInvalid = 2.0;
 
 py::array_t<double> triangulate(const py::object& beacons_in, const py::object& bearings_in,
                                 const std::string& method) {
+  // A flat sequence of 6 numbers or 3 rows of x, y; not [[X1, X2, X3], [Y1, Y2, Y3]].
   const auto beacons_array =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(beacons_in);
-  if (!beacons_array || beacons_array.size() != 6) {
-    throw setloc::InvalidInput("beacons", "expected 6 numbers X1,Y1,X2,Y2,X3,Y3 (or a 3x2 array)");
+  const bool flat = beacons_array && beacons_array.ndim() == 1 && beacons_array.shape(0) == 6;
+  const bool three_rows = beacons_array && beacons_array.ndim() == 2 &&
+                          beacons_array.shape(0) == 3 && beacons_array.shape(1) == 2;
+  if (!flat && !three_rows) {
+    std::string got = "not an array of numbers";
+    if (beacons_array) {
+      got = "shape (";
+      for (py::ssize_t d = 0; d < beacons_array.ndim(); ++d)
+        got += (d ? ", " : "") + std::to_string(beacons_array.shape(d));
+      got += beacons_array.ndim() == 1 ? ",)" : ")";
+    }
+    throw setloc::InvalidInput("beacons",
+                               "expected 6 numbers X1,Y1,X2,Y2,X3,Y3 or a 3x2 array (3 rows of x, "
+                               "y), got " +
+                                   got);
   }
   setloc::planar::Beacons beacons{};
   for (int k = 0; k < 3; ++k)
     beacons[k] = {beacons_array.data()[2 * k], beacons_array.data()[2 * k + 1]};
+  // The command's --beacons checks: not finite, coincident, too close or too far apart.
+  setloc::planar::check_beacons(beacons, "beacons");
   const auto bearings =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(bearings_in);
   if (!bearings || bearings.ndim() != 2 || bearings.shape(1) != 3) {
@@ -150,7 +186,10 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
     for (std::size_t r = 0; r < rows.size(); ++r) {
       const setloc::planar::Fix& f = fixes[r];
       double* row = o + 4 * where[r];
-      if (f.status == setloc::planar::FixStatus::kOk) {
+      // A fix half a turn off a measured bearing: no pose gives these bearings (the command's
+      // "no pose sees the beacons at these bearings").
+      if (f.status == setloc::planar::FixStatus::kOk &&
+          setloc::planar::unseen_bearing(beacons, f, rows[r]) < 0) {
         row[0] = f.x;
         row[1] = f.y;
         row[2] = setloc::cli::heading_degrees(f);
@@ -158,6 +197,7 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
       } else {
         row[3] =
             f.status == setloc::planar::FixStatus::kSingular ? kStatusSingular : kStatusInvalid;
+        // x, y, theta stay NaN.
       }
     }
   }
@@ -194,12 +234,16 @@ Raises ValueError, its message starting with the JSON path, for unusable input.)
         py::arg("method") = "ggt",
         R"(Planar three-beacon fixes, one per row, as `setloc triangulate` computes them.
 
-beacons: 6 numbers X1, Y1, X2, Y2, X3, Y3 (or a 3x2 array); bearings: an (n, 3) array of
-lambda1, lambda2, lambda3 in degrees, counterclockwise from the heading (any value, modulo
-360); method: "ggt" (the improved GGT, default) or "total".
+beacons: 6 numbers X1, Y1, X2, Y2, X3, Y3, or a 3x2 array (3 rows of x, y); bearings: an
+(n, 3) array of lambda1, lambda2, lambda3 in degrees, counterclockwise from the heading (any
+value, modulo 360); method: "ggt" (the improved GGT, default) or "total".
 Returns an (n, 4) float64 array x, y, theta, status: theta in degrees in (-180, 180],
-status STATUS_OK (0), STATUS_SINGULAR (1) or STATUS_INVALID (2, a non-finite bearing);
-x, y, theta are NaN unless the status is STATUS_OK.)");
+status STATUS_OK (0), STATUS_SINGULAR (1) or STATUS_INVALID (2: a non-finite bearing, or
+bearings that no pose gives, the fix seeing a beacon half a turn off its bearing), as the
+command marks its rows ok, singular, invalid; x, y, theta are NaN unless the status is
+STATUS_OK.
+Raises ValueError for beacons of another shape and for beacons the command's --beacons
+rejects (not finite, coincident or nearly, too close together or too far apart).)");
   m.attr("STATUS_OK") = kStatusOk;
   m.attr("STATUS_SINGULAR") = kStatusSingular;
   m.attr("STATUS_INVALID") = kStatusInvalid;

@@ -19,6 +19,7 @@ add_library(setloc
   locate/target_error.cpp
   p3p/p3p.cpp
   planar/covariance.cpp
+  planar/bearings_check.cpp
   planar/fix.cpp
   planar/ggt.cpp
   planar/ggt_reference.cpp

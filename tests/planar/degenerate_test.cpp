@@ -2,11 +2,14 @@
 // kInvalid, and neither ever leaves a NaN or an infinity in the fix.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 #include <random>
 #include <string>
 
 #include "planar_testing.hpp"
+#include "setloc/error.hpp"
+#include "setloc/planar/bearings_check.hpp"
 
 namespace setloc::planar::testing {
 namespace {
@@ -206,6 +209,86 @@ TEST(Degrees, ConvertBothWays) {
   EXPECT_EQ(deg_to_rad(180.0), kPi);
   EXPECT_EQ(rad_to_deg(kPi), 180.0);
   EXPECT_NEAR(rad_to_deg(deg_to_rad(37.0)), 37.0, 1e-13);
+}
+
+// What `setloc triangulate` and the Python module call a row without a fix: bearings that the
+// fix reproduces only half a turn off.
+TEST(UnseenBearing, NoneForTheBearingsOfThePoseAndTheFlippedBeaconOtherwise) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> small(-0.45 * kPi, 0.45 * kPi);
+  for (const Configuration& c : kConfigurations) {
+    for (int n = 0; n < 2000; ++n) {
+      const Pose p = random_pose(rng, 0.0, 100.0);
+      if (distance_to_nearest_beacon(c.beacons, p.x, p.y) < 1e-3) continue;
+      const Fix fix{FixStatus::kOk, p.x, p.y, p.theta, 0.0};
+      Bearings z = exact_bearings(c.beacons, p);
+      for (double& l : z) l = std::fmod(l, 2.0 * kPi);
+      ASSERT_EQ(unseen_bearing(c.beacons, fix, z), -1) << c.name;
+      ASSERT_EQ(unseen_bearing(c.beacons, fix, add_turns(z, rng)), -1) << c.name;
+      for (int k = 0; k < 3; ++k) {
+        Bearings flipped = z;
+        flipped[k] += kPi;
+        ASSERT_EQ(unseen_bearing(c.beacons, fix, flipped), k) << c.name << " beacon " << k;
+      }
+      // Beacon 1 is compared in full: a heading off by less than a quarter turn is seen, by
+      // more is not.
+      const double d = small(rng);
+      const Bearings off = {z[0] + d, z[1] + d, z[2] + d};
+      ASSERT_EQ(unseen_bearing(c.beacons, fix, off), -1) << c.name;
+      const Bearings far_off = {z[0] + d + kPi, z[1] + d + kPi, z[2] + d + kPi};
+      ASSERT_EQ(unseen_bearing(c.beacons, fix, far_off), 0) << c.name;
+      // Bearings far beyond a turn are brought back, not looped over.
+      Bearings far = z;
+      far[1] += 2.0 * kPi * 1e12;
+      ASSERT_EQ(unseen_bearing(c.beacons, fix, far), -1) << c.name;
+    }
+  }
+}
+
+TEST(UnseenBearing, TheSolversFixOfBearingsNoPoseGivesIsCaught) {
+  // The command's example: from the fix of 0, 200, 100 degrees, beacon 3 is at 280 degrees.
+  const Beacons b = {{{0.0, 0.0}, {30.0, 0.0}, {15.0, 20.0}}};
+  const Bearings z = {deg_to_rad(0.0), deg_to_rad(200.0), deg_to_rad(100.0)};
+  for (const NamedSolver& s : kSolvers) {
+    const Fix f = s.solve(b, z, {});
+    ASSERT_EQ(f.status, FixStatus::kOk) << s.name;
+    EXPECT_EQ(unseen_bearing(b, f, z), 2) << s.name;
+    EXPECT_NEAR(std::remainder(bearing_from_fix(b, f, 2) - deg_to_rad(280.0), 2.0 * kPi), 0.0, 1e-9)
+        << s.name;
+  }
+}
+
+std::string check_beacons_message(const Beacons& b) {
+  try {
+    check_beacons(b, "--beacons");
+  } catch (const InvalidInput& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CheckBeacons, AcceptsTheConfigurationsAndNamesWhatIsWrongOtherwise) {
+  for (const Configuration& c : kConfigurations) EXPECT_EQ(check_beacons_message(c.beacons), "");
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(check_beacons_message({{{0.0, 0.0}, {30.0, 0.0}, {nan, 20.0}}}),
+            "--beacons: beacon 3 (nan, 20) has a coordinate that is not finite");
+  EXPECT_EQ(check_beacons_message({{{0.0, -inf}, {30.0, 0.0}, {15.0, 20.0}}}),
+            "--beacons: beacon 1 (0, -inf) has a coordinate that is not finite");
+  EXPECT_EQ(check_beacons_message({{{0.0, 0.0}, {30.0, 0.0}, {30.0, 0.0}}}),
+            "--beacons: beacons 2 and 3 coincide");
+  EXPECT_EQ(check_beacons_message({{{1e308, 0.0}, {-1e308, 0.0}, {0.0, 1e308}}}),
+            "--beacons: beacons 1 and 2 are farther apart than a double can hold");
+  EXPECT_EQ(check_beacons_message({{{0.0, 0.0}, {1e200, 0.0}, {0.0, 1e200}}}),
+            "--beacons: the largest distance between two beacons is 1.41e+200; it must be "
+            "between 1e-30 and 1e+30 (the solvers compute its sixth power)");
+  EXPECT_EQ(check_beacons_message({{{0.0, 0.0}, {1e-31, 0.0}, {0.0, 1e-31}}}).substr(0, 56),
+            "--beacons: the largest distance between two beacons is 1");
+  EXPECT_EQ(check_beacons_message({{{0.0, 0.0}, {1e-13, 0.0}, {0.0, 1.0}}}),
+            "--beacons: beacons 1 and 2 are 1e-13 apart, less than 1e-12 times the largest "
+            "distance between two beacons (1): they nearly coincide");
+  EXPECT_EQ(kMinBeaconScale, 1e-30);
+  EXPECT_EQ(kMaxBeaconScale, 1e30);
 }
 
 }  // namespace

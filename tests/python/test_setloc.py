@@ -122,6 +122,54 @@ class BadInputRaisesValueErrorWithThePath(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "^range: expected a JSON value"):
             setloc.locate(scene)
 
+    def test_an_object_whose_tolist_returns_itself_raises_instead_of_crashing(self):
+        class Endless:
+            def tolist(self):
+                return self
+
+        scene = self.scene()
+        scene["beacons"] = Endless()
+        with self.assertRaisesRegex(ValueError, r"^beacons: nesting deeper than 64 levels"):
+            setloc.locate(scene)
+
+    def test_an_integer_beyond_a_double_names_its_json_path(self):
+        scene = self.scene()
+        scene["stops"][0]["measurements"][1]["azimuth_deg"] = 10**400
+        with self.assertRaisesRegex(
+                ValueError,
+                r"^stops\[0\]\.measurements\[1\]\.azimuth_deg: integer out of the range of a "
+                r"double$"):
+            setloc.locate(scene)
+        scene = self.scene()
+        scene["beacons"][0][0] = -(10**400)
+        with self.assertRaisesRegex(ValueError, r"^beacons\[0\]\[0\]: integer out of the range"):
+            setloc.locate(scene)
+
+    def test_a_large_integer_within_a_double_is_a_number(self):
+        scene = self.scene()
+        scene["stops"][0]["measurements"][1]["azimuth_deg"] = [2**70]
+        with self.assertRaisesRegex(ValueError, r"^stops\[0\]\.measurements\[1\]\.azimuth_deg: "
+                                    r"expected a number, got an array"):
+            setloc.locate(scene)
+
+    def test_text_that_is_not_utf8_is_named(self):
+        scene = self.scene()
+        scene["\ud800"] = 1
+        with self.assertRaisesRegex(ValueError, "^scene: a key is not valid UTF-8 text$"):
+            setloc.locate(scene)
+        scene = self.scene()
+        scene["stops"][1]["\udfff"] = 1
+        with self.assertRaisesRegex(ValueError, r"^stops\[1\]: a key is not valid UTF-8 text$"):
+            setloc.locate(scene)
+        scene = self.scene()
+        scene["stops"][0]["measurements"][1]["azimuth_deg"] = "\ud800"
+        with self.assertRaisesRegex(
+                ValueError,
+                r"^stops\[0\]\.measurements\[1\]\.azimuth_deg: the string is not valid UTF-8 text$"):
+            setloc.locate(scene)
+        with self.assertRaisesRegex(ValueError, "^scene: the JSON text is not valid UTF-8 text$"):
+            setloc.locate('{"beacons": "\ud800"}')
+
 
 class TriangulateIsTheCommandVectorised(unittest.TestCase):
     BEACONS = [0.0, 0.0, 30.0, 0.0, 15.0, 20.0]
@@ -178,6 +226,78 @@ class TriangulateIsTheCommandVectorised(unittest.TestCase):
 
     def test_an_empty_array_gives_an_empty_result(self):
         self.assertEqual(setloc.triangulate(self.BEACONS, np.zeros((0, 3))).shape, (0, 4))
+
+    def test_bearings_no_pose_gives_are_invalid_as_in_the_command(self):
+        # The command: "from the fix, beacon 3 is at 280 deg, not 100 deg".
+        bearings = np.array([[0.0, 200.0, 100.0], [300.0, 200.0, 100.0], [0.0, 200.0, 280.0]])
+        cli = run_cli("triangulate", "--beacons", ",".join(map(str, self.BEACONS)),
+                      stdin="lambda1,lambda2,lambda3\n0,200,100\n")
+        self.assertIn("line 2: no pose sees the beacons at these bearings", cli.stderr)
+        for method in ("ggt", "total"):
+            with self.subTest(method=method):
+                out = setloc.triangulate(self.BEACONS, bearings, method=method)
+                self.assertEqual(out[0, 3], setloc.STATUS_INVALID)
+                self.assertEqual(out[1, 3], setloc.STATUS_INVALID)
+                self.assertTrue(np.isnan(out[:2, :3]).all())
+                self.assertEqual(out[2, 3], setloc.STATUS_OK)
+        self.assertIn("no pose gives", setloc.triangulate.__doc__)
+
+    def test_random_bearings_get_the_commands_statuses(self):
+        rng = np.random.default_rng(5)
+        bearings = rng.uniform(-360.0, 720.0, size=(2000, 3))
+        bearings[:50] = np.round(bearings[:50])
+        text = "lambda1,lambda2,lambda3\n" + "".join(
+            ",".join(repr(float(v)) for v in row) + "\n" for row in bearings)
+        names = {"ok": setloc.STATUS_OK, "singular": setloc.STATUS_SINGULAR,
+                 "invalid": setloc.STATUS_INVALID}
+        for method in ("ggt", "total"):
+            with self.subTest(method=method):
+                cli = run_cli("triangulate", "--beacons", ",".join(map(str, self.BEACONS)),
+                              "--method", method, stdin=text)
+                self.assertEqual(cli.returncode, 0, cli.stderr)
+                ref = list(csv.DictReader(io.StringIO(cli.stdout)))
+                out = setloc.triangulate(self.BEACONS, bearings, method=method)
+                statuses = [names[r["status"]] for r in ref]
+                self.assertIn(setloc.STATUS_INVALID, statuses)
+                np.testing.assert_array_equal(out[:, 3], statuses)
+
+    def test_beacons_the_command_rejects_raise_value_error_with_its_reason(self):
+        nan, inf = float("nan"), float("inf")
+        cases = [
+            ([0.0, 0.0, 30.0, 0.0, nan, 20.0], "beacon 3 .* not finite"),
+            ([0.0, 0.0, inf, 0.0, 15.0, 20.0], "beacon 2 .* not finite"),
+            ([0.0, 0.0, 0.0, 0.0, 15.0, 20.0], "beacons 1 and 2 coincide"),
+            ([0.0, 0.0, 1e200, 0.0, 0.0, 1e200], "the largest distance between two beacons is"),
+            ([0.0, 0.0, 1e-13, 0.0, 0.0, 1.0], "beacons 1 and 2 are 1e-13 apart, .*nearly coincide"),
+        ]
+        for beacons, reason in cases:
+            with self.subTest(beacons=beacons):
+                with self.assertRaisesRegex(ValueError, "^beacons: " + reason):
+                    setloc.triangulate(beacons, np.zeros((1, 3)))
+        # The same reason as the command's (finite beacons: the command rejects NaN earlier).
+        for beacons in ([0, 0, 0, 0, 15, 20], [0, 0, 1e200, 0, 0, 1e200], [0, 0, 1e-13, 0, 0, 1]):
+            with self.subTest(beacons=beacons):
+                cli = run_cli("triangulate", "--beacons", ",".join(map(str, beacons)),
+                              stdin="lambda1,lambda2,lambda3\n1,2,3\n")
+                self.assertEqual(cli.returncode, 2)
+                with self.assertRaises(ValueError) as caught:
+                    setloc.triangulate(beacons, np.zeros((1, 3)))
+                reason = str(caught.exception)[len("beacons: "):]
+                self.assertIn("--beacons: " + reason, cli.stderr)
+
+    def test_beacons_are_six_numbers_or_three_rows_of_x_y(self):
+        flat = setloc.triangulate(self.BEACONS, [[10.0, 100.0, 200.0]])
+        rows = setloc.triangulate(np.array(self.BEACONS).reshape(3, 2), [[10.0, 100.0, 200.0]])
+        np.testing.assert_array_equal(flat, rows)
+        for bad in (np.array(self.BEACONS).reshape(3, 2).T, np.array(self.BEACONS).reshape(1, 6),
+                    np.array(self.BEACONS).reshape(6, 1), "abc"):
+            with self.subTest(beacons=bad):
+                with self.assertRaisesRegex(
+                        ValueError, r"^beacons: expected 6 numbers .* or a 3x2 array \(3 rows of x, "
+                        r"y\), got"):
+                    setloc.triangulate(bad, [[10.0, 100.0, 200.0]])
+        with self.assertRaisesRegex(ValueError, r"got shape \(2, 3\)"):
+            setloc.triangulate([[0.0, 30.0, 15.0], [0.0, 0.0, 20.0]], [[10.0, 100.0, 200.0]])
 
     def test_wrong_shapes_and_methods_raise_value_error(self):
         with self.assertRaisesRegex(ValueError, "^bearings: "):

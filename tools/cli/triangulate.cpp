@@ -9,7 +9,6 @@
 #include <cstddef>
 #include <cstdio>
 #include <numbers>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -22,10 +21,12 @@
 #include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/line_reader.hpp"
+#include "setloc/planar/bearings_check.hpp"
 #include "setloc/planar/ggt.hpp"
 #include "setloc/planar/total.hpp"
 
 namespace setloc::cli {
+
 namespace {
 
 constexpr std::array<const char*, 3> kBearingColumns = {"lambda1", "lambda2", "lambda3"};
@@ -128,45 +129,12 @@ void solve_fixes(PlanarMethod method, const planar::Beacons& beacons,
 
 namespace {
 
-// A beacon whose bearing from a fix is not the measured one.
+// A beacon whose bearing from a fix is not the measured one (planar::unseen_bearing).
 struct UnseenBearing {
   std::size_t beacon = 0;  // 0, 1, 2
   double from_fix = 0.0;   // radians
   double measured = 0.0;
 };
-
-// The first beacon whose bearing from the fix differs from the measured one by more than a quarter
-// turn, if any. The solvers intersect full circles, which hold the points that see two beacons
-// at an angle or at that angle less half a turn; a fix then reproduces each bearing exactly (up to
-// rounding), or half a turn off when no pose gives them. A quarter turn parts the two with room.
-// Beacon 1's bearing is compared in full (one atan2); for beacons 2 and 3 the angle alpha from
-// beacon 1's direction to theirs is the measured beta = lambda_k - lambda_1 or beta + pi, so one
-// sign parts them, with no trigonometry: of cos alpha (the dot product) where |cos beta| >=
-// sin(pi/4), else of sin alpha (the cross product); either is then at least 0.7 of its bound.
-std::optional<UnseenBearing> unseen_bearing(const planar::Beacons& beacons, const planar::Fix& fix,
-                                            const planar::Bearings& measured) {
-  constexpr double pi = std::numbers::pi;
-  const auto from_fix = [&](std::size_t k) {
-    return std::atan2(beacons[k].y - fix.y, beacons[k].x - fix.x) - fix.theta;
-  };
-  const double first = from_fix(0);
-  if (std::fabs(std::remainder(first - measured[0], 2.0 * pi)) > 0.5 * pi) {
-    return UnseenBearing{0, first, measured[0]};
-  }
-  const double x0 = beacons[0].x - fix.x, y0 = beacons[0].y - fix.y;
-  for (std::size_t k = 1; k < 3; ++k) {
-    const double xk = beacons[k].x - fix.x, yk = beacons[k].y - fix.y;
-    double beta = measured[k] - measured[0];  // bearings are within (-2 pi, 2 pi)
-    while (beta > pi) beta -= 2.0 * pi;
-    while (beta <= -pi) beta += 2.0 * pi;
-    const double b = std::fabs(beta);
-    const bool by_cos = b < 0.25 * pi || b > 0.75 * pi;
-    const bool expected_positive = by_cos ? b < 0.5 * pi : beta > 0.0;
-    const double actual = by_cos ? x0 * xk + y0 * yk : x0 * yk - y0 * xk;
-    if ((actual > 0.0) != expected_positive) return UnseenBearing{k, from_fix(k), measured[k]};
-  }
-  return std::nullopt;
-}
 
 // "(from the fix, beacon 3 is at 280 deg, not 100 deg)", bearings in [0, 360).
 std::string describe(const UnseenBearing& u) {
@@ -319,9 +287,13 @@ class RowSolver {
       }
       const planar::Fix& fix = s.fixes[row.solved];
       if (fix.status == planar::FixStatus::kOk) {
-        if (const auto seen = unseen_bearing(options_.beacons, fix, s.bearings[row.solved])) {
+        const planar::Bearings& measured = s.bearings[row.solved];
+        if (const int k = planar::unseen_bearing(options_.beacons, fix, measured); k >= 0) {
+          const UnseenBearing seen{static_cast<std::size_t>(k),
+                                   planar::bearing_from_fix(options_.beacons, fix, k),
+                                   measured[static_cast<std::size_t>(k)]};
           row_without_fix(w, row.line_no, "invalid",
-                          "no pose sees the beacons at these bearings " + describe(*seen));
+                          "no pose sees the beacons at these bearings " + describe(seen));
           continue;
         }
       }
@@ -373,45 +345,9 @@ planar::Beacons beacons_from(const std::vector<double>& v) {
   }
   planar::Beacons b{};
   for (std::size_t k = 0; k < 3; ++k) b[k] = {v[2 * k], v[2 * k + 1]};
-  // The solvers need the triangle's scale S (the largest distance between two beacons) and its
-  // powers up to the sixth as normal doubles, and call beacons closer than
-  // coincident_tolerance * S coincident: such beacons would make every row invalid.
-  const auto pair_name = [](std::size_t i, std::size_t j) {
-    return "beacons " + std::to_string(i + 1) + " and " + std::to_string(j + 1);
-  };
-  const auto number = [](double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3g", x);
-    return std::string(buf);
-  };
-  std::array<double, 3> distance{};  // between beacons 1-2, 1-3, 2-3
-  const std::array<std::array<std::size_t, 2>, 3> pairs = {{{0, 1}, {0, 2}, {1, 2}}};
-  for (std::size_t p = 0; p < 3; ++p) {
-    const auto [i, j] = pairs[p];
-    if (b[i].x == b[j].x && b[i].y == b[j].y)
-      throw InvalidInput("--beacons: " + pair_name(i, j) + " coincide");
-    distance[p] = std::hypot(b[i].x - b[j].x, b[i].y - b[j].y);
-    if (!std::isfinite(distance[p])) {
-      throw InvalidInput("--beacons: " + pair_name(i, j) +
-                         " are farther apart than a double can hold");
-    }
-  }
-  const double scale = std::max({distance[0], distance[1], distance[2]});
-  if (scale < kMinBeaconScale || scale > kMaxBeaconScale) {
-    throw InvalidInput("--beacons: the largest distance between two beacons is " + number(scale) +
-                       "; it must be between " + number(kMinBeaconScale) + " and " +
-                       number(kMaxBeaconScale) + " (the solvers compute its sixth power)");
-  }
-  const double tolerance = planar::FixOptions{}.coincident_tolerance;
-  for (std::size_t p = 0; p < 3; ++p) {
-    if (distance[p] <= tolerance * scale) {
-      const auto [i, j] = pairs[p];
-      throw InvalidInput("--beacons: " + pair_name(i, j) + " are " + number(distance[p]) +
-                         " apart, less than " + number(tolerance) +
-                         " times the largest distance between two beacons (" + number(scale) +
-                         "): they nearly coincide");
-    }
-  }
+  // Not finite, coincident, too close together or too far apart for the solvers: every row
+  // would be invalid.
+  planar::check_beacons(b, "--beacons");
   return b;
 }
 

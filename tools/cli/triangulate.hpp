@@ -18,10 +18,6 @@ namespace setloc::cli {
 
 using PlanarMethod = planar::Method;
 
-// --beacons: the range of the largest distance between two beacons (docs/cli.md).
-inline constexpr double kMinBeaconScale = 1e-30;
-inline constexpr double kMaxBeaconScale = 1e30;
-
 struct TriangulateOptions {
   planar::Beacons beacons{};
   PlanarMethod method = PlanarMethod::kGgt;
