@@ -203,8 +203,13 @@ bool interval_self_check(const char** message) {
   if (!(s.lo() <= 1.0 && s.hi() >= 0x1.0000000000001p0 && d.lo() <= 0x1.fffffffffffffp-1 &&
         d.hi() >= 1.0))
     return fail("outward rounding of addition is not effective");
-  const Interval p = Interval::around(0.1) * Interval(41.0);
-  if (!(p.lo() < 4.1 && p.hi() > 4.1)) return fail("outward rounding of products is not effective");
+  // (1 + 2^-30)(1 - 2^-30) = 1 - 2^-60 lies strictly between 1 and its predecessor, so an
+  // enclosure reaches both in every mode (volatile operands: no product folded at build time in
+  // the nearest mode).
+  volatile double above_one = 1.0 + 0x1p-30, below_one = 1.0 - 0x1p-30;
+  const Interval p = Interval(above_one) * Interval(below_one);
+  if (!(p.lo() <= 0x1.fffffffffffffp-1 && p.hi() >= 1.0))
+    return fail("outward rounding of products is not effective");
   const double near_half_pi = one * 0x1.921fb54442d18p+0;  // RN(pi/2) < pi/2
   const Interval c = cos(Interval(near_half_pi));
   if (!(c.lo() > 0.0 && c.lo() < std::cos(near_half_pi) && c.hi() > std::cos(near_half_pi)))
