@@ -1,6 +1,9 @@
-// The closed forms are written with the angles of the lines of sight, as in
-// Kelly's Figs. 4 and 5, so that they are an independent check of the
-// determinant of the analytic Jacobian rather than the same cofactor sum.
+// The closed forms are written with the sines of the angles between the lines of
+// sight, as in Kelly's Figs. 4 and 5, so that they are an independent check of the
+// determinant of the analytic Jacobian rather than the same cofactor sum. A sine is
+// taken from the cross product of the two sight vectors, not as sin(angle2 - angle1):
+// on the line through two beacons the cross product is 0, where sin(pi) is 1.2e-16 and
+// the pixels between the beacons would read 8e15 instead of singular.
 #include "setloc/gdop.hpp"
 
 #include <algorithm>
@@ -17,13 +20,19 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Sight {
+  double dx, dy;  // robot -> beacon in the world frame
   double range;
-  double angle;  // direction robot -> beacon in the world frame
 };
 
 Sight sight(const Point2& b, const Point2& p) {
   const double dx = b.x - p.x, dy = b.y - p.y;
-  return {std::hypot(dx, dy), std::atan2(dy, dx)};
+  return {dx, dy, std::hypot(dx, dy)};
+}
+
+// sin(angle of b - angle of a), for sights of nonzero range: the cross product of the unit
+// vectors (each component at most 1, so no overflow at any range a double holds).
+double sine(const Sight& a, const Sight& b) {
+  return (a.dx / a.range) * (b.dy / b.range) - (a.dy / a.range) * (b.dx / b.range);
 }
 
 double inverse_abs(double numerator, double denominator) {
@@ -85,21 +94,19 @@ const char* to_string(Model m) {
 double range_gdop(const Point2& b1, const Point2& b2, const Point2& p) {
   const Sight s1 = sight(b1, p), s2 = sight(b2, p);
   if (s1.range == 0.0 || s2.range == 0.0) return kInf;
-  return inverse_abs(1.0, std::sin(s2.angle - s1.angle));
+  return inverse_abs(1.0, sine(s1, s2));
 }
 
 double bearing_gdop(const Point2& b1, const Point2& b2, const Point2& p) {
   const Sight s1 = sight(b1, p), s2 = sight(b2, p);
   if (s1.range == 0.0 || s2.range == 0.0) return kInf;
-  return inverse_abs(s1.range * s2.range, std::sin(s2.angle - s1.angle));
+  return inverse_abs(s1.range * s2.range, sine(s1, s2));
 }
 
 double triangulation_gdop(const planar::Beacons& b, const Point2& p) {
   const Sight s1 = sight(b[0], p), s2 = sight(b[1], p), s3 = sight(b[2], p);
   if (s1.range == 0.0 || s2.range == 0.0 || s3.range == 0.0) return kInf;
-  const double d = s3.range * std::sin(s2.angle - s1.angle) +
-                   s1.range * std::sin(s3.angle - s2.angle) +
-                   s2.range * std::sin(s1.angle - s3.angle);
+  const double d = s3.range * sine(s1, s2) + s1.range * sine(s2, s3) + s2.range * sine(s3, s1);
   return inverse_abs(s1.range * s2.range * s3.range, d);
 }
 

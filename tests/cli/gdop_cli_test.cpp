@@ -27,19 +27,25 @@ double number(const std::map<std::string, std::string>& row, const std::string& 
   return it == row.end() ? std::nan("") : std::stod(it->second);
 }
 
+// Runs `setloc gdop ARGS --out PNG` and returns its summary row (empty after a failure, so that
+// row.at() then throws and number() is NaN).
+std::map<std::string, std::string> gdop_summary(const std::string& args, const std::string& png) {
+  const auto r = run_setloc("gdop " + args + " --out " + png);
+  EXPECT_EQ(r.exit_code, 0) << args << ": " << r.err;
+  return r.exit_code == 0 ? summary_of(r.out) : std::map<std::string, std::string>{};
+}
+
 TEST(GdopCli, EveryModelWritesAColourMapAndASummaryRow) {
   for (const char* model : {"range", "bearing", "triangulation"}) {
     const std::string png = scratch_path(std::string(model) + ".png");
-    const auto r = run_setloc("gdop --beacons 20,20,80,30,50,80 --model " + std::string(model) +
-                              " --out " + png);
-    ASSERT_EQ(r.exit_code, 0) << model << ": " << r.err;
+    const auto row = gdop_summary("--beacons 20,20,80,30,50,80 --model " + std::string(model), png);
+    ASSERT_FALSE(row.empty()) << model;
     std::string error;
     const auto image = read_png(png, &error);
     ASSERT_TRUE(image.has_value()) << model << ": " << error;
     EXPECT_EQ(image->channels, 3) << model;
     EXPECT_GT(image->width, 800) << model;
     EXPECT_GT(image->height, 800) << model;
-    const auto row = summary_of(r.out);
     EXPECT_EQ(row.at("model"), model);
     EXPECT_EQ(row.at("width"), "800");
     EXPECT_EQ(row.at("height"), "800");
@@ -50,9 +56,7 @@ TEST(GdopCli, EveryModelWritesAColourMapAndASummaryRow) {
 
 TEST(GdopCli, TheDefaultRegionIsTheBeaconBoxEnlargedByHalf) {
   const std::string png = scratch_path("map.png");
-  const auto r = run_setloc("gdop --beacons 0,0,10,0,5,8 --model triangulation --out " + png);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto row = summary_of(r.out);
+  const auto row = gdop_summary("--beacons 0,0,10,0,5,8 --model triangulation", png);
   // Box [0, 10] x [0, 8], 15 x 12 about its centre (5, 4); 800 pixels on the long side.
   EXPECT_DOUBLE_EQ(number(row, "x0"), -2.5);
   EXPECT_DOUBLE_EQ(number(row, "y0"), -2.0);
@@ -65,12 +69,9 @@ TEST(GdopCli, TheDefaultRegionIsTheBeaconBoxEnlargedByHalf) {
 
 TEST(GdopCli, SizeIsTheSampleGridAndTheImageDrawsEachSampleAsASquareOfPixels) {
   const std::string png = scratch_path("map.png");
-  const auto r = run_setloc(
-      "gdop --beacons 0,0,30,0,15,20 --model triangulation --size 200,150 "
-      "--out " +
-      png);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto row = summary_of(r.out);
+  const auto row =
+      gdop_summary("--beacons 0,0,30,0,15,20 --model triangulation --size 200,150", png);
+  ASSERT_FALSE(row.empty());
   EXPECT_EQ(row.at("width"), "200");
   EXPECT_EQ(row.at("height"), "150");
   std::string error;
@@ -88,25 +89,35 @@ TEST(GdopCli, RangeGdopIsAtLeastOneAndReachesOneOnThalesCircle) {
   // 1/|sin theta| >= 1, with equality where the lines of sight are perpendicular:
   // the circle on the baseline as diameter crosses the region.
   const std::string png = scratch_path("range.png");
-  const auto r = run_setloc(
-      "gdop --beacons -1,0,1,0 --model range --region -2,-2,2,2 --size 401,401 "
-      "--out " +
-      png);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto row = summary_of(r.out);
+  const auto row =
+      gdop_summary("--beacons -1,0,1,0 --model range --region -2,-2,2,2 --size 401,401", png);
   EXPECT_GE(number(row, "min"), 1.0 - 1e-12);
   EXPECT_LT(number(row, "min"), 1.0 + 1e-3);
   EXPECT_GT(number(row, "max"), 100.0) << "near the baseline";
 }
 
+TEST(GdopCli, EveryPixelOnTheLineThroughTwoBeaconsIsSingular) {
+  // Pixel centres (+-0.5, 0) between the beacons and (+-1.5, 0) beyond them, on their line:
+  // the lines of sight are parallel there, and no fix is determined.
+  for (const char* model : {"range", "bearing"}) {
+    const auto row = gdop_summary(
+        "--beacons -1,0,1,0 --region -2,-1.5,2,1.5 --size 4,3 --model " + std::string(model),
+        scratch_path("line.png"));
+    EXPECT_EQ(row.at("singular_pixels"), "4") << model;
+    EXPECT_LT(number(row, "max"), 100.0) << model << ": the other rows are not near-singular";
+  }
+  // Three collinear beacons: the line through them is singular for the triangulation too.
+  const auto row = gdop_summary(
+      "--beacons -1,0,0.5,0,3,0 --region -4,-1.5,4,1.5 --size 8,3 --model triangulation",
+      scratch_path("line3.png"));
+  EXPECT_EQ(row.at("singular_pixels"), "8");
+}
+
 TEST(GdopCli, BearingGdopAtAKnownPointMatchesTheRangeProduct) {
   // One pixel, centred on (0, 0): beacons (2, 0), (0, 3) at a right angle, GDOP = 6.
-  const auto r = run_setloc(
-      "gdop --beacons 2,0,0,3 --model bearing --region -0.5,-0.5,0.5,0.5 "
-      "--size 2,2 --out " +
-      scratch_path("b.png"));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto row = summary_of(r.out);
+  const auto row =
+      gdop_summary("--beacons 2,0,0,3 --model bearing --region -0.5,-0.5,0.5,0.5 --size 2,2",
+                   scratch_path("b.png"));
   // The four pixel centres (+-0.25, +-0.25) bracket the value 6 at the origin.
   EXPECT_LT(number(row, "min"), 6.0);
   EXPECT_GT(number(row, "max"), 6.0);
@@ -115,30 +126,21 @@ TEST(GdopCli, BearingGdopAtAKnownPointMatchesTheRangeProduct) {
 
 TEST(GdopCli, SizeResolutionQuantityAndSigmaAreHonoured) {
   const std::string png = scratch_path("t.png");
-  auto r = run_setloc(
-      "gdop --beacons 0,0,10,0,5,8 --model triangulation --region 0,0,10,5 "
-      "--resolution 0.1 --quantity heading --sigma-deg 0.5 --out " +
-      png);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  auto row = summary_of(r.out);
+  const std::string heading =
+      "--beacons 0,0,10,0,5,8 --model triangulation --region 0,0,10,5 --resolution 0.1 "
+      "--quantity heading ";
+  auto row = gdop_summary(heading + "--sigma-deg 0.5", png);
+  ASSERT_FALSE(row.empty());
   EXPECT_EQ(row.at("width"), "100");
   EXPECT_EQ(row.at("height"), "50");
   EXPECT_EQ(row.at("quantity"), "heading");
   const double heading_half = number(row, "median");
-  r = run_setloc(
-      "gdop --beacons 0,0,10,0,5,8 --model triangulation --region 0,0,10,5 "
-      "--resolution 0.1 --quantity heading --sigma-deg 1 --out " +
-      png);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  row = summary_of(r.out);
+  row = gdop_summary(heading + "--sigma-deg 1", png);
   EXPECT_NEAR(number(row, "median"), 2.0 * heading_half, 1e-6 * heading_half)
       << "the standard deviation is linear in sigma";
-  r = run_setloc(
-      "gdop --beacons 0,0,10,0,5,8 --model triangulation --quantity gdop --size 30,20 "
-      "--out " +
-      png);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  row = summary_of(r.out);
+  row = gdop_summary("--beacons 0,0,10,0,5,8 --model triangulation --quantity gdop --size 30,20",
+                     png);
+  ASSERT_FALSE(row.empty());
   EXPECT_EQ(row.at("width"), "30");
   EXPECT_EQ(row.at("height"), "20");
   EXPECT_EQ(row.at("quantity"), "gdop");
