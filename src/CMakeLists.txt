@@ -28,6 +28,8 @@ add_library(setloc
   sim/simulation.cpp
   sim/singular_set.cpp
   sim/zone_statistics.cpp)
+set_source_files_properties(core/version.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "SETLOC_VERSION=\"${PROJECT_VERSION}\"")
 add_library(setloc::setloc ALIAS setloc)
 set_target_properties(setloc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(setloc PUBLIC

@@ -50,8 +50,7 @@ target_link_libraries(setloc_figures PRIVATE setloc_figures_impl)
 setloc_target_defaults(setloc_figures)
 
 target_compile_definitions(setloc_cli PRIVATE
-  SETLOC_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}"
-  SETLOC_FIGURES_BUILD_PATH="$<TARGET_FILE:setloc_figures>")
+  SETLOC_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 
 add_executable(setloc_tool main.cpp)
 set_target_properties(setloc_tool PROPERTIES OUTPUT_NAME setloc)

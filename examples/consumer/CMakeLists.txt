@@ -8,6 +8,7 @@ find_package(setloc 0.1 CONFIG REQUIRED)
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE setloc::setloc)
+target_compile_definitions(consumer PRIVATE SETLOC_PACKAGE_VERSION="${setloc_VERSION}")
 
 add_executable(locate_example locate_main.cpp)
 target_link_libraries(locate_example PRIVATE setloc::setloc)

@@ -17,6 +17,14 @@ run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/consumer)
 run(${WORK_DIR}/build/locate_example)
 run(${WORK_DIR}/build/handoff_example)
+# The installed command draws with the installed figures module (lib/setloc), not the build's.
+file(REMOVE ${WORK_DIR}/picture.svg)
+run(${CMAKE_COMMAND} -E env --unset=SETLOC_FIGURES_MODULE ${prefix}/bin/setloc locate --threads 1
+    --picture ${WORK_DIR}/picture.svg --output ${WORK_DIR}/result.json
+    ${SOURCE_DIR}/examples/paper001_scene.json)
+if(NOT EXISTS ${WORK_DIR}/picture.svg)
+  message(FATAL_ERROR "the installed setloc drew no picture")
+endif()
 if(PYTHON)
   run(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${PYTHON} -c
       "import setloc; assert setloc.triangulate([0,0,30,0,15,20], [[10,100,200]]).shape == (1, 4)")

@@ -30,7 +30,6 @@ std::vector<std::string> candidates() {
     out.push_back((dir / kModule).string());
     out.push_back((dir / ".." / SETLOC_INSTALL_LIBDIR / "setloc" / kModule).string());
   }
-  out.emplace_back(SETLOC_FIGURES_BUILD_PATH);
   return out;
 }
 

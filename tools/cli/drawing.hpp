@@ -2,8 +2,8 @@
 // draws: a command that draws nothing does not load Cairo and the two dozen libraries it
 // brings, which took more time at process start than a whole localization
 // (docs/benchmarks.md). The module is looked for in $SETLOC_FIGURES_MODULE (a file), next to
-// the executable, in the install tree (LIBDIR/setloc, relative to the executable's bin/) and
-// in the build tree, in that order.
+// the executable (the build tree) and in the install tree (LIBDIR/setloc, relative to the
+// executable's bin/), in that order; never in the build tree from an installed command.
 #pragma once
 
 #include <string>

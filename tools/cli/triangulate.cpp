@@ -26,7 +26,6 @@
 #include "setloc/planar/total.hpp"
 
 namespace setloc::cli {
-
 namespace {
 
 constexpr std::array<const char*, 3> kBearingColumns = {"lambda1", "lambda2", "lambda3"};
@@ -72,9 +71,10 @@ Layout parse_header(const std::string& header, const std::string& input_name, st
         is_bearing = true;
       }
     }
-    if (!is_bearing) layout.passthrough.push_back(i);
+    if (is_bearing) continue;
+    layout.passthrough.push_back(i);
     for (const char* result : {"x", "y", "theta", "status"}) {
-      if (!is_bearing && name == result) {
+      if (name == result) {
         std::fprintf(stderr,
                      "warning: %s: line 1: copied column %s has the name of a result column: "
                      "the output header names it twice, the copy first\n",
@@ -129,15 +129,10 @@ void solve_fixes(PlanarMethod method, const planar::Beacons& beacons,
 
 namespace {
 
-// A beacon whose bearing from a fix is not the measured one (planar::unseen_bearing).
-struct UnseenBearing {
-  std::size_t beacon = 0;  // 0, 1, 2
-  double from_fix = 0.0;   // radians
-  double measured = 0.0;
-};
-
-// "(from the fix, beacon 3 is at 280 deg, not 100 deg)", bearings in [0, 360).
-std::string describe(const UnseenBearing& u) {
+// Why a fix is no fix: "(from the fix, beacon 3 is at 280 deg, not 100 deg)", for the beacon k
+// (0, 1, 2) planar::unseen_bearing names; bearings in radians, written in [0, 360) degrees.
+std::string describe_unseen(const planar::Beacons& beacons, const planar::Fix& fix,
+                            const planar::Bearings& measured, int k) {
   const auto degrees = [](double rad) {
     double deg = std::fmod(rad * (180.0 / std::numbers::pi), 360.0);
     if (deg < 0.0) deg += 360.0;
@@ -145,8 +140,9 @@ std::string describe(const UnseenBearing& u) {
     std::snprintf(buf, sizeof buf, "%.10g", deg >= 360.0 ? 0.0 : deg);
     return std::string(buf);
   };
-  return "(from the fix, beacon " + std::to_string(u.beacon + 1) + " is at " + degrees(u.from_fix) +
-         " deg, not " + degrees(u.measured) + " deg)";
+  return "(from the fix, beacon " + std::to_string(k + 1) + " is at " +
+         degrees(planar::bearing_from_fix(beacons, fix, k)) + " deg, not " +
+         degrees(measured[static_cast<std::size_t>(k)]) + " deg)";
 }
 
 // A chunk of rows in three passes: parse each row, staging its passthrough
@@ -289,11 +285,9 @@ class RowSolver {
       if (fix.status == planar::FixStatus::kOk) {
         const planar::Bearings& measured = s.bearings[row.solved];
         if (const int k = planar::unseen_bearing(options_.beacons, fix, measured); k >= 0) {
-          const UnseenBearing seen{static_cast<std::size_t>(k),
-                                   planar::bearing_from_fix(options_.beacons, fix, k),
-                                   measured[static_cast<std::size_t>(k)]};
           row_without_fix(w, row.line_no, "invalid",
-                          "no pose sees the beacons at these bearings " + describe(seen));
+                          "no pose sees the beacons at these bearings " +
+                              describe_unseen(options_.beacons, fix, measured, k));
           continue;
         }
       }
