@@ -249,6 +249,98 @@ TEST(Import, StopsAreCodeBlocksStationBlocksOrAFixedCount) {
   r = run_setloc("import --per-stop 9 --site " + site + " " + gsi);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(has(r.err, gsi + ":1:1: stop 0 has 9 measurements")) << r.err;
+  // with a count, a station block's coordinates go to the stop the next measurements make
+  write_file(gsi, m3 + "110101+0000STN2 84..10+00002000 85..10-00002000 86..10+00000100\n" + m3);
+  r = run_setloc("import --per-stop 3 --odometry 1 --site " + site + " " + gsi);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  scene = json::parse(r.out);
+  ASSERT_EQ(scene["stops"].size(), 2u);
+  EXPECT_FALSE(scene["stops"][0].contains("station"));
+  EXPECT_EQ(scene["stops"][1]["station"], json::array({2.0, -2.0, 0.1}));
+  // a code or station block after the last measurement is not dropped
+  const std::string code2 = "410002+00000002 42....+0001.000\n";
+  const std::string station = "110101+0000STN2 84..10+00002000 85..10-00002000 86..10+00000100\n";
+  const struct {
+    std::string text, options, error;
+  } refused[] = {
+      {m3 + code2 + m3 + "410003+00000003 42....+0002.000\n", "--per-stop 3",
+       ":8:17: odometry after the last measurement"},
+      {m3 + code2 + m3 + "410003+00000003 42....+0002.000\n", "",
+       ":8:1: stop 2 has 0 measurements"},
+      {m3 + "410002+00000002\n", "", ":4:1: stop 1 has 0 measurements"},
+      {m3 + station, "--per-stop 3 --odometry 1", ":4:1: station block after the last measurement"},
+  };
+  for (const auto& c : refused) {
+    write_file(gsi, c.text);
+    r = run_setloc("import " + c.options + " --site " + site + " " + gsi);
+    EXPECT_EQ(r.exit_code, 2) << c.text;
+    EXPECT_TRUE(has(r.err, gsi + c.error)) << r.err;
+  }
+  // a zero distance with the sign '-' is 0, not -0
+  write_file(gsi, m3 + "410002+00000002 42....-00000000\n" + m3);
+  r = run_setloc("import --site " + site + " " + gsi);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(has(r.out, "\"odometry\": 0.0")) << r.out;
+}
+
+TEST(Import, ManyBeaconSitesTakeTheirStopsCountsAndLocateAsTheScene) {
+  // The bundled eight-beacon site with one outlier: its stops hold five directions each.
+  json scene =
+      json::parse(read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/site8_scene.json"));
+  json site = scene;
+  site.erase("stops");
+  const std::string site_file = scratch_path("site8.json"), csv = scratch_path("rec8.csv");
+  write_file(site_file, site.dump());
+  std::string rows = "stop,hz,v,odometry\n";
+  for (std::size_t i = 0; i < scene["stops"].size(); ++i) {
+    const json& stop = scene["stops"][i];
+    for (const json& m : stop["measurements"]) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "%zu,%.17g,%.17g,", i, m["azimuth_deg"].get<double>(),
+                    m["elevation_deg"].get<double>());
+      rows += buf;
+      if (i > 0) rows += json(stop["odometry"]).dump();
+      rows += "\n";
+    }
+  }
+  write_file(csv, rows);
+  const int directions = static_cast<int>(scene["stops"][0]["measurements"].size());
+  ASSERT_GT(directions, 3);
+  auto r = run_setloc("import --site " + site_file + " " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json imported = json::parse(r.out);
+  EXPECT_EQ(imported["stops"][0]["measurements"].size(), static_cast<std::size_t>(directions));
+  // The same candidates as the scene itself (hz, v in degrees are azimuth, elevation).
+  r = run_setloc("locate --json --threads 1 --site " + site_file + " " + csv);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json from_recording = json::parse(r.out);
+  r = run_setloc("locate --json --threads 1 -", scene.dump());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json from_scene = json::parse(r.out);
+  EXPECT_EQ(from_recording["status"], from_scene["status"]);
+  ASSERT_EQ(from_recording["stops"].size(), from_scene["stops"].size());
+  for (std::size_t i = 0; i < from_scene["stops"].size(); ++i) {
+    const json& a = from_recording["stops"][i]["candidates"];
+    const json& b = from_scene["stops"][i]["candidates"];
+    ASSERT_EQ(a.size(), b.size()) << "stop " << i;
+    for (std::size_t c = 0; c < a.size(); ++c) {
+      EXPECT_EQ(a[c]["association"], b[c]["association"]) << "stop " << i;
+      EXPECT_EQ(a[c]["spurious"], b[c]["spurious"]) << "stop " << i;
+    }
+  }
+  // Fewer directions than the outliers allow: the count names the site's numbers.
+  std::string short_rows = "stop,hz,v,odometry\n";
+  for (const json& m : std::vector<json>(scene["stops"][0]["measurements"].begin(),
+                                         scene["stops"][0]["measurements"].begin() + 3)) {
+    short_rows += "0," + m["azimuth_deg"].dump() + "," + m["elevation_deg"].dump() + ",\n";
+  }
+  write_file(csv, short_rows);
+  r = run_setloc("import --site " + site_file + " " + csv);
+  EXPECT_EQ(r.exit_code, 2);
+  const int q = site.value("outliers", 0);
+  EXPECT_TRUE(has(r.err, csv + ":2:1: stop 0 has 3 measurements; a stop needs " +
+                             std::to_string(3 + q) + " to "))
+      << r.err;
 }
 
 struct BadCase {
@@ -305,6 +397,12 @@ TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
       // a '*' alone: a GSI-16 block with nothing in it
       {good + "*\n", "2:1", "a GSI-16 block ('*') with no word after it"},
       {good + "*   \n", "2:1", "a GSI-16 block ('*') with no word after it"},
+      // the odometry's sign is position 7, not in the data; a second '.' is no number
+      {"410000+00000001 42...0-000-1.25\n" + good, "1:27", "data: expected a number"},
+      {"410000+00000001 42...0+0000+1.5\n" + good, "1:28", "data: expected a number"},
+      {"410000+00000001 42...0+01.2.500\n" + good, "1:28", "data: expected a number"},
+      // CR alone as the line end would read the file as one line
+      {good.substr(0, good.size() - 1) + "\r" + good, "1:48", "a carriage return inside a line"},
   };
   expect_refused(scratch_path("bad.gsi"), bad_case_site(), cases, {"import", "locate"});
 }
@@ -329,6 +427,8 @@ TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
       {head + "0,331.8,1e400,\n", "2:9", "v: out of range (beyond the largest double)"},
       {head + "0,33\"1.8,100.8,\n", "2:5", "a quote inside an unquoted field"},
       {head, "2:1", "no measurements: no row after the header"},
+      {head + "\n\n\n", "2:1", "no measurements: no row after the header"},
+      {"stop,hz,v\r0,1,2\r", "1:10", "a carriage return inside a line"},
   };
   expect_refused(scratch_path("bad.csv"), bad_case_site(), cases, {"import"});
 }
@@ -354,6 +454,31 @@ TEST(Import, ValuesTheSceneRefusesAreNamedInTheRecording) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty());
   EXPECT_EQ(r.err, csv + ":4:8: hz: not a DDD.MMSS angle: 60 minutes or more\n");
+  // A value of the site is named in the site, not at a reading that uses it.
+  json bad_zero = json::parse(read_file(site));
+  bad_zero["angles"]["hz_zero"] = 10.6;  // 60 minutes
+  const std::string zero_site = scratch_path("zero_site.json");
+  write_file(zero_site, bad_zero.dump());
+  write_file(csv, "stop,v,hz\n0,84.00558,181.4500\n0,85.51223,82.05043\n0,85.5,10.5000\n");
+  r = run_setloc("import --site " + zero_site + " " + csv);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, zero_site + " with " + csv +
+                       ": angles.hz_zero: not a DDD.MMSS angle: 60 minutes or more\n");
+  bad_zero["stops"] =
+      json::array({json::object({{"measurements", json::array({{{"hz", 181.45}, {"v", 84.0}},
+                                                               {{"hz", 82.05}, {"v", 85.5}},
+                                                               {{"hz", 10.5}, {"v", 85.5}}})}})});
+  r = run_setloc("locate -", bad_zero.dump());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, "angles.hz_zero: not a DDD.MMSS angle")) << r.err;
+  EXPECT_FALSE(has(r.err, "stops[")) << r.err;
+  // An odometry from the command line is named there.
+  write_file(csv,
+             "stop,v,hz\n0,84.00558,181.4500\n0,85.51223,82.05043\n0,85.5,10.5000\n"
+             "1,84.00558,181.4500\n1,85.51223,82.05043\n1,85.5,10.5000\n");
+  r = run_setloc("import --odometry -1 --site " + site + " " + csv);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("--odometry: item 1 (before stop 1) is negative", 0), 0u) << r.err;
   // A site file that cannot be opened is named once.
   r = run_setloc("import --site " + site + ".missing " + csv);
   EXPECT_EQ(r.exit_code, 2);

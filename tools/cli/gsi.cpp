@@ -110,7 +110,17 @@ class Reader {
                                         " measurements left over at the end; --per-stop " +
                                         std::to_string(options_.per_stop) + " groups them");
     }
-    if (!current_.readings.empty() || current_.odometry || current_.station) close_stop();
+    if (pending_odometry_) {
+      fail_at_where(pending_odometry_where_,
+                    "odometry after the last measurement: no stop follows it");
+    }
+    if (pending_station_) {
+      fail_at_where(pending_where_, "station block after the last measurement: no stop follows it");
+    }
+    // A code or station block begins a stop, at the end of the file too (the stop count then
+    // says that it has no measurements), unless the file has no measurement at all.
+    if (!current_.readings.empty() || (!current_.where.empty() && !recording_.stops.empty()))
+      close_stop();
     if (recording_.stops.empty()) {
       fail_at(file_, 1, 1,
               any_word_ ? "no measurements: no block with Hz and V (words 21, 22)"
@@ -190,13 +200,22 @@ class Reader {
   }
 
   double number_text(const Word& w) const {
+    // Digits and at most one '.': the sign is position 7 (not "0000-1.25" after it).
+    bool point = false;
+    for (std::size_t i = 0; i < w.data.size(); ++i) {
+      const char c = w.data[i];
+      if (is_digit(c)) continue;
+      if (c != '.' || point)
+        fail(w.column + 7 + i, "data: expected a number (digits and at most one '.')");
+      point = true;
+    }
     std::string t = w.data;
     const std::size_t nz = t.find_first_not_of('0');
     t = nz == std::string::npos ? "0" : t.substr(nz);
     if (!t.empty() && t[0] == '.') t = "0" + t;
     const auto v = parse_number(t);
     if (!v || !std::isfinite(*v)) fail(w.column + 7, "data: expected a number");
-    return w.sign == '-' ? -*v : *v;
+    return w.sign == '-' && *v != 0.0 ? -*v : *v;
   }
 
   void classify(const std::map<int, Word>& words, int first) {
@@ -233,9 +252,12 @@ class Reader {
     }
     if (station && !hz) {
       begin_stop(col0);
-      if (options_.per_stop == 0)
-        current_.station = std::array<double, 3>{distance(words.at(84)), distance(words.at(85)),
-                                                 distance(words.at(86))};
+      std::optional<std::array<double, 3>>& slot =
+          options_.per_stop > 0 ? pending_station_ : current_.station;
+      if (slot) fail(col0, "a second station block for one stop");
+      slot = std::array<double, 3>{distance(words.at(84)), distance(words.at(85)),
+                                   distance(words.at(86))};
+      if (options_.per_stop > 0) pending_where_ = where(col0);
       return;
     }
     if (!hz) {
@@ -284,6 +306,10 @@ class Reader {
       current_.odometry_where = pending_odometry_where_;
       pending_odometry_.reset();
     }
+    if (pending_station_) {
+      current_.station = pending_station_;
+      pending_station_.reset();
+    }
     recording_.stops.push_back(std::move(current_));
     current_ = RecordedStop{};
   }
@@ -295,8 +321,12 @@ class Reader {
   std::optional<AngleUnit> unit_;
   Recording recording_;
   RecordedStop current_;
+  // With --per-stop, what a code or station block gives the stop that the next K measurements
+  // make.
   std::optional<double> pending_odometry_;
   std::string pending_odometry_where_;
+  std::optional<std::array<double, 3>> pending_station_;
+  std::string pending_where_;
 };
 
 }  // namespace
@@ -306,6 +336,7 @@ Recording read_gsi(std::string_view text, const std::string& file, const GsiOpti
   std::size_t n = 0;
   std::string_view line;
   while (next_line(&text, &n, &line)) {
+    refuse_lone_cr(line, file, n);
     reader.block(line, n);
   }
   return reader.finish();

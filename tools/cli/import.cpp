@@ -92,6 +92,14 @@ nlohmann::json import_recording(const RecordingOptions& o, const std::string& in
   for (const auto& w : rec.warnings) warnings->push_back("warning: " + w);
   std::vector<double> odometry;
   if (!o.odometry.empty()) odometry = parse_number_list(o.odometry, "--odometry");
+  for (std::size_t i = 0; i < odometry.size(); ++i) {
+    if (!(odometry[i] >= 0.0)) {
+      throw InvalidInput("--odometry: item " + std::to_string(i + 1) + " (before stop " +
+                         std::to_string(i + 1) +
+                         ") is negative: must be >= 0 (the distance travelled along the previous "
+                         "sensor axis)");
+    }
+  }
   nlohmann::json scene;
   try {
     scene = scene_of_recording(site, rec, name, o.odometry.empty() ? nullptr : &odometry);

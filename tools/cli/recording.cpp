@@ -1,10 +1,12 @@
 #include "cli/recording.hpp"
 
+#include <algorithm>
 #include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/exit_codes.hpp"
+#include "setloc/scene.hpp"
 
 namespace setloc::cli {
 
@@ -77,7 +79,9 @@ std::string recording_place(const Recording& recording, const std::string& path)
   if (!stop || *stop >= recording.stops.size()) return {};
   const RecordedStop& s = recording.stops[*stop];
   std::string where = s.where;
-  if (rest.substr(0, kMeasurements.size()) == kMeasurements) {
+  if (rest == kMeasurements) {
+    // the stop's count: "FILE:LINE:COLUMN: measurements: ..."
+  } else if (rest.substr(0, kMeasurements.size()) == kMeasurements) {
     rest.remove_prefix(kMeasurements.size());
     const auto m = take_index(&rest);
     if (!m || *m >= s.readings.size()) return {};
@@ -85,18 +89,62 @@ std::string recording_place(const Recording& recording, const std::string& path)
     where = r.where;
     if (rest == ".hz" && !r.hz_where.empty()) where = r.hz_where;
     if (rest == ".v" && !r.v_where.empty()) where = r.v_where;
-  } else if (rest == ".odometry" && !s.odometry_where.empty()) {
+    if (!rest.empty() && rest != ".hz" && rest != ".v") return {};  // a key of the site
+  } else if (rest == ".odometry") {
+    if (s.odometry_where.empty()) return {};  // not from the recording (--odometry)
     where = s.odometry_where;
+  } else if (!rest.empty()) {
+    return {};
   }
   if (where.empty()) return {};
   if (!rest.empty() && rest.front() == '.') rest.remove_prefix(1);
   return rest.empty() ? where : where + ": " + std::string(rest);
 }
 
+void refuse_lone_cr(std::string_view line, const std::string& file, std::size_t number) {
+  if (const std::size_t cr = line.find('\r'); cr != std::string_view::npos) {
+    fail_at(file, number, cr + 1,
+            "a carriage return inside a line: lines end with LF or CRLF, not with CR alone");
+  }
+}
+
 void fail_at(const std::string& file, std::size_t line, std::size_t column,
              const std::string& why) {
   throw InvalidInput(file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + why);
 }
+
+namespace {
+
+// The measurements a stop of the site can hold: at least 3 directions of beacons, each of a
+// distinct beacon, and at most q of no beacon, q <= M - 3 (docs/cli.md, "Many beacons"):
+// 3 + q to N + q, and at most kMaxMeasurements. A site whose beacons or outliers are not yet valid
+// gets the widest count; the scene's checks then refuse it with its JSON path.
+struct StopCount {
+  std::size_t min = 3, max = kMaxMeasurements;
+  std::string text;
+};
+
+StopCount stop_count(const json& site) {
+  StopCount c;
+  const json* beacons = site.contains("beacons") ? &site["beacons"] : nullptr;
+  const json* outliers = site.contains("outliers") ? &site["outliers"] : nullptr;
+  const std::size_t q =
+      outliers && outliers->is_number_unsigned() ? outliers->get<std::size_t>() : 0;
+  c.min = std::min<std::size_t>(3 + q, kMaxMeasurements);
+  const bool known = beacons && beacons->is_array() && beacons->size() >= 3;
+  if (known) c.max = std::max(c.min, std::min(c.max, beacons->size() + q));
+  if (c.min == 3 && c.max == 3) {
+    c.text = "3 (one per beacon)";
+  } else {
+    c.text = (c.min == c.max ? std::to_string(c.min)
+                             : std::to_string(c.min) + " to " + std::to_string(c.max)) +
+             " (" + (known ? std::to_string(beacons->size()) + " beacons, " : "") +
+             std::to_string(q) + " outliers)";
+  }
+  return c;
+}
+
+}  // namespace
 
 json scene_of_recording(const json& site, const Recording& recording, const std::string& file,
                         const std::vector<double>* odometry) {
@@ -124,13 +172,14 @@ json scene_of_recording(const json& site, const Recording& recording, const std:
                        std::to_string(recording.stops.size()) +
                        " stops (one per stop after the first)");
   }
+  const StopCount count = stop_count(scene);
   json stops = json::array();
   for (std::size_t i = 0; i < recording.stops.size(); ++i) {
     const RecordedStop& s = recording.stops[i];
     const std::string stop_name = "stop " + std::to_string(i);
-    if (s.readings.size() != 3) {
+    if (s.readings.size() < count.min || s.readings.size() > count.max) {
       throw InvalidInput(s.where + ": " + stop_name + " has " + std::to_string(s.readings.size()) +
-                         " measurements; a stop needs 3 (one per beacon)");
+                         " measurements; a stop needs " + count.text);
     }
     json js = json::object();
     if (odometry) {

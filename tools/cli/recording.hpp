@@ -53,6 +53,10 @@ std::size_t invalid_utf8_at(std::string_view text);
 // path is not in the stops.
 std::string recording_place(const Recording& recording, const std::string& path);
 
+// Refuses a line (as next_line gives it) that holds a carriage return: a file with CR alone
+// as its line end (old Mac) would read as one line.
+void refuse_lone_cr(std::string_view line, const std::string& file, std::size_t number);
+
 // "FILE:LINE:COLUMN: why" as an InvalidInput.
 [[noreturn]] void fail_at(const std::string& file, std::size_t line, std::size_t column,
                           const std::string& why);

@@ -27,7 +27,9 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
   std::size_t n = 0;
   bool header = true;
   std::string_view line;
+  std::size_t header_line = 0;
   while (next_line(&text, &n, &line)) {
+    refuse_lone_cr(line, file, n);
     if (blank(line)) continue;
     if (const std::size_t bad = invalid_utf8_at(line); bad != std::string_view::npos)
       fail_at(file, n, bad + 1, "not valid UTF-8");
@@ -38,6 +40,7 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
     };
     if (header) {
       header = false;
+      header_line = n;
       for (std::size_t i = 0; i < fields.size(); ++i) {
         const std::string name = unquote(fields[i]);
         if (!column.emplace(name, i).second) fail_at(file, n, col(i), "column " + name + " twice");
@@ -111,7 +114,8 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
     s.readings.push_back(r);
   }
   if (header) fail_at(file, 1, 1, "empty recording: expected a header row stop,hz,v");
-  if (rec.stops.empty()) fail_at(file, n + 1, 1, "no measurements: no row after the header");
+  if (rec.stops.empty())
+    fail_at(file, header_line + 1, 1, "no measurements: no row after the header");
   return rec;
 }
 

@@ -124,7 +124,15 @@ void read_angles(const json& root, Scene* s, std::vector<std::string>* warnings)
         fail("angles.vertical", "expected elevation or zenith, got \"" + v + "\"");
       s->angles.vertical = v == "zenith" ? VerticalAngle::kZenith : VerticalAngle::kElevation;
     }
-    if (a.contains("hz_zero")) s->angles.hz_zero = number(a["hz_zero"], "angles.hz_zero");
+    if (a.contains("hz_zero")) {
+      s->angles.hz_zero = number(a["hz_zero"], "angles.hz_zero");
+      // Here, not at the first reading that subtracts it (a DMS value with 60 minutes).
+      try {
+        angle_to_rad(s->angles.hz_zero, s->angles.unit);
+      } catch (const InvalidInput& e) {
+        fail("angles.hz_zero", std::string(e.what()).substr(e.where().size() + 2));
+      }
+    }
   }
   const bool has_bound = root.contains("angle_error_arcsec");
   if (has_bound) {
