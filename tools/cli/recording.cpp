@@ -121,7 +121,7 @@ namespace {
 // gets the widest count; the scene's checks then refuse it with its JSON path.
 struct StopCount {
   std::size_t min = 3, max = kMaxMeasurements;
-  std::string text;
+  std::string text = "3 to " + std::to_string(kMaxMeasurements);
 };
 
 StopCount stop_count(const json& site) {
@@ -130,7 +130,8 @@ StopCount stop_count(const json& site) {
   const json* outliers = site.contains("outliers") ? &site["outliers"] : nullptr;
   const std::size_t q =
       outliers && outliers->is_number_unsigned() ? outliers->get<std::size_t>() : 0;
-  c.min = std::min<std::size_t>(3 + q, kMaxMeasurements);
+  if (q > kMaxMeasurements - 3) return c;  // the scene's checks name "outliers"
+  c.min = 3 + q;
   const bool known = beacons && beacons->is_array() && beacons->size() >= 3;
   if (known) c.max = std::max(c.min, std::min(c.max, beacons->size() + q));
   if (c.min == 3 && c.max == 3) {
@@ -138,8 +139,8 @@ StopCount stop_count(const json& site) {
   } else {
     c.text = (c.min == c.max ? std::to_string(c.min)
                              : std::to_string(c.min) + " to " + std::to_string(c.max)) +
-             " (" + (known ? std::to_string(beacons->size()) + " beacons, " : "") +
-             std::to_string(q) + " outliers)";
+             " (" + (known ? std::to_string(beacons->size()) + " beacons, " : "") + "at most " +
+             std::to_string(q) + " of no beacon)";
   }
   return c;
 }
