@@ -1,8 +1,10 @@
 // The setloc command: parses arguments, calls the library, prints.
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <iterator>
 #include <string_view>
@@ -70,9 +72,27 @@ void warm_heap() {
 #endif
 }
 
+// What a command wrote to standard output must have reached it: a full disk or a closed pipe
+// would otherwise lose the results with exit 0. Exit 2, as for an --output FILE that cannot be
+// written.
+int checked_output(int code) {
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    std::fprintf(stderr, "setloc: standard output: cannot write the results: %s\n",
+                 std::strerror(errno));
+    return setloc::cli::kExitBadInput;
+  }
+  return code;
+}
+
+int run(int argc, char** argv);
+
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) { return checked_output(run(argc, argv)); }
+
+namespace {
+
+int run(int argc, char** argv) {
   using namespace setloc::cli;
   warm_heap();
   CLI::App app{
@@ -147,3 +167,5 @@ int main(int argc, char** argv) {
   }
   return kExitInternal;
 }
+
+}  // namespace

@@ -3,6 +3,7 @@
 // memory.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -18,6 +19,35 @@ const std::string kBeacons = "--beacons 0,0,10,0,5,8";
 
 json example() {
   return json::parse(read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/paper001_stop0.json"));
+}
+
+// Results that cannot reach standard output (a full disk, a closed descriptor) are not lost
+// with exit 0: exit 2 and a message, as for an --output FILE that cannot be written.
+TEST(HostileOutput, ResultsThatCannotBeWrittenExitTwo) {
+  const std::string source = SETLOC_SOURCE_DIR;
+  const std::string scenes = scratch_path("scenes.jsonl");
+  const std::string scene = example().dump();
+  write_file(scenes, scene + "\n" + scene + "\n" + scene + "\n");
+  const std::string commands[] = {
+      "triangulate --threads 1 " + kBeacons + " " + source + "/examples/triangulate.csv",
+      "locate --threads 1 --json " + source + "/examples/paper001_scene.json",
+      "locate --threads 1 --jsonl " + scenes,
+      "gdop --beacons 0,0,10,0,5,8 --model range --size 20,20 --out " + scratch_path("g.png"),
+      "--version",
+      "locate --help",
+  };
+  const std::string err = scratch_path("stderr");
+  for (const std::string& c : commands) {
+    for (const char* sink : {">/dev/full", ">&-"}) {
+      const std::string cmd = std::string(SETLOC_BINARY) + " " + c + " " + sink + " 2>" + err;
+      const int status = std::system(cmd.c_str());
+      ASSERT_TRUE(WIFEXITED(status)) << c << " " << sink;
+      EXPECT_EQ(WEXITSTATUS(status), 2) << c << " " << sink;
+      EXPECT_NE(read_file(err).find("setloc: standard output: cannot write the results"),
+                std::string::npos)
+          << c << " " << sink << ": " << read_file(err);
+    }
+  }
 }
 
 TEST(HostileCsv, AnEmptyFileIsUnusable) {

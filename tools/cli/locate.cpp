@@ -303,6 +303,7 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
   std::string_view rest;
   int exit_code = kExitOk;
   std::size_t done = 0;
+  bool write_failed = false;  // the reader's filter and the writer's run one at a time
   const bool progress = isatty(2);
   auto last = std::chrono::steady_clock::now();
   LocateCommandOptions inner = options;
@@ -312,6 +313,10 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
       tbb::make_filter<
           void, Line*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Line* {
         for (;;) {
+          if (write_failed) {  // no reader for the rest of the results: stop reading
+            fc.stop();
+            return nullptr;
+          }
           if (!have_chunk || rest.empty()) {
             if (!reader.next(&chunk)) {
               fc.stop();
@@ -354,6 +359,7 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
         std::unique_ptr<Line> owned(l);
         print_messages(owned->outcome);
         write_text(owned->outcome.result.dump() + "\n", out);
+        write_failed = write_failed || std::ferror(out) != 0;
         exit_code = worst(exit_code, owned->outcome.exit_code);
         ++done;
         if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {

@@ -415,6 +415,7 @@ int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
             std::unique_ptr<Work> owned(w);
             std::fwrite(owned->out.data(), 1, owned->out.size(), out);
             if (!owned->err.empty()) std::fwrite(owned->err.data(), 1, owned->err.size(), err);
+            if (std::ferror(out) != 0) done = true;  // no reader for the rest: stop reading
           }));
   if (reader.error()) throw InvalidInput(input_name + ": read error");
   std::fflush(out);
