@@ -36,7 +36,8 @@ Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
   const double y31 = (y3 + y1) - t31 * (x3 - x1);
 
   // 4. k31'.
-  const double k31 = x1 * x3 + y1 * y3 + t31 * (x1 * y3 - x3 * y1);
+  const double dot = x1 * x3 + y1 * y3, cross = x1 * y3 - x3 * y1;
+  const double k31 = dot + t31 * cross;
 
   // 5. D, twice the signed area of the triangle of centres:
   // (x12' - x23')(y23' - y31') - (y12' - y23')(x23' - x31') pivots on c23',
@@ -54,13 +55,31 @@ Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
   const int p = p23 + 2 * ((1 - p23) & (1 - p12));  // 1, else 0, else 2
   const double cx[5] = {x12, x23, x31, x12, x23};
   const double cy[5] = {y12, y23, y31, y12, y23};
-  const double d =
+  const double d_near =
       (cx[p + 2] - cx[p]) * (cy[p] - cy[p + 1]) - (cy[p + 2] - cy[p]) * (cx[p] - cx[p + 1]);
+  // Far away (every |T| >= kFarCot: the three bearings within 14 deg of one line) even the
+  // smallest |T| is large, and the pivot form cancels T^2 S^2 terms that hold the rounding of
+  // the three bearing differences, whose cotangents then miss T12 T23 + T23 T31 + T31 T12 = 1 by
+  // ~eps T^3: at r = 3e5 S the fix came out 1e-4 r off. The expanded form has that identity
+  // built in, and far away its terms ~T S^2 do not cancel: it is taken where they cancel to
+  // no less than an eighth of their sum. Near the circle (D ~ d^2) they do, and the pivot form
+  // is the better one (docs/planar.md).
+  const double n1 = x1 * x1 + y1 * y1, n3 = x3 * x3 + y3 * y3;
+  const double d_far = -(t12 + t31) * n1 - (t23 + t31) * n3 + 2.0 * t31 * dot - 2.0 * cross;
+  const double terms = std::fabs(t12 + t31) * n1 + std::fabs(t23 + t31) * n3 +
+                       2.0 * std::fabs(t31 * dot) + 2.0 * std::fabs(cross);
+  const double m_min = std::fmin(m12, std::fmin(m23, m31));
+  const bool far = (m_min >= kFarCot) & (m_min * std::fabs(d_far) >= terms);
+  const double d = far ? d_far : d_near;
   // D = |W|^2 / (sin l12 sin l23 sin l31), 1 / sin^2 = 1 + T^2 (FixOptions):
   // |W| <= tol S  <=>  D^2 <= tol^4 S^4 (1 + T12^2)(1 + T23^2)(1 + T31^2).
   const double tol2 = options.singular_tolerance * options.singular_tolerance * scale2;
   const double cosecants2 = (1.0 + t12 * t12) * (1.0 + t23 * t23) * (1.0 + t31 * t31);
-  if (!(d * d > tol2 * tol2 * cosecants2)) return detail::no_fix(FixStatus::kSingular);
+  // Every |T| beyond kSingularCot: the robot sees the beacons within 1e-12 rad of one line, so
+  // r >~ 1e12 S and |W| ~ S^2 / r is below the tolerance (or every bearing difference is 0 or
+  // pi, and no fix exists), whatever the cancelling D says.
+  const bool beyond = (m12 >= kSingularCot) & (m23 >= kSingularCot) & (m31 >= kSingularCot);
+  if (!(d * d > tol2 * tol2 * cosecants2) || beyond) return detail::no_fix(FixStatus::kSingular);
 
   // 6. Robot position R = B2 + (k31' / D) v, v = (y12' - y23', x23' - x12')
   // (perpendicular to the line of centres c12' c23', the radical axis of
@@ -112,7 +131,8 @@ SETLOC_HOT_INLINE detail::FixLanes total_lanes(const Beacons& b, double scale2,
   const Double4 y23 = y3 + t23 * x3;
   const Double4 x31 = (x3 + x1) + t31 * (y3 - y1);
   const Double4 y31 = (y3 + y1) - t31 * (x3 - x1);
-  const Double4 k31 = x1 * x3 + y1 * y3 + t31 * (x1 * y3 - x3 * y1);
+  const double dot = x1 * x3 + y1 * y3, cross = x1 * y3 - x3 * y1;
+  const Double4 k31 = dot + t31 * cross;
   // The pivot p by masks: the centres c[p], c[p+1], c[p+2] of total().
   const Double4 m12 = abs_lanes<Double4, Int4>(t12), m23 = abs_lanes<Double4, Int4>(t23),
                 m31 = abs_lanes<Double4, Int4>(t31);
@@ -124,10 +144,19 @@ SETLOC_HOT_INLINE detail::FixLanes total_lanes(const Beacons& b, double scale2,
   const Double4 by = select(p1, y31, select(p2, y12, y23));
   const Double4 cx = select(p1, x12, select(p2, x23, x31));
   const Double4 cy = select(p1, y12, select(p2, y23, y31));
-  const Double4 d = (cx - ax) * (ay - by) - (cy - ay) * (ax - bx);
+  const Double4 d_near = (cx - ax) * (ay - by) - (cy - ay) * (ax - bx);
+  const double n1 = x1 * x1 + y1 * y1, n3 = x3 * x3 + y3 * y3;
+  const Double4 d_far = -(t12 + t31) * n1 - (t23 + t31) * n3 + 2.0 * t31 * dot - 2.0 * cross;
+  const Double4 terms = abs_lanes<Double4, Int4>(t12 + t31) * n1 +
+                        abs_lanes<Double4, Int4>(t23 + t31) * n3 +
+                        2.0 * abs_lanes<Double4, Int4>(t31 * dot) + 2.0 * std::fabs(cross);
+  const Double4 m_min = select(m12 < m23, select(m12 < m31, m12, m31), select(m23 < m31, m23, m31));
+  const Int4 far = (m_min >= kFarCot) & (m_min * abs_lanes<Double4, Int4>(d_far) >= terms);
+  const Double4 d = select(far, d_far, d_near);
   const double tol2 = options.singular_tolerance * options.singular_tolerance * scale2;
   const Double4 cosecants2 = (1.0 + t12 * t12) * (1.0 + t23 * t23) * (1.0 + t31 * t31);
   f.ok &= d * d > tol2 * tol2 * cosecants2;
+  f.ok &= ~((m12 >= kSingularCot) & (m23 >= kSingularCot) & (m31 >= kSingularCot));
   const Double4 vx = y12 - y23;
   const Double4 vy = x23 - x12;
   const Double4 inv_d = 1.0 / d;

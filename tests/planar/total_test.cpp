@@ -3,7 +3,10 @@
 // and its reliability 1/|D| against GGT's |sin sin sin| / |W|^2.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
 #include <random>
+#include <vector>
 
 #include "planar_testing.hpp"
 
@@ -56,6 +59,75 @@ TEST(Total, PosesNearTheLineThroughBeacons2And3KeepTheirDigits) {
       ASSERT_EQ(f.status, FixStatus::kOk) << "offset " << offset << " t=" << t;
       EXPECT_LE(position_error(f, p), 1e-9 * s) << "offset " << offset << " t=" << t;
       EXPECT_LE(angle_error(f.theta, p.theta), 1e-9) << "offset " << offset << " t=" << t;
+    }
+  }
+}
+
+// Far away every cotangent is large, and the paper's D cancels T^2 S^2 terms that carry the
+// rounding of the bearing differences: at r = 3e5 S the fix was 1e-4 r off (GGT: 1e-10). With
+// D expanded there, ToTal keeps GGT's digits, and a fix on a robot beyond 1e12 S is singular.
+TEST(Total, FarAwayPosesKeepTheDigitsOfGgt) {
+  std::mt19937_64 rng(300000);
+  std::uniform_real_distribution<double> direction(-kPi, kPi);
+  std::uniform_real_distribution<double> heading(-kPi, kPi);
+  for (const Configuration& c : {kConfigurations[0], kConfigurations[1]}) {
+    const Beacons& b = c.beacons;
+    const double s = scene_scale(b);
+    std::vector<Bearings> all;
+    std::vector<Fix> singles;
+    for (const double range : {1e2, 1e3, 1e4, 1e5, 1e6}) {
+      double worst_total = 0.0, worst_ggt = 0.0;
+      for (int n = 0; n < 500; ++n) {
+        const double a = direction(rng);
+        const Pose p{50.0 + range * s * std::cos(a), 50.0 + range * s * std::sin(a), heading(rng)};
+        const Bearings z = add_turns(exact_bearings(b, p), rng);
+        const Fix f = total(b, z, {}), g = ggt(b, z, {});
+        all.push_back(z);
+        singles.push_back(f);
+        if (g.status != FixStatus::kOk) continue;  // |W| below the tolerance
+        ASSERT_EQ(f.status, FixStatus::kOk) << c.name << " r/S " << range << " n " << n;
+        worst_total = std::max(worst_total, position_error(f, p) / (range * s));
+        worst_ggt = std::max(worst_ggt, position_error(g, p) / (range * s));
+      }
+      // Rounding of the bearings (up to 3 turns added) alone moves a fix by ~1e-14 r / S relative.
+      EXPECT_LE(worst_total, 4.0 * worst_ggt + 1e-13) << c.name << " r/S " << range;
+      EXPECT_LE(worst_total, 1e-13 * range) << c.name << " r/S " << range;
+    }
+    // The batch's lanes take the same form of D: the same bits.
+    std::vector<Fix> batch(all.size());
+    total_batch(b, all, batch, {});
+    for (std::size_t n = 0; n < all.size(); ++n) {
+      ASSERT_EQ(batch[n].status, singles[n].status) << c.name << " fix " << n;
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(batch[n].x),
+                std::bit_cast<std::uint64_t>(singles[n].x));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(batch[n].y),
+                std::bit_cast<std::uint64_t>(singles[n].y));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(batch[n].theta),
+                std::bit_cast<std::uint64_t>(singles[n].theta));
+    }
+  }
+  for (const Configuration& c : kConfigurations) {
+    const Pose p{1e13 * scene_scale(c.beacons), 3e12 * scene_scale(c.beacons), 0.3};
+    EXPECT_EQ(total(c.beacons, exact_bearings(c.beacons, p), {}).status, FixStatus::kSingular)
+        << c.name;
+  }
+}
+
+// Every bearing difference a whole or half turn: the robot would be on the three lines through
+// the beacons at once, which no pose is (or, for collinear beacons, on their line): singular.
+// The paper's D of the clamped cotangents came out large, and ToTal gave a fix.
+TEST(Total, BearingsAllAlongOneLineAreSingular) {
+  for (const Configuration& c : kConfigurations) {
+    for (const Bearings& degrees :
+         {Bearings{0.0, 180.0, 0.0}, Bearings{90.0, 270.0, 90.0}, Bearings{450.0, 450.0, -270.0},
+          Bearings{720.0, 540.0, 360.0}, Bearings{0.0, 0.0, 180.0}, Bearings{30.0, 30.0, 30.0}}) {
+      Bearings z{};
+      for (int i = 0; i < 3; ++i) z[i] = deg_to_rad(std::fmod(degrees[i], 360.0));
+      for (const NamedSolver& s : {kSolvers[0], kSolvers[2]}) {
+        EXPECT_EQ(s.solve(c.beacons, z, {}).status, FixStatus::kSingular)
+            << s.name << " " << c.name << " " << degrees[0] << "," << degrees[1] << ","
+            << degrees[2];
+      }
     }
   }
 }

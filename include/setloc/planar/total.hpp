@@ -18,6 +18,14 @@ namespace setloc::planar {
 // below rounding; small enough that D^2 and (1 + T^2)^3 stay finite.
 inline constexpr double kCotMax = 1e16;
 
+// When every |T| is at least this (the robot far away: all three bearings within 14 degrees of
+// one line), D is taken in its expanded form (docs/planar.md), not as the area of the centres.
+inline constexpr double kFarCot = 4.0;
+
+// When every |T| is at least this, the fix is singular: r >~ 1e12 S, where |W| <= 1e-10 S
+// (FixOptions::singular_tolerance), or every bearing difference is a multiple of pi.
+inline constexpr double kSingularCot = 1e12;
+
 Fix total(const Beacons& beacons, const Bearings& bearings, const FixOptions& options = {});
 
 // fixes[n] = total(beacons, bearings[n], options), bit for bit, for every n,
