@@ -168,6 +168,10 @@ TEST(GdopCli, UnusableArgumentsExitTwoNamingTheOption) {
       {"--beacons 0,0,1,1 --model range --out /nonexistent-dir/x.png", "--out"},
       {"--beacons 0,0,1,1 --model range", "--out"},
       {"--beacons 0,0,1,1 --out " + png, "--model"},
+      {"--beacons 0,0,1,1 --model range --out " + png + " --region -1e308,-1e308,1e308,1e308",
+       "--region: coordinates must be finite and within +-1e100"},
+      {"--beacons 0,0,1,1e101 --model range --out " + png,
+       "--beacons: coordinates must be finite and within +-1e100"},
   };
   for (const Case& c : cases) {
     const auto r = run_setloc("gdop " + c.args);

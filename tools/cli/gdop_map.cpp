@@ -135,8 +135,17 @@ void check_options(const GdopOptions& o) {
       }
     }
   }
+  // The closed forms multiply up to three distances: within this, none overflows.
+  constexpr double kMaxCoordinate = 1e100;
+  const auto too_far = [](double v) { return !(std::fabs(v) <= kMaxCoordinate); };
+  for (const auto& b : o.beacons) {
+    if (too_far(b.x) || too_far(b.y))
+      throw InvalidInput("--beacons: coordinates must be finite and within +-1e100");
+  }
   if (o.region) {
     const auto& r = *o.region;
+    if (std::any_of(r.begin(), r.end(), too_far))
+      throw InvalidInput("--region: coordinates must be finite and within +-1e100");
     if (!(r[2] > r[0] && r[3] > r[1])) {
       throw InvalidInput("--region: expected X0,Y0,X1,Y1 with X1 > X0 and Y1 > Y0");
     }
