@@ -157,6 +157,12 @@ TEST(HostileJson, ANumberBeyondDoubleIsUnusableInputNotACrash) {
   const auto r = run_setloc("locate -", "{\"beacons\": [[0.22E2222222222222212905]]}");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("invalid JSON"), std::string::npos) << r.err;
+  // It names its line and column, not a string that holds the same text.
+  const auto placed = run_setloc("locate -", "{\"name\": \"1e400\",\n \"range\": [1, 1e400]}");
+  EXPECT_EQ(placed.exit_code, 2);
+  EXPECT_NE(placed.err.find("line 2, column 15: invalid JSON: number overflow parsing '1e400'"),
+            std::string::npos)
+      << placed.err;
 }
 
 TEST(HostileJson, ATopLevelThatIsNotAnObjectIsRejected) {

@@ -263,6 +263,20 @@ json parse_json_text(std::string_view text) {
     std::string what = e.what();
     const auto pos = what.find("] ");
     if (pos != std::string::npos) what = what.substr(pos + 2);
+    // "number overflow parsing '1e400'" has no place: the first such number outside a string.
+    const auto q1 = what.find('\''), q2 = what.rfind('\'');
+    if (q1 != std::string::npos && q2 > q1 + 1) {
+      const std::string_view token = std::string_view(what).substr(q1 + 1, q2 - q1 - 1);
+      const auto separates = [](char c) {
+        return std::string_view(":[,{}] \t\r\n").find(c) != std::string_view::npos;
+      };
+      for (std::size_t at = text.find(token); at != std::string_view::npos;
+           at = text.find(token, at + 1)) {
+        const std::size_t end = at + token.size();
+        if ((at == 0 || separates(text[at - 1])) && (end == text.size() || separates(text[end])))
+          throw InvalidInput(place(text, at) + ": invalid JSON: " + what);
+      }
+    }
     throw InvalidInput("invalid JSON: " + what);
   }
 }
