@@ -61,7 +61,8 @@ struct Scene {
   // Bound on the error of each coordinate of beacon k (a survey's), metres; empty: none.
   std::vector<double> beacon_error;
   double odometry_error = 0.01;  // bound on |error| of each travelled distance
-  double model_noise = 0.0;      // bound on the prediction model noise (alpha)
+  double model_noise = 0.0;  // alpha: each stop's sensor within alpha (Euclidean) of the straight
+                             // move's end; every predicted distance then within alpha
   Mounting sensor_in_vehicle;
   bool tracked = true;  // measurement m is of the same beacon at every stop
   std::vector<Stop> stops;

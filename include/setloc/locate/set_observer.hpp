@@ -40,7 +40,8 @@ class SetObserver {
   // Stop 0, once. False when a limit cut it short.
   bool init();
   // The current candidates predicted through a travelled distance in [delta]
-  // and a model noise of at most alpha.hi() either way: the distances move by
+  // and a model noise of at most alpha.hi() (the sensor within alpha.hi(), in Euclidean
+  // distance, of the straight move's end): the distances move by
   // [-alpha.hi(), alpha.hi()], whatever alpha.lo() is (any bounded [delta]: a
   // negative one is a move backwards). After init(); InvalidInput for an empty
   // or unbounded [delta], or an alpha.hi() that is not a finite number >= 0.
