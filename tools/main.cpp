@@ -72,9 +72,9 @@ void warm_heap() {
 #endif
 }
 
-// What a command wrote to standard output must have reached it: a full disk or a closed pipe
-// would otherwise lose the results with exit 0. Exit 2, as for an --output FILE that cannot be
-// written.
+// What a command wrote to standard output must have reached it: a full disk or a closed
+// descriptor would otherwise lose the results with exit 0. Exit 2, as for an --output FILE that
+// cannot be written.
 int checked_output(int code) {
   if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
     std::fprintf(stderr, "setloc: standard output: cannot write the results: %s\n",
@@ -83,14 +83,6 @@ int checked_output(int code) {
   }
   return code;
 }
-
-int run(int argc, char** argv);
-
-}  // namespace
-
-int main(int argc, char** argv) { return checked_output(run(argc, argv)); }
-
-namespace {
 
 int run(int argc, char** argv) {
   using namespace setloc::cli;
@@ -169,3 +161,5 @@ int run(int argc, char** argv) {
 }
 
 }  // namespace
+
+int main(int argc, char** argv) { return checked_output(run(argc, argv)); }

@@ -61,9 +61,9 @@ Fix total(const Beacons& b, const Bearings& z, const FixOptions& options) {
   // smallest |T| is large, and the pivot form cancels T^2 S^2 terms that hold the rounding of
   // the three bearing differences, whose cotangents then miss T12 T23 + T23 T31 + T31 T12 = 1 by
   // ~eps T^3: at r = 3e5 S the fix came out 1e-4 r off. The expanded form has that identity
-  // built in, and far away its terms ~T S^2 do not cancel: it is taken where they cancel to
-  // no less than an eighth of their sum. Near the circle (D ~ d^2) they do, and the pivot form
-  // is the better one (docs/planar.md).
+  // built in and errs by ~eps T^2 S^2 there; it is taken where its terms cancel by less than
+  // a factor min |T| (their absolute sum <= min |T| |D|). Near the circle (D ~ d^2) they cancel
+  // by far more, and the pivot form is the better one (docs/planar.md).
   const double n1 = x1 * x1 + y1 * y1, n3 = x3 * x3 + y3 * y3;
   const double d_far = -(t12 + t31) * n1 - (t23 + t31) * n3 + 2.0 * t31 * dot - 2.0 * cross;
   const double terms = std::fabs(t12 + t31) * n1 + std::fabs(t23 + t31) * n3 +

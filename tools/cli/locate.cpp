@@ -303,7 +303,7 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
   std::string_view rest;
   int exit_code = kExitOk;
   std::size_t done = 0;
-  bool write_failed = false;  // the reader's filter and the writer's run one at a time
+  std::atomic<bool> write_failed{false};  // set by the writer, which runs beside the reader
   const bool progress = isatty(2);
   auto last = std::chrono::steady_clock::now();
   LocateCommandOptions inner = options;
@@ -359,7 +359,7 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
         std::unique_ptr<Line> owned(l);
         print_messages(owned->outcome);
         write_text(owned->outcome.result.dump() + "\n", out);
-        write_failed = write_failed || std::ferror(out) != 0;
+        if (std::ferror(out) != 0) write_failed = true;
         exit_code = worst(exit_code, owned->outcome.exit_code);
         ++done;
         if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
@@ -393,13 +394,14 @@ int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
   const Layout layout = parse_header(header, input_name, out);
   const RowSolver solver(options, layout);
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-  bool done = false;
+  bool done = false;                      // the reader's own
+  std::atomic<bool> write_failed{false};  // set by the writer, which runs beside the reader
   tbb::parallel_pipeline(
       static_cast<std::size_t>(2 * threads + 2),
       tbb::make_filter<void, Work*>(tbb::filter_mode::serial_in_order,
                                     [&](tbb::flow_control& fc) -> Work* {
                                       auto w = std::make_unique<Work>();
-                                      if (done || !reader.next(&w->in)) {
+                                      if (done || write_failed.load() || !reader.next(&w->in)) {
                                         done = true;
                                         fc.stop();
                                         return nullptr;
@@ -415,7 +417,7 @@ int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
             std::unique_ptr<Work> owned(w);
             std::fwrite(owned->out.data(), 1, owned->out.size(), out);
             if (!owned->err.empty()) std::fwrite(owned->err.data(), 1, owned->err.size(), err);
-            if (std::ferror(out) != 0) done = true;  // no reader for the rest: stop reading
+            if (std::ferror(out) != 0) write_failed = true;  // no reader for the rest: stop
           }));
   if (reader.error()) throw InvalidInput(input_name + ": read error");
   std::fflush(out);
