@@ -42,6 +42,9 @@ struct SimulationOptions {
   // Each move also drifts by up to this distance in the rolling plane (the
   // model noise alpha of eq. 14: it changes every r_k by at most as much).
   double model_noise = 0.0;
+  // The drift anywhere in the ball of radius model_noise, out of the rolling plane too (the
+  // meaning of model_noise, docs/cli.md), half of the draws on its surface.
+  bool drift_in_space = false;
   bool tracked = true;
   // A near pass when > 0: the sensor starts on a level plane at the height of
   // a random beacon, on a straight line (before drift) that passes this close
@@ -85,7 +88,8 @@ struct SiteOptions {
   double step = 2.0;
   double odometry_error = 0.01;
   double max_turn_deg = 20.0;
-  bool tracked = true;  // the same beacons in the same slots at every stop
+  double model_noise = 0.0;  // each move drifts anywhere in the ball of this radius (docs/cli.md)
+  bool tracked = true;       // the same beacons in the same slots at every stop
   // A near pass when > 0: the path, level at a measured beacon's height, passes this close to it
   // halfway; the range's lower end is then 0.1 m and holds at stop 0 only.
   double pass_distance = 0.0;

@@ -64,6 +64,20 @@ Direction direction_of(const Eigen::Vector3d& p) {
   return {std::atan2(p.y(), p.x()) / kDeg, std::atan2(p.z(), std::hypot(p.x(), p.y())) / kDeg};
 }
 
+namespace {
+
+// A point of the ball of radius r about 0: uniform in direction, half of the time on the
+// surface (0.999 r, clear of the rounding of its length).
+Eigen::Vector3d ball_drift(double r, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double z = 2.0 * u(*rng) - 1.0, phi = 2.0 * std::numbers::pi * u(*rng);
+  const double len = 0.999 * r * (u(*rng) < 0.5 ? 1.0 : std::cbrt(u(*rng)));
+  const double c = std::sqrt(std::max(0.0, 1.0 - z * z));
+  return len * Eigen::Vector3d(c * std::cos(phi), c * std::sin(phi), z);
+}
+
+}  // namespace
+
 SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   SimulatedScene sim;
@@ -136,7 +150,9 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
     if (stop > 0) {
       // Straight move along xS, then a turn about zS at the new stop.
       world_T_sensor.translation() += world_T_sensor.linear().col(0) * o.step;
-      if (o.model_noise > 0.0) {
+      if (o.model_noise > 0.0 && o.drift_in_space) {
+        world_T_sensor.translation() += ball_drift(o.model_noise, rng);
+      } else if (o.model_noise > 0.0) {
         const double ang = 2 * std::numbers::pi * u(*rng), len = o.model_noise * u(*rng);
         world_T_sensor.translation() += len * (std::cos(ang) * world_T_sensor.linear().col(0) +
                                                std::sin(ang) * world_T_sensor.linear().col(1));
@@ -192,7 +208,7 @@ namespace setloc {
 SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const int q = o.outliers >= 0 ? o.outliers : o.spurious;
-  const double reach = (o.stops - 1) * o.step;
+  const double reach = (o.stops - 1) * (o.step + o.model_noise);
   for (;;) {
     SimulatedSite sim;
     Scene& s = sim.scene;
@@ -212,6 +228,7 @@ SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
     s.range_max = o.visibility;
     s.azimuth_error_arcsec = s.elevation_error_arcsec = o.bound_arcsec;
     s.odometry_error = o.odometry_error;
+    s.model_noise = o.model_noise;
     s.outliers = q;
     s.tracked = o.tracked;
     // The sensor: level within 3 degrees (none on a near pass), at 1-3 m (a beacon's height on a
@@ -266,6 +283,7 @@ SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
       Stop st;
       if (stop > 0) {
         pose.translation() += pose.linear().col(0) * o.step;
+        if (o.model_noise > 0.0) pose.translation() += ball_drift(o.model_noise, rng);
         st.odometry =
             std::max(0.0, o.step + draw(ErrorDraw::kUniform, 0.999 * o.odometry_error, rng));
         if (o.pass_distance <= 0.0) {

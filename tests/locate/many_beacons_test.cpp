@@ -252,6 +252,18 @@ TEST(ManyBeacons, EightBeaconSitesWithASpuriousDirectionCoverTheTruthAtEveryStop
   EXPECT_GE(r.unique, scaled(60) * 9 / 10);  // three stops settle nearly every site
 }
 
+// The model noise as the three-beacon engine takes it: a drift of length at most alpha, in any
+// direction (the many-beacon engine's box [-alpha, alpha]^3 holds that ball).
+TEST(ManyBeacons, SitesWithABallOfModelNoiseCoverTheTruthAtEveryStop) {
+  SiteOptions o;
+  o.stops = 3;
+  o.model_noise = 0.3;
+  const SiteRun r = run_sites(o, scaled(40), 23, false);
+  EXPECT_EQ(r.covered, r.stops);
+  EXPECT_EQ(r.wrong_unique, 0);
+  EXPECT_EQ(r.unbounded, 0);
+}
+
 TEST(ManyBeacons, MixedSitesTrackedAndUntrackedWithNearPassesCoverTheTruthAtEveryStop) {
   SiteOptions o;
   o.stops = 3;

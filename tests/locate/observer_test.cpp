@@ -100,6 +100,15 @@ TEST(Observer, ErrorsAtTheBoundsAndModelNoiseAreCovered) {
   expect_covered_at_every_stop(15, scaled(300), o);
 }
 
+// model_noise bounds the length of the drift, in any direction (docs/cli.md): a drift out of the
+// rolling plane, on the ball's surface half of the time.
+TEST(Observer, ABallOfModelNoiseOutOfTheRollingPlaneIsCovered) {
+  SimulationOptions o = six_stops(true, 30.0);
+  o.model_noise = 0.3;
+  o.drift_in_space = true;
+  expect_covered_at_every_stop(19, scaled(200), o);
+}
+
 TEST(Observer, HullPredictionAsInThePaperIsGuaranteedToo) {
   LocateOptions lo;
   lo.prediction = Prediction::kHull;
