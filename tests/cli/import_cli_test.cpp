@@ -269,6 +269,11 @@ TEST(Import, StopsAreCodeBlocksStationBlocksOrAFixedCount) {
        ":8:1: stop 2 has 0 measurements"},
       {m3 + "410002+00000002\n", "", ":4:1: stop 1 has 0 measurements"},
       {m3 + station, "--per-stop 3 --odometry 1", ":4:1: station block after the last measurement"},
+      // inside a group of K, which stop a block means is a guess
+      {m3.substr(0, m3.find('\n') + 1) + code2 + m3.substr(m3.find('\n') + 1) + m3, "--per-stop 3",
+       ":2:1: a code block (41) inside a stop of 3 measurements (--per-stop 3)"},
+      {m3 + m3.substr(0, m3.find('\n') + 1) + station + m3.substr(m3.find('\n') + 1),
+       "--per-stop 3 --odometry 1", ":5:1: a station block (84-86) inside a stop of 3"},
   };
   for (const auto& c : refused) {
     write_file(gsi, c.text);

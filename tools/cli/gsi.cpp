@@ -241,7 +241,7 @@ class Reader {
     if (hz.has_value() != v.has_value())
       fail(col0, hz ? "Hz (word 21) without V (word 22)" : "V (word 22) without Hz (word 21)");
     if (first == 41) {  // a code block: a new stop, its odometry in word 42
-      begin_stop(col0);
+      begin_stop(col0, "code block (41)");
       if (has(42)) {
         const double d = number_text(words.at(42));
         if (!(d >= 0.0)) fail(words.at(42).column + 6, "odometry: must be >= 0");
@@ -251,7 +251,7 @@ class Reader {
       return;
     }
     if (station && !hz) {
-      begin_stop(col0);
+      begin_stop(col0, "station block (84-86)");
       std::optional<std::array<double, 3>>& slot =
           options_.per_stop > 0 ? pending_station_ : current_.station;
       if (slot) fail(col0, "a second station block for one stop");
@@ -280,8 +280,16 @@ class Reader {
     add(r);
   }
 
-  void begin_stop(std::size_t col) {
-    if (options_.per_stop > 0) return;  // stops are counted; blocks only carry odometry
+  void begin_stop(std::size_t col, const char* block) {
+    if (options_.per_stop > 0) {
+      // Stops are counted; a block only carries what the next stop takes, so it must stand
+      // between two groups of K: inside one, which stop it means is a guess.
+      if (!current_.readings.empty())
+        fail(col, std::string("a ") + block + " inside a stop of " +
+                      std::to_string(options_.per_stop) + " measurements (--per-stop " +
+                      std::to_string(options_.per_stop) + "); place it before the stop's first");
+      return;
+    }
     if (!current_.readings.empty()) close_stop();
     if (current_.where.empty()) current_.where = where(col);
   }
