@@ -150,12 +150,14 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
     if (stop > 0) {
       // Straight move along xS, then a turn about zS at the new stop.
       world_T_sensor.translation() += world_T_sensor.linear().col(0) * o.step;
-      if (o.model_noise > 0.0 && o.drift_in_space) {
-        world_T_sensor.translation() += ball_drift(o.model_noise, rng);
-      } else if (o.model_noise > 0.0) {
-        const double ang = 2 * std::numbers::pi * u(*rng), len = o.model_noise * u(*rng);
-        world_T_sensor.translation() += len * (std::cos(ang) * world_T_sensor.linear().col(0) +
-                                               std::sin(ang) * world_T_sensor.linear().col(1));
+      if (o.model_noise > 0.0) {
+        if (o.drift_in_space) {
+          world_T_sensor.translation() += ball_drift(o.model_noise, rng);
+        } else {  // a disk in the rolling plane
+          const double ang = 2 * std::numbers::pi * u(*rng), len = o.model_noise * u(*rng);
+          world_T_sensor.translation() += len * (std::cos(ang) * world_T_sensor.linear().col(0) +
+                                                 std::sin(ang) * world_T_sensor.linear().col(1));
+        }
       }
       st.odometry = std::max(0.0, o.step + draw(o.odometry_errors, o.odometry_error, rng));
       const double turn = o.max_turn_deg * (2 * u(*rng) - 1) * kDeg;
