@@ -134,9 +134,10 @@ std::optional<PoseCovariance> pose_covariance(const Scene& scene, int stop, cons
     a[p] = 2.0 * unit_vector(s.measurements[m[i]]).dot(unit_vector(s.measurements[m[j]]));
     d2[p] = (scene.beacons[i] - scene.beacons[j]).squaredNorm();
   }
-  const auto root = newton_distances(a, d2, r);
-  if (!root) return std::nullopt;
-  const auto J = pose_jacobian(beacon_triple(scene), s, m, *root, scene.sensor_in_vehicle);
+  // Without a root (noisy angles whose central values no pose gives near r), the linearisation
+  // is at r itself, the reported pose: every candidate's pose carries its covariance.
+  const Eigen::Vector3d at = newton_distances(a, d2, r).value_or(r);
+  const auto J = pose_jacobian(beacon_triple(scene), s, m, at, scene.sensor_in_vehicle);
   if (!J) return std::nullopt;
   PoseCovariance out;
   double s_az = scene.azimuth_error_arcsec / std::sqrt(3.0);

@@ -250,5 +250,64 @@ TEST(PoseCovariance, LocateGivesEveryConvergedCandidateAPoseWithCovariance) {
   EXPECT_EQ(ros[6 * 5 + 3], pwc->covariance.matrix(5, 3));
 }
 
+// Newton from a ghost candidate often finds no root of the measured angles (their central values
+// are no pose near it): its pose, the hull's centre, still carries the hand-off fields, linearised
+// there, since the contract puts them in every candidate's pose.
+TEST(PoseCovariance, EveryCandidatePoseCarriesACovarianceConvergedOrNot) {
+  std::mt19937_64 rng(31);
+  int without_root = 0, poses = 0;
+  for (int n = 0; n < 60; ++n) {
+    SimulationOptions o = scene_options(n);
+    o.stops = 3;
+    o.azimuth_error_arcsec = o.elevation_error_arcsec = 300.0;
+    o.angle_errors = ErrorDraw::kAtBound;
+    const SimulatedScene sim = simulate_scene(o, &rng);
+    LocateOptions lo;
+    lo.all_stops = true;
+    lo.threads = 1;
+    for (const StopResult& s : locate(sim.scene, lo).stops) {
+      for (const Candidate& c : s.candidates) {
+        if (!c.world_T_vehicle) continue;
+        ++poses;
+        if (!c.newton_converged) ++without_root;
+        ASSERT_TRUE(c.covariance) << "scene " << n;
+        const PoseMatrix6& C = c.covariance->matrix;
+        EXPECT_TRUE(C.allFinite());
+        EXPECT_LE((C - C.transpose()).cwiseAbs().maxCoeff(), 1e-12 * C.cwiseAbs().maxCoeff());
+        for (int k = 0; k < 6; ++k) EXPECT_GE(C(k, k), 0.0);
+      }
+    }
+  }
+  EXPECT_GE(without_root, 5) << poses << " poses";  // candidates whose Newton did not converge
+  // Nearly collinear beacons 80 m apart (an audit's scene): at stop 0 the first candidate's
+  // Newton finds no root of the measured angles at all.
+  Scene ghost;
+  ghost.beacons = {Eigen::Vector3d(68.42523064030807, 99.54905377364928, 7.474889626239375),
+                   Eigen::Vector3d(10.241027966413995, 41.84531015431334, 6.167604860583711),
+                   Eigen::Vector3d(32.95125272782872, 63.29185773580392, 5.123863639801848)};
+  ghost.azimuth_error_arcsec = ghost.elevation_error_arcsec = 100.0;
+  Stop st;
+  st.measurements = {{141.47628560320828, 13.666605642699155},
+                     {68.42149754440507, 8.270751646148206},
+                     {40.39749250597156, 4.5067934057613455}};
+  ghost.stops = {st};
+  int no_root = 0;
+  const LocateResult ghosts = locate(ghost);
+  for (const Candidate& c : ghosts.stops.at(0).candidates) {
+    ASSERT_TRUE(c.world_T_vehicle);
+    EXPECT_TRUE(c.covariance);
+    Stop s0 = st;
+    Eigen::Vector3d a, d2;
+    for (int p = 0; p < 3; ++p) {
+      const int i = kBeaconPairs[p][0], j = kBeaconPairs[p][1];
+      a[p] = 2.0 * unit_vector(s0.measurements[c.association[i]])
+                       .dot(unit_vector(s0.measurements[c.association[j]]));
+      d2[p] = (ghost.beacons[i] - ghost.beacons[j]).squaredNorm();
+    }
+    if (!newton_distances(a, d2, c.r)) ++no_root;
+  }
+  EXPECT_GE(no_root, 1);
+}
+
 }  // namespace
 }  // namespace setloc
