@@ -10,6 +10,7 @@
 #include "setloc/error.hpp"
 #include "setloc/locate/set_observer.hpp"
 #include "setloc/locate/target_error.hpp"
+#include "sivia/paver.hpp"
 
 namespace setloc {
 
@@ -55,7 +56,8 @@ const char* to_string(LocateStatus s) {
 
 std::string LocateOptions::invalid_reason() const {
   if (!(epsilon > 0.0) || !std::isfinite(epsilon)) return "epsilon: must be a finite number > 0";
-  if (threads < 0) return "threads: must be >= 0";
+  if (threads < 0 || threads > sivia::kMaxThreads)
+    return "threads: must be from 0 to " + std::to_string(sivia::kMaxThreads);
   if (max_boxes < 1) return "max_boxes: must be >= 1";
   if (!(deadline_seconds > 0.0)) return "deadline_seconds: must be > 0";
   if (std::string why = covariance.invalid_reason(); !why.empty()) return "covariance." + why;

@@ -514,9 +514,27 @@ TEST(Import, CountsAndSeedsAreWholeNumbersWithReadableMessages) {
   }
   r = run_setloc("locate --threads -1 -", "{}");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(has(r.err, "--threads: must be a whole number >= 0 (0: all cores), not '-1'"))
+  EXPECT_TRUE(
+      has(r.err, "--threads: must be a whole number from 0 to 1024 (0: all cores), not '-1'"))
       << r.err;
   EXPECT_FALSE(has(r.err, "17976931348623157")) << r.err;
+  // Thread counts past the cap were taken and crashed (SIGSEGV, SIGFPE) or ran out of memory:
+  // refused up front by every command that computes.
+  for (const std::string& cmd :
+       {std::string("locate -"), std::string("locate --jsonl -"),
+        std::string("triangulate --beacons 0,0,30,0,15,20 -"), "simulate2d --step 50 --out " + out,
+        "study3d --scenes 1 --out " + out,
+        "gdop --beacons 0,0,30,0,15,20 --model range --out " + out + ".png"}) {
+    for (const char* n : {"1025", "5000000", "1073741824", "2147483647", "2147483648"}) {
+      r = run_setloc(cmd + " --threads " + n, "{}");
+      EXPECT_EQ(r.exit_code, 2) << cmd << " " << n;
+      EXPECT_TRUE(has(r.err,
+                      "--threads: must be a whole number from 0 to 1024 (0: all cores), "
+                      "not '" +
+                          std::string(n) + "'"))
+          << r.err;
+    }
+  }
 }
 
 TEST(Import, TheSitesUnitMustAgreeWithTheRecordings) {

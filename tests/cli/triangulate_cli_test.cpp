@@ -495,7 +495,8 @@ TEST(TriangulateCli, ADirectoryAnOverlongHeaderAndAnEmptyBeaconsValueAreNamed) {
       << r.err;
   r = run_setloc("triangulate --threads -1 " + kBeacons + " " + path);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(has(r.err, "--threads: must be a whole number >= 0 (0: all cores), not '-1'"))
+  EXPECT_TRUE(
+      has(r.err, "--threads: must be a whole number from 0 to 1024 (0: all cores), not '-1'"))
       << r.err;
 }
 

@@ -12,6 +12,7 @@
 #include "locate_testing.hpp"
 #include "setloc/error.hpp"
 #include "setloc/simulation.hpp"
+#include "sivia/paver.hpp"
 
 namespace setloc {
 namespace {
@@ -247,6 +248,12 @@ TEST(Locate, BadScenesAndOptionsAreRejectedWithTheirPlace) {
   EXPECT_THROW(locate(s), InvalidInput);
   LocateOptions lo;
   lo.epsilon = 0.0;
+  EXPECT_THROW(locate(sim.scene, lo), InvalidInput);
+  // More threads than sivia::kMaxThreads: refused, not a crash in the task arena.
+  lo = LocateOptions();
+  lo.threads = 10'000'000;
+  EXPECT_THROW(locate(sim.scene, lo), InvalidInput);
+  lo.threads = sivia::kMaxThreads + 1;
   EXPECT_THROW(locate(sim.scene, lo), InvalidInput);
 }
 

@@ -364,6 +364,11 @@ TEST(Paver, BadOptionsAndInitialBoxesAreRejected) {
   o.bisection_ratio = 1.5;
   EXPECT_THROW(pave(shell, kCube, o), InvalidInput);
   o = PaverOptions();
+  o.threads = kMaxThreads + 1;
+  EXPECT_THROW(pave(shell, kCube, o), InvalidInput);
+  o.threads = -1;
+  EXPECT_THROW(pave(shell, kCube, o), InvalidInput);
+  o = PaverOptions();
   o.contract_wider_than = -1.0;
   EXPECT_THROW(pave(shell, kCube, o), InvalidInput);
   o.contract_wider_than = NAN;

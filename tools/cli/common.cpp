@@ -14,6 +14,7 @@
 
 #include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
+#include "sivia/paver.hpp"
 
 namespace setloc::cli {
 
@@ -85,8 +86,13 @@ CLI::Validator positive_seconds() {
 }
 
 CLI::Option* add_threads_option(CLI::App* cmd, int* threads) {
-  return cmd->add_option("--threads", *threads, "Worker threads (0: all cores)")
-      ->check(whole_number(0, INT_MAX, "must be a whole number >= 0 (0: all cores)"));
+  return cmd
+      ->add_option(
+          "--threads", *threads,
+          "Worker threads (0: all cores; at most " + std::to_string(sivia::kMaxThreads) + ")")
+      ->check(whole_number(0, sivia::kMaxThreads,
+                           "must be a whole number from 0 to " +
+                               std::to_string(sivia::kMaxThreads) + " (0: all cores)"));
 }
 
 struct ThreadLimit::Impl {

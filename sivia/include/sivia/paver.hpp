@@ -28,6 +28,10 @@ enum class Mode : std::uint8_t {
   kContract,  // contract, test the contracted box, bisect
 };
 
+// The most worker threads any option takes: beyond, TBB's arenas and the per-thread scratch
+// would exhaust memory or the kernel's thread limit instead of going faster.
+inline constexpr int kMaxThreads = 1024;
+
 struct PaverOptions {
   using Clock = std::chrono::steady_clock;
 
@@ -41,7 +45,7 @@ struct PaverOptions {
   // Boxes contracted and tested, whole run; beyond, incomplete.
   std::uint64_t max_evaluations = std::numeric_limits<std::uint64_t>::max();
   Clock::time_point deadline = Clock::time_point::max();
-  int threads = 1;  // 0: every core TBB offers
+  int threads = 1;  // 0: every core TBB offers; at most kMaxThreads
   // Where a cell is cut in its dimension: lo + ratio (hi - lo). 1/2 is the paper's halving.
   double bisection_ratio = 0.5;
   // Also return the boxes proven outside X (bisect: whole boxes; contract: what contraction cut
@@ -56,7 +60,8 @@ struct PaverOptions {
   std::string invalid_reason() const {
     if (!(epsilon > 0.0)) return "epsilon: must be > 0";
     if (max_boxes < 1) return "max_boxes: must be >= 1";
-    if (threads < 0) return "threads: must be >= 0";
+    if (threads < 0 || threads > kMaxThreads)
+      return "threads: must be from 0 to " + std::to_string(kMaxThreads);
     if (!(bisection_ratio > 0.0 && bisection_ratio < 1.0))
       return "bisection_ratio: must lie in (0, 1)";
     if (mode != Mode::kBisect && mode != Mode::kContract) return "mode: unknown";
