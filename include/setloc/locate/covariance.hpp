@@ -70,7 +70,8 @@ std::optional<PoseJacobian> pose_jacobian(const std::array<Eigen::Vector3d, 3>& 
 
 // The covariance of stop `stop`'s pose for association m, linearised at the root of g(r) = a
 // for the measured angles that Newton reaches from r (r itself when it is a root), or at r when
-// Newton finds none; empty only where J is singular. Throws InvalidInput for invalid options or no such stop.
+// Newton finds none; empty only where J is singular. Throws InvalidInput for invalid options or no
+// such stop.
 std::optional<PoseCovariance> pose_covariance(const Scene& scene, int stop, const Association& m,
                                               const Eigen::Vector3d& r,
                                               const CovarianceOptions& options = {});
