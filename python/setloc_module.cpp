@@ -123,7 +123,7 @@ py::object locate(const py::object& scene, std::optional<double> epsilon, const 
 constexpr double kStatusOk = 0.0, kStatusSingular = 1.0, kStatusInvalid = 2.0;
 
 py::array_t<double> triangulate(const py::object& beacons_in, const py::object& bearings_in,
-                                const std::string& method) {
+                                const std::string& method, const std::string& inconsistent) {
   // A flat sequence of 6 numbers or 3 rows of x, y; not [[X1, X2, X3], [Y1, Y2, Y3]].
   const auto beacons_array =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(beacons_in);
@@ -161,6 +161,10 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
   } else if (method != "ggt") {
     throw setloc::InvalidInput("method", "expected ggt or total, got '" + method + "'");
   }
+  if (inconsistent != "ok" && inconsistent != "invalid")
+    throw setloc::InvalidInput("inconsistent",
+                               "expected ok or invalid, got '" + inconsistent + "'");
+  const bool inconsistent_invalid = inconsistent == "invalid";
   const auto n = static_cast<std::size_t>(bearings.shape(0));
   py::array_t<double> out({static_cast<py::ssize_t>(n), py::ssize_t{4}});
   const double* in = bearings.data();
@@ -187,9 +191,9 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
       const setloc::planar::Fix& f = fixes[r];
       double* row = o + 4 * where[r];
       // A fix half a turn off a measured bearing: no pose gives these bearings (the command's
-      // "no pose sees the beacons at these bearings").
+      // "no pose sees the beacons at these bearings"), ok unless inconsistent="invalid".
       if (f.status == setloc::planar::FixStatus::kOk &&
-          setloc::planar::unseen_bearing(beacons, f, rows[r]) < 0) {
+          (!inconsistent_invalid || setloc::planar::unseen_bearing(beacons, f, rows[r]) < 0)) {
         row[0] = f.x;
         row[1] = f.y;
         row[2] = setloc::cli::heading_degrees(f);
@@ -231,17 +235,18 @@ orientation_xyzw, 36 covariance numbers in geometry_msgs/PoseWithCovariance orde
 An "incomplete" result (a limit was hit) is returned, not raised.
 Raises ValueError, its message starting with the JSON path, for unusable input.)");
   m.def("triangulate", &triangulate, py::arg("beacons"), py::arg("bearings"), py::kw_only(),
-        py::arg("method") = "ggt",
+        py::arg("method") = "ggt", py::arg("inconsistent") = "ok",
         R"(Planar three-beacon fixes, one per row, as `setloc triangulate` computes them.
 
 beacons: 6 numbers X1, Y1, X2, Y2, X3, Y3, or a 3x2 array (3 rows of x, y); bearings: an
 (n, 3) array of lambda1, lambda2, lambda3 in degrees, counterclockwise from the heading (any
-value, modulo 360); method: "ggt" (the improved GGT, default) or "total".
+value, modulo 360); method: "ggt" (the improved GGT, default) or "total"; inconsistent:
+what bearings that no pose gives (the fix seeing a beacon half a turn off its bearing) get,
+"ok" (the fix, the default) or "invalid", as the command's --inconsistent.
 Returns an (n, 4) float64 array x, y, theta, status: theta in degrees in (-180, 180],
 status STATUS_OK (0), STATUS_SINGULAR (1) or STATUS_INVALID (2: a non-finite bearing, or
-bearings that no pose gives, the fix seeing a beacon half a turn off its bearing), as the
-command marks its rows ok, singular, invalid; x, y, theta are NaN unless the status is
-STATUS_OK.
+with inconsistent="invalid" bearings that no pose gives), as the command marks its rows ok,
+singular, invalid; x, y, theta are NaN unless the status is STATUS_OK.
 Raises ValueError for beacons of another shape and for beacons the command's --beacons
 rejects (not finite, coincident or nearly, too close together or too far apart).)");
   m.attr("STATUS_OK") = kStatusOk;

@@ -14,6 +14,7 @@
 #include "setloc/locate/distance_set.hpp"
 #include "setloc/locate/target_error.hpp"
 #include "setloc/p3p.hpp"
+#include "setloc/planar/bearings_check.hpp"
 #include "setloc/planar/ggt.hpp"
 #include "sivia/components.hpp"
 #include "sivia/paver.hpp"
@@ -232,6 +233,7 @@ std::vector<PlanarFix> planar_fixes(const StopContext& ctx) {
     PlanarFix pf;
     pf.association = m;
     pf.ok = fix.status == planar::FixStatus::kOk;
+    pf.consistent = pf.ok && planar::unseen_bearing(b2, fix, bearings) < 0;
     pf.reliability = fix.reliability;
     if (pf.ok) {
       // Height of the beacons' plane at (x, y); their mean height if the plane is vertical.

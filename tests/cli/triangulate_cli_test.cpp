@@ -354,7 +354,7 @@ std::string noisy_row(const Pose& p, double noise, int turns) {
   return row.str();
 }
 
-TEST(TriangulateCli, BearingsOfARealPoseAreOkAndTheSameHalfATurnOffAreInvalid) {
+TEST(TriangulateCli, BearingsOfARealPoseAreOkAndTheSameHalfATurnOffAreOkWithAWarning) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> pos(-40.0, 50.0), head(-180.0, 180.0), noise(-0.5, 0.5);
   std::uniform_int_distribution<int> turns(-2, 2), beacon(0, 2);
@@ -395,7 +395,25 @@ TEST(TriangulateCli, BearingsOfARealPoseAreOkAndTheSameHalfATurnOffAreInvalid) {
     EXPECT_TRUE(r.err.empty()) << method << ": " << r.err.substr(0, 500);
     lines = lines_of(r.out);
     for (std::size_t i = 1; i < lines.size(); ++i) ASSERT_EQ(split(lines[i]).back(), "ok");
+    // A bearing half a turn off keeps the circles, so the fix is the pose, `ok`, with a warning
+    // per row; --inconsistent invalid refuses the rows instead.
     r = run_setloc(cmd, flipped);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    lines = lines_of(r.out);
+    ASSERT_EQ(lines.size(), poses.size() + 1);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const auto f = split(lines[i + 1]);
+      ASSERT_EQ(f.size(), 4u);
+      ASSERT_EQ(f[3], "ok") << method << " " << i;
+      // The flipped bearing is written to 6 decimals (std::to_string).
+      EXPECT_NEAR(std::stod(f[0]), poses[i].x, 1e-4) << method;
+      EXPECT_NEAR(std::stod(f[1]), poses[i].y, 1e-4) << method;
+    }
+    const auto warnings = lines_of(r.err);
+    ASSERT_EQ(warnings.size(), poses.size());
+    EXPECT_TRUE(has(warnings[0], ": warning: no pose sees the beacons at these bearings"))
+        << warnings[0];
+    r = run_setloc(cmd + " --inconsistent invalid", flipped);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     lines = lines_of(r.out);
     ASSERT_EQ(lines.size(), poses.size() + 1);
@@ -404,11 +422,29 @@ TEST(TriangulateCli, BearingsOfARealPoseAreOkAndTheSameHalfATurnOffAreInvalid) {
   }
 }
 
-TEST(TriangulateCli, BearingsNoPoseCanProduceAreInvalidAndSayWhichBeaconIsOff) {
+// `invalid` is a row with a missing or non-numeric value (docs/cli.md): numeric bearings that no
+// pose gives are `ok` with their fix and a warning naming the beacon, or with --inconsistent
+// invalid, `invalid` without a fix.
+TEST(TriangulateCli, BearingsNoPoseCanProduceAreOkWithAWarningOrInvalidOnRequest) {
   for (const char* method : {"ggt", "total"}) {
-    const auto r =
-        run_setloc("triangulate --beacons 0,0,30,0,15,20 --method " + std::string(method),
-                   "id,lambda1,lambda2,lambda3\nc,0,200,100\nd,300,200,100\n");
+    const std::string cmd = "triangulate --beacons 0,0,30,0,15,20 --method " + std::string(method);
+    const std::string rows = "id,lambda1,lambda2,lambda3\nc,0,200,100\nd,300,200,100\n";
+    auto r = run_setloc(cmd, rows);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto lines = lines_of(r.out);
+    ASSERT_EQ(lines.size(), 3u);
+    for (int i = 1; i <= 2; ++i) {
+      const auto f = split(lines[i]);
+      ASSERT_EQ(f.size(), 5u) << lines[i];
+      EXPECT_EQ(f[4], "ok") << method;
+      EXPECT_TRUE(std::isfinite(std::stod(f[1])) && std::isfinite(std::stod(f[2])));
+    }
+    EXPECT_TRUE(has(r.err,
+                    "line 2: warning: no pose sees the beacons at these bearings (from "
+                    "the fix, "))
+        << r.err;
+    EXPECT_TRUE(has(r.err, "line 3: warning: no pose sees the beacons at these bearings")) << r.err;
+    r = run_setloc(cmd + " --inconsistent invalid", rows);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(r.out, "id,x,y,theta,status\nc,,,,invalid\nd,,,,invalid\n") << method;
     EXPECT_TRUE(has(r.err, "line 2: no pose sees the beacons at these bearings (from the fix, "))

@@ -252,7 +252,7 @@ TEST(PoseCovariance, LocateGivesEveryConvergedCandidateAPoseWithCovariance) {
 
 // Newton from a ghost candidate often finds no root of the measured angles (their central values
 // are no pose near it): its pose, the hull's centre, still carries the hand-off fields, linearised
-// there, since the contract puts them in every candidate's pose.
+// there, since docs/cli.md puts them in every candidate's pose.
 TEST(PoseCovariance, EveryCandidatePoseCarriesACovarianceConvergedOrNot) {
   std::mt19937_64 rng(31);
   int without_root = 0, poses = 0;

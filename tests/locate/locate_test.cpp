@@ -304,7 +304,7 @@ TEST(LocatePlanar, SensorLevelWithTheBeaconsIsFlaggedCoveredAndFixedByGgt) {
   LocateOptions lo;
   lo.keep_boxes = true;
   lo.threads = 1;
-  int planar = 0, good_fix = 0;
+  int planar = 0, good_fix = 0, inconsistent = 0;
   const int n = testing::scaled(300);
   for (int i = 0; i < n; ++i) {
     const SimulatedScene sim = simulate_scene(o, &rng);
@@ -315,12 +315,18 @@ TEST(LocatePlanar, SensorLevelWithTheBeaconsIsFlaggedCoveredAndFixedByGgt) {
     ++planar;
     ASSERT_EQ(r.stops[0].planar_fixes.size(), 6u);
     for (const PlanarFix& f : r.stops[0].planar_fixes) {
+      EXPECT_TRUE(f.ok || !f.consistent);
+      if (f.ok && !f.consistent) ++inconsistent;
       if (f.association != sim.association[0] || !f.ok) continue;
       EXPECT_TRUE(f.world_T_vehicle.translation().allFinite());
-      if ((f.world_T_vehicle.translation() - sim.world_T_vehicle[0].translation()).norm() < 0.5)
+      if ((f.world_T_vehicle.translation() - sim.world_T_vehicle[0].translation()).norm() < 0.5) {
         ++good_fix;
+        EXPECT_TRUE(f.consistent) << "scene " << i;  // the truth sees every beacon where measured
+      }
     }
   }
+  // Wrong associations: a fix on the circles that sees a beacon half a turn off.
+  EXPECT_GT(inconsistent, n) << "of " << 6 * n << " fixes";
   EXPECT_EQ(planar, n) << "every elevation is within its bound of zero";
   EXPECT_GT(good_fix, n * 9 / 10) << "the GGT fix of the true association is near the truth";
 }

@@ -6,6 +6,7 @@ SETLOC_BINARY the command and SETLOC_SOURCE_DIR the repository.
 
 import csv
 import io
+import itertools
 import json
 import math
 import os
@@ -227,19 +228,26 @@ class TriangulateIsTheCommandVectorised(unittest.TestCase):
     def test_an_empty_array_gives_an_empty_result(self):
         self.assertEqual(setloc.triangulate(self.BEACONS, np.zeros((0, 3))).shape, (0, 4))
 
-    def test_bearings_no_pose_gives_are_invalid_as_in_the_command(self):
+    def test_bearings_no_pose_gives_are_ok_or_invalid_as_in_the_command(self):
         # The command: "from the fix, beacon 3 is at 280 deg, not 100 deg".
         bearings = np.array([[0.0, 200.0, 100.0], [300.0, 200.0, 100.0], [0.0, 200.0, 280.0]])
-        cli = run_cli("triangulate", "--beacons", ",".join(map(str, self.BEACONS)),
+        beacons = ",".join(map(str, self.BEACONS))
+        cli = run_cli("triangulate", "--beacons", beacons,
                       stdin="lambda1,lambda2,lambda3\n0,200,100\n")
-        self.assertIn("line 2: no pose sees the beacons at these bearings", cli.stderr)
+        self.assertIn("line 2: warning: no pose sees the beacons at these bearings", cli.stderr)
         for method in ("ggt", "total"):
             with self.subTest(method=method):
                 out = setloc.triangulate(self.BEACONS, bearings, method=method)
+                self.assertTrue((out[:, 3] == setloc.STATUS_OK).all())
+                self.assertTrue(np.isfinite(out[:, :3]).all())
+                out = setloc.triangulate(self.BEACONS, bearings, method=method,
+                                         inconsistent="invalid")
                 self.assertEqual(out[0, 3], setloc.STATUS_INVALID)
                 self.assertEqual(out[1, 3], setloc.STATUS_INVALID)
                 self.assertTrue(np.isnan(out[:2, :3]).all())
                 self.assertEqual(out[2, 3], setloc.STATUS_OK)
+        with self.assertRaises(ValueError):
+            setloc.triangulate(self.BEACONS, bearings, inconsistent="maybe")
         self.assertIn("no pose gives", setloc.triangulate.__doc__)
 
     def test_random_bearings_get_the_commands_statuses(self):
@@ -250,16 +258,24 @@ class TriangulateIsTheCommandVectorised(unittest.TestCase):
             ",".join(repr(float(v)) for v in row) + "\n" for row in bearings)
         names = {"ok": setloc.STATUS_OK, "singular": setloc.STATUS_SINGULAR,
                  "invalid": setloc.STATUS_INVALID}
-        for method in ("ggt", "total"):
-            with self.subTest(method=method):
+        for method, inconsistent in itertools.product(("ggt", "total"), ("ok", "invalid")):
+            with self.subTest(method=method, inconsistent=inconsistent):
                 cli = run_cli("triangulate", "--beacons", ",".join(map(str, self.BEACONS)),
-                              "--method", method, stdin=text)
+                              "--method", method, "--inconsistent", inconsistent, stdin=text)
                 self.assertEqual(cli.returncode, 0, cli.stderr)
                 ref = list(csv.DictReader(io.StringIO(cli.stdout)))
-                out = setloc.triangulate(self.BEACONS, bearings, method=method)
+                out = setloc.triangulate(self.BEACONS, bearings, method=method,
+                                         inconsistent=inconsistent)
                 statuses = [names[r["status"]] for r in ref]
-                self.assertIn(setloc.STATUS_INVALID, statuses)
+                if inconsistent == "invalid":
+                    self.assertIn(setloc.STATUS_INVALID, statuses)
+                else:
+                    self.assertNotIn(setloc.STATUS_INVALID, statuses)
                 np.testing.assert_array_equal(out[:, 3], statuses)
+                ok = out[:, 3] == setloc.STATUS_OK
+                np.testing.assert_array_equal(
+                    out[ok, :3], [[float(r["x"]), float(r["y"]), float(r["theta"])]
+                                  for r in ref if r["status"] == "ok"])
 
     def test_beacons_the_command_rejects_raise_value_error_with_its_reason(self):
         nan, inf = float("nan"), float("inf")

@@ -388,6 +388,7 @@ json result_to_json(const LocateResult& r) {
         json jf = {{"association", association_json(f.association)},
                    {"status", f.ok ? "ok" : "singular"}};
         if (f.ok) {
+          jf["consistent"] = f.consistent;
           jf["pose"] = pose_json(f.world_T_vehicle, vec_json(f.r), association_json(f.association));
           jf["reliability"] = f.reliability;
         }

@@ -286,10 +286,18 @@ class RowSolver {
       if (fix.status == planar::FixStatus::kOk) {
         const planar::Bearings& measured = s.bearings[row.solved];
         if (const int k = planar::unseen_bearing(options_.beacons, fix, measured); k >= 0) {
-          row_without_fix(w, row.line_no, "invalid",
-                          "no pose sees the beacons at these bearings " +
-                              describe_unseen(options_.beacons, fix, measured, k));
-          continue;
+          const std::string why = "no pose sees the beacons at these bearings " +
+                                  describe_unseen(options_.beacons, fix, measured, k);
+          if (options_.inconsistent_invalid) {
+            row_without_fix(w, row.line_no, "invalid", why);
+            continue;
+          }
+          // `invalid` is a missing or non-numeric value (docs/cli.md): the fix is given, `ok`,
+          // with the warning.
+          note(w, row.line_no,
+               "warning: " + why +
+                   "; the fix reproduces them up to half a turn (ok; "
+                   "--inconsistent invalid refuses such rows)");
         }
       }
       if (fix.status != planar::FixStatus::kOk) {
@@ -322,6 +330,11 @@ class RowSolver {
     w->out.append(",,,");
     w->out.append(status);
     w->out.push_back('\n');
+    note(w, line_no, reason);
+  }
+
+  // "line N: what" on standard error.
+  static void note(Work* w, std::size_t line_no, const std::string& reason) {
     w->err.append("line ");
     w->err.append(std::to_string(line_no));
     w->err.append(": ");
@@ -363,6 +376,11 @@ CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options) {
              {{"ggt", PlanarMethod::kGgt}, {"total", PlanarMethod::kTotal}},
              "ggt: improved Generalized Geometric Triangulation (Esteves, Carvalho & Couto "
              "2006); total: ToTal (Pierlot & Van Droogenbroeck 2014)");
+  add_choice(cmd, "--inconsistent", &options->inconsistent_invalid,
+             {{"ok", false}, {"invalid", true}},
+             "rows whose bearings no pose gives (the fix sees a beacon half a turn off: noise next "
+             "to a beacon or the circle, a swapped beacon): ok, the fix with a warning on standard "
+             "error 'line N: warning: ...', or invalid, no fix");
   add_threads_option(cmd, &options->threads);
   cmd->add_option("input", options->input, "CSV file, or - for standard input (default)");
   cmd->final_callback([options, beacons_text] {

@@ -23,6 +23,9 @@ struct TriangulateOptions {
   PlanarMethod method = PlanarMethod::kGgt;
   int threads = 0;          // 0: all cores
   std::string input = "-";  // file name, or "-" for standard input
+  // Rows whose bearings no pose gives (the fix sees a beacon half a turn off): `ok` with a
+  // warning on standard error (false, the default), or `invalid` without a fix (true).
+  bool inconsistent_invalid = false;
 };
 
 // The command's conventions for one row: bearings in degrees (any finite value, taken modulo

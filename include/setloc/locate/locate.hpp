@@ -97,7 +97,10 @@ struct Candidate {
 // sensor level with the plane of the beacons. A point estimate, not an enclosure.
 struct PlanarFix {
   Association association{};
-  bool ok = false;                              // false: singular geometry for this association
+  bool ok = false;  // false: singular geometry for this association
+  // The fix sees every beacon within a quarter turn of its azimuth (planar::unseen_bearing): with
+  // false, no level pose gives these azimuths (the fix sees a beacon half a turn off).
+  bool consistent = false;
   Pose world_T_vehicle;                         // sensor height from the beacons' plane
   Eigen::Vector3d r = Eigen::Vector3d::Zero();  // the distances of that pose
   double reliability = 0.0;                     // ToTal's 1/|D| of the fix
