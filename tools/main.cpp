@@ -112,6 +112,13 @@ int run(int argc, char** argv) {
   const bool named =
       std::find(std::begin(kSubcommands), std::end(kSubcommands), first) != std::end(kSubcommands);
   const auto wanted = [&](std::string_view name) { return !named || first == name; };
+  if (!named && !first.empty() && first.front() != '-') {
+    std::string names;
+    for (const auto& n : kSubcommands) names += (names.empty() ? "" : ", ") + std::string(n);
+    std::fprintf(stderr, "setloc: '%.*s' is not a command; the commands are %s (setloc --help)\n",
+                 static_cast<int>(first.size()), first.data(), names.c_str());
+    return kExitBadInput;
+  }
   auto parsed = [](const CLI::App* cmd) { return cmd != nullptr && cmd->parsed(); };
 
   TriangulateOptions triangulate;

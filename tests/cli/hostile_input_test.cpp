@@ -184,6 +184,56 @@ TEST(HostileJson, EpsilonZeroOrNegativeIsRejectedFromTheSceneAndTheOption) {
   EXPECT_NE(r.err.find("--epsilon"), std::string::npos) << r.err;
 }
 
+// Numbers in options are decimals as in files: no hexadecimal, no NaN, blanks around them taken
+// alike on either side, and a message that states the requirement instead of CLI11's range.
+TEST(HostileArguments, NumbersInOptionsAreDecimalsWithReadableMessages) {
+  const std::string scene = example().dump();
+  for (const char* bad : {"0", "-1", "inf", "nan", "1e400", "1e-400", "abc", "0x1p-1", ""}) {
+    const auto r = run_setloc("locate --threads 1 --epsilon '" + std::string(bad) + "' -", scene);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_EQ(r.err.rfind("--epsilon: must be a finite number > 0 (metres), not '", 0), 0u)
+        << r.err;
+    EXPECT_EQ(r.err.find("179769313486231570814"), std::string::npos) << r.err;
+  }
+  for (const char* good : {"0.5", " 0.5", "0.5 ", "+0.5", "5e-1"}) {
+    const auto r =
+        run_setloc("locate --threads 1 --json --epsilon '" + std::string(good) + "' -", scene);
+    EXPECT_EQ(r.exit_code, 0) << good << ": " << r.err;
+  }
+  for (const char* bad : {"0", "1e3", "-5", "0x10"}) {
+    const auto r = run_setloc("locate --threads 1 --max-boxes " + std::string(bad) + " -", scene);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_EQ(r.err.rfind("--max-boxes: must be a whole number >= 1, not '", 0), 0u) << r.err;
+  }
+  const std::string out = scratch_path("sim");
+  auto r = run_setloc("simulate2d --step 0x14 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("--step: must be a decimal number, not '0x14'", 0), 0u) << r.err;
+  r = run_setloc("locate --threads 1 --deadline 0x10 -", scene);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("--deadline: must be a number of seconds > 0 (inf: none), not", 0), 0u)
+      << r.err;
+  r = run_setloc("study3d --scenes 0 --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("--scenes: must be a whole number from 1 to 10000000, not '0'", 0), 0u)
+      << r.err;
+}
+
+TEST(HostileArguments, AnUnknownCommandAndAnEmptyFileNameAreNamed) {
+  auto r = run_setloc("bogus");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(
+      r.err.rfind("setloc: 'bogus' is not a command; the commands are triangulate, locate", 0), 0u)
+      << r.err;
+  r = run_setloc("locate --threads 1 --output '' -", example().dump());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << "no result on standard output in place of the file";
+  EXPECT_EQ(r.err.rfind("--output: empty name", 0), 0u) << r.err;
+  r = run_setloc("simulate2d --step 50 --out ''");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("--out: empty name", 0), 0u) << r.err;
+}
+
 TEST(HostileJson, HugeCoordinatesAreRejectedByName) {
   json j = example();
   j["beacons"][1][0] = 1e308;

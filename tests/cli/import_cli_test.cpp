@@ -545,7 +545,8 @@ TEST(Import, TheSitesUnitMustAgreeWithTheRecordings) {
   write_file(gsi, "110001+00000001 21.102+33184202 22.102+10085188\n");
   const auto r = run_setloc("import --site " + site + " " + gsi);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(has(r.err, "the recording's angles are in gon")) << r.err;
+  // named at the first angle word (Hz, word 21 at column 17), whose unit code says gon
+  EXPECT_TRUE(has(r.err, gsi + ":1:17: the recording's angles are in gon")) << r.err;
 }
 
 }  // namespace

@@ -258,6 +258,23 @@ TEST(LocateCli, JsonLinesGiveOneResultPerLineInOrderAndFlagBadLines) {
   EXPECT_NE(r.err.find("line 4: empty line"), std::string::npos) << r.err;
 }
 
+TEST(LocateCli, BlankLinesAtTheEndOfJsonLinesAreNoScenes) {
+  const std::string a = example().dump();
+  for (const std::string end : {"\n", "\n\n", "\n \n\t\n", "\r\n\r\n"}) {
+    const auto r = run_setloc("locate --threads 1 --jsonl -", a + "\n\n" + a + end);
+    EXPECT_EQ(r.exit_code, 2) << "the blank line between the scenes is still a bad line";
+    const auto lines = lines_of(r.out);
+    ASSERT_EQ(lines.size(), 3u) << r.out;
+    EXPECT_EQ(json::parse(lines[0])["status"], "unique");
+    EXPECT_EQ(json::parse(lines[1])["status"], "invalid");
+    EXPECT_EQ(json::parse(lines[2])["status"], "unique");
+    EXPECT_EQ(r.err.find("line 4"), std::string::npos) << r.err;
+  }
+  const auto r = run_setloc("locate --threads 1 --jsonl -", a + "\n\n\n");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(lines_of(r.out).size(), 1u);
+}
+
 TEST(LocateCli, ABoxLimitExitsThreeWithThePartialResult) {
   json j = example();
   const auto r = locate_json(j, "--epsilon 0.0001 --max-boxes 3000");

@@ -186,6 +186,13 @@ TEST(TriangulateCli, ByteOrderMarkAndCrlfLineEndsAreAccepted) {
   EXPECT_EQ(r.row.back(), "ok");
 }
 
+TEST(TriangulateCli, CarriageReturnOnlyLineEndsAreNamedNotAMissingColumn) {
+  const std::string good = bearing_row({3.0, 2.0, 10.0});
+  const auto r = run_setloc("triangulate " + kBeacons, "lambda1,lambda2,lambda3\r" + good + "\r");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, "<stdin>: line 1: column 24: a carriage return inside a line")) << r.err;
+}
+
 TEST(TriangulateCli, BadBeaconArgumentsAreUnusableArguments) {
   for (const std::string beacons :
        {"--beacons 1,2,3", "--beacons 0,0,0,0,5,8", "--beacons a,b,c,d,e,f"}) {
@@ -376,20 +383,25 @@ TEST(TriangulateCli, BearingsOfARealPoseAreOkAndTheSameHalfATurnOffAreOkWithAWar
     f[k] = std::to_string(std::stod(f[k]) + 180.0);
     flipped += f[0] + "," + f[1] + "," + f[2] + "\n";
   }
+  // Every row `ok` at its pose, within tol.
+  const auto expect_poses = [&](const std::vector<std::string>& lines, double tol,
+                                const char* method) {
+    ASSERT_EQ(lines.size(), poses.size() + 1);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const auto f = split(lines[i + 1]);
+      ASSERT_EQ(f.size(), 4u);
+      ASSERT_EQ(f[3], "ok") << method << " " << i;
+      EXPECT_NEAR(std::stod(f[0]), poses[i].x, tol) << method;
+      EXPECT_NEAR(std::stod(f[1]), poses[i].y, tol) << method;
+    }
+  };
   for (const char* method : {"ggt", "total"}) {
     const std::string cmd = "triangulate " + kBeacons + " --method " + method;
     auto r = run_setloc(cmd, exact);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << method << ": " << r.err.substr(0, 500);
     auto lines = lines_of(r.out);
-    ASSERT_EQ(lines.size(), poses.size() + 1);
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      const auto f = split(lines[i + 1]);
-      ASSERT_EQ(f.size(), 4u);
-      ASSERT_EQ(f[3], "ok") << method << " " << i;
-      EXPECT_NEAR(std::stod(f[0]), poses[i].x, 1e-6) << method;
-      EXPECT_NEAR(std::stod(f[1]), poses[i].y, 1e-6) << method;
-    }
+    expect_poses(lines, 1e-6, method);
     r = run_setloc(cmd, noisy);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << method << ": " << r.err.substr(0, 500);
@@ -400,15 +412,7 @@ TEST(TriangulateCli, BearingsOfARealPoseAreOkAndTheSameHalfATurnOffAreOkWithAWar
     r = run_setloc(cmd, flipped);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     lines = lines_of(r.out);
-    ASSERT_EQ(lines.size(), poses.size() + 1);
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      const auto f = split(lines[i + 1]);
-      ASSERT_EQ(f.size(), 4u);
-      ASSERT_EQ(f[3], "ok") << method << " " << i;
-      // The flipped bearing is written to 6 decimals (std::to_string).
-      EXPECT_NEAR(std::stod(f[0]), poses[i].x, 1e-4) << method;
-      EXPECT_NEAR(std::stod(f[1]), poses[i].y, 1e-4) << method;
-    }
+    expect_poses(lines, 1e-4, method);  // the flipped bearing is written to 6 decimals
     const auto warnings = lines_of(r.err);
     ASSERT_EQ(warnings.size(), poses.size());
     EXPECT_TRUE(has(warnings[0], ": warning: no pose sees the beacons at these bearings"))

@@ -7,6 +7,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <optional>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
@@ -75,12 +77,42 @@ CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::str
       "whole number");
 }
 
-CLI::Validator positive_seconds() {
+namespace {
+
+// Checks text as a decimal in [min, max] ((min, max] with min_open) and hands CLI11, which
+// converts it again with its own reader (hexadecimal, leading blanks), the number's shortest form.
+std::string check_decimal(std::string& text, double min, double max, bool min_open,
+                          const std::string& requirement) {
+  const std::optional<double> v = parse_number(text);
+  const bool in = v && !std::isnan(*v) && (min_open ? *v > min : *v >= min) && *v <= max;
+  if (!in) return requirement + ", not '" + text + "'";
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, *v);
+  if (ec == std::errc()) text.assign(buf, end);
+  return {};
+}
+
+}  // namespace
+
+CLI::Validator decimal(const std::string& requirement, double min, double max, bool min_open) {
+  return CLI::Validator(
+      [=](std::string& text) { return check_decimal(text, min, max, min_open, requirement); },
+      min == 0.0 && min_open ? "POSITIVE" : "", "decimal");
+}
+
+CLI::Validator non_empty_name() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        double v = 0.0;
-        if (CLI::detail::lexical_cast(text, v) && v > 0.0) return {};
-        return "must be a number of seconds > 0 (inf: none), not '" + text + "'";
+        return text.empty() ? "empty name: give a file (or directory) name" : "";
+      },
+      "", "non-empty name");
+}
+
+CLI::Validator positive_seconds() {
+  return CLI::Validator(
+      [](std::string& text) {
+        return check_decimal(text, 0.0, std::numeric_limits<double>::infinity(), true,
+                             "must be a number of seconds > 0 (inf: none)");
       },
       "POSITIVE", "seconds");
 }

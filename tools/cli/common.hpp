@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,9 +37,20 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 // refuses anything else as "--name: <requirement>, not 'TEXT'" (exit 2).
 CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::string& requirement);
 
+// Accepts a decimal number (as in files: parse_number, no hexadecimal, blanks around it
+// ignored) within [min, max], or (min, max] with min_open; refuses anything else, NaN included,
+// as "--name: <requirement>, not 'TEXT'" (exit 2). The defaults take any finite number.
+CLI::Validator decimal(const std::string& requirement = "must be a decimal number",
+                       double min = -std::numeric_limits<double>::max(),
+                       double max = std::numeric_limits<double>::max(), bool min_open = false);
+
 // Accepts a number of seconds > 0, inf included (no deadline); refuses anything else as
 // "--name: must be a number of seconds > 0 (inf: none), not 'TEXT'" (exit 2).
 CLI::Validator positive_seconds();
+
+// Refuses an empty file or directory name ("--output: empty name"), which would otherwise mean
+// standard output or the current directory without a word.
+CLI::Validator non_empty_name();
 
 // Adds --threads N (0: all cores), refusing anything but a whole number >= 0.
 CLI::Option* add_threads_option(CLI::App* cmd, int* threads);

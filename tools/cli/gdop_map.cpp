@@ -273,7 +273,8 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
       ->default_str("");
   cmd->add_option("--out", options->out,
                   "Output file: PNG, or SVG or PDF when its name ends in .svg or .pdf")
-      ->required();
+      ->required()
+      ->check(non_empty_name());
   auto* region = cmd->add_option(
       "--region", *region_text, "X0,Y0,X1,Y1 (default: the beacons' bounding box enlarged by 50%)");
   auto* size = cmd->add_option(
@@ -283,7 +284,8 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
       "(enlarged to 480 or more on the long side) and adds title, axes, colour bar and notes; "
       "a W:H other than the region's stretches the map");
   cmd->add_option("--resolution", options->resolution,
-                  "World units per pixel, instead of --size (0: from the size)")
+                  "World units per sample of the map's grid, instead of --size (0: from the size)")
+      ->transform(decimal())
       ->excludes(size);
   add_choice(cmd, "--quantity", &options->quantity,
              {{"gdop", GdopQuantity::kDeterminant},
@@ -292,17 +294,19 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
              "gdop: |det H^-1|; position, heading: standard deviations (default: gdop for range "
              "and bearing, position for triangulation)");
   cmd->add_option("--sigma-deg", options->sigma_deg,
-                  "Bearing standard deviation in degrees, for position and heading");
+                  "Bearing standard deviation in degrees, for position and heading")
+      ->transform(decimal());
   cmd->add_option("--sigma-range", options->sigma_range,
-                  "Range standard deviation, for --model range --quantity position");
+                  "Range standard deviation, for --model range --quantity position")
+      ->transform(decimal());
   auto* smin = cmd->add_option("--scale-min", *scale_min,
                                "Value at the pale end of the scale (default: 1st percentile)");
-  smin->default_str("");
+  smin->transform(decimal())->default_str("");
   auto* smax = cmd->add_option("--scale-max", *scale_max,
                                "Value at the dark end of the scale (default: 99th percentile)");
-  smax->default_str("");
+  smax->transform(decimal())->default_str("");
   cmd->add_option("--compression", options->compression, "zlib level of the PNG")
-      ->check(CLI::Range(0, 9));
+      ->check(whole_number(0, 9, "must be a whole number from 0 to 9"));
   add_threads_option(cmd, &options->threads);
   cmd->final_callback([=] {
     const std::vector<double> b = parse_number_list(*beacons_text, "--beacons");

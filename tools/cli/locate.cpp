@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -308,6 +309,12 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
   auto last = std::chrono::steady_clock::now();
   LocateCommandOptions inner = options;
   inner.engine.threads = 1;  // parallel over scenes instead
+  // Blank lines read but not yet passed on: they get their "empty line" result only when a line
+  // with text follows, so blank lines at the end of the input (an extra line end) are no scenes.
+  std::deque<std::unique_ptr<Line>> held;
+  const auto is_blank = [](const std::string& text) {
+    return text.find_first_not_of(" \t") == std::string::npos;
+  };
   tbb::parallel_pipeline(
       16,
       tbb::make_filter<
@@ -317,9 +324,14 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
             fc.stop();
             return nullptr;
           }
+          if (!held.empty() && !is_blank(held.back()->text)) {
+            Line* l = held.front().release();
+            held.pop_front();
+            return l;
+          }
           if (!have_chunk || rest.empty()) {
             if (!reader.next(&chunk)) {
-              fc.stop();
+              fc.stop();  // what is held is blank lines at the end
               return nullptr;
             }
             have_chunk = true;
@@ -330,7 +342,9 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
               l->number = next;
               l->text = "\x01";  // marks an overlong line
               rest = {};
-              return l.release();
+              if (held.empty()) return l.release();
+              held.push_back(std::move(l));
+              continue;
             }
           }
           const std::size_t nl = rest.find('\n');
@@ -339,7 +353,8 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
           l->number = next++;
           rest.remove_prefix(nl + 1);
           if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
-          return l.release();
+          if (held.empty() && !is_blank(l->text)) return l.release();
+          held.push_back(std::move(l));  // passed on at the next line with text
         }
       }) & tbb::make_filter<Line*, Line*>(tbb::filter_mode::parallel, [&](Line* l) {
         const std::string where = name + ": line " + std::to_string(l->number) + ": ";
@@ -347,7 +362,7 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
           l->outcome.exit_code = kExitBadInput;
           l->outcome.messages.push_back(where + "line longer than 1 MiB");
           l->outcome.result = {{"status", "invalid"}, {"error", where + "line longer than 1 MiB"}};
-        } else if (l->text.find_first_not_of(" \t") == std::string::npos) {
+        } else if (is_blank(l->text)) {
           l->outcome.exit_code = kExitBadInput;
           l->outcome.messages.push_back(where + "empty line, expected a scene object");
           l->outcome.result = {{"status", "invalid"}, {"error", where + "empty line"}};
@@ -451,7 +466,8 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       "Full description: docs/cli.md; works cited: docs/references.md.");
   cmd->add_option("--epsilon", o->epsilon,
                   "Paving precision in metres (default: the scene's, else 0.1)")
-      ->check(CLI::PositiveNumber);
+      ->transform(decimal("must be a finite number > 0 (metres)", 0.0,
+                          std::numeric_limits<double>::max(), true));
   add_choice(cmd, "--method", &o->engine.method,
              {{"contract", PavingMethod::kContract},
               {"bisect", PavingMethod::kBisect},
@@ -474,25 +490,27 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   cmd->add_flag("--compact", o->compact, "The JSON result on one line instead of indented");
   cmd->add_option("--output", o->output,
                   "Write the JSON result to this file; standard output then gets the summary on a "
-                  "terminal or with --summary, else nothing");
+                  "terminal or with --summary, else nothing")
+      ->check(non_empty_name());
   cmd->add_flag("--all-stops", o->engine.all_stops,
                 "Process every stop, even after a unique candidate");
   add_threads_option(cmd, &o->engine.threads);
   cmd->add_option("--max-boxes", o->engine.max_boxes,
                   "Stop with status incomplete (exit 3) after evaluating this many boxes")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1, SIZE_MAX, "must be a whole number >= 1"));
   cmd->add_option("--deadline", o->engine.deadline_seconds,
                   "Stop with status incomplete (exit 3) after this many seconds per scene "
                   "(1e9 or more, or inf: no deadline)")
-      ->check(positive_seconds());
+      ->transform(positive_seconds());
   cmd->add_option(
-      "--picture", o->picture,
-      "Also draw the run to this file (SVG; PNG or PDF when its name ends in .png or .pdf): "
-      "a top view of the beacons, the candidates' position boxes stop by stop, the path "
-      "and the final pose with its heading and box; per stop, the subpaving on (r0,r1), "
-      "(r0,r2), (r1,r2) coloured by candidate; with many beacons, lines to the beacons each "
-      "stop matched, unmatched beacons hollow, the rows on a base triple's r(Bk) (not with "
-      "--jsonl)");
+         "--picture", o->picture,
+         "Also draw the run to this file (SVG; PNG or PDF when its name ends in .png or .pdf): "
+         "a top view of the beacons, the candidates' position boxes stop by stop, the path "
+         "and the final pose with its heading and box; per stop, the subpaving on (r0,r1), "
+         "(r0,r2), (r1,r2) coloured by candidate; with many beacons, lines to the beacons each "
+         "stop matched, unmatched beacons hollow, the rows on a base triple's r(Bk) (not with "
+         "--jsonl)")
+      ->check(non_empty_name());
   add_recording_options(cmd, &o->recording, false);
   cmd->add_option("input", o->input,
                   "Scene file (JSON, or JSON lines with --jsonl), or with --site a GSI or CSV "

@@ -161,7 +161,11 @@ json scene_of_recording(const json& site, const Recording& recording, const std:
       angles = json::object();
     }
     if (angles.contains("unit") && angles["unit"] != unit) {
-      throw InvalidInput(file + ": the recording's angles are in " + unit +
+      // Named at the first angle word, whose unit code says it.
+      const std::string at = !recording.stops.empty() && !recording.stops[0].readings.empty()
+                                 ? recording.stops[0].readings[0].hz_where
+                                 : file;
+      throw InvalidInput(at + ": the recording's angles are in " + unit +
                          " and the site's angles.unit says " + angles["unit"].dump() +
                          "; make them agree (hz_zero is in the site's unit)");
     }

@@ -208,22 +208,27 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
       "(the line of collinear beacons) and farther than 0.1 side from it.\n"
       "Configurations (NAME):" +
           configs);
-  cmd->add_option("--out", options->out_dir, "Output directory (created if missing)")->required();
-  cmd->add_option("--step", options->model.step, "Grid spacing (0.1: 1001 x 1001 points)");
+  cmd->add_option("--out", options->out_dir, "Output directory (created if missing)")
+      ->required()
+      ->check(non_empty_name());
+  cmd->add_option("--step", options->model.step, "Grid spacing (0.1: 1001 x 1001 points)")
+      ->transform(decimal());
   cmd->add_option("--resolution-deg", options->model.resolution_deg,
                   "Goniometer resolution in degrees: bearings in [0, 360) are rounded to a "
-                  "multiple of it (0: exact bearings)");
+                  "multiple of it (0: exact bearings)")
+      ->transform(decimal());
   cmd->add_option("--seed", options->model.seed, "Seed of the random headings")
       ->check(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
   add_choice(cmd, "--method", &options->model.method,
              {{"ggt", planar::Method::kGgt}, {"total", planar::Method::kTotal}},
              "ggt: improved Generalized Geometric Triangulation; total: ToTal");
-  cmd->add_option("--side", options->model.side, "Side of the square");
+  cmd->add_option("--side", options->model.side, "Side of the square")->transform(decimal());
   cmd->add_option("--clip-percentile", options->clip_percentile,
                   "Percentile of the errors (over points with a fix) where the grey scale "
-                  "saturates");
+                  "saturates")
+      ->transform(decimal());
   cmd->add_option("--compression", options->compression, "zlib level of the PNGs")
-      ->check(CLI::Range(0, 9));
+      ->check(whole_number(0, 9, "must be a whole number from 0 to 9"));
   add_threads_option(cmd, &options->threads);
   return cmd;
 }

@@ -96,16 +96,21 @@ CLI::App* add_study3d_command(CLI::App& app, Study3dOptions* o) {
       "Writes DIR/scenes.csv, DIR/summary.csv, DIR/candidates.png, DIR/stops.png,\n"
       "DIR/error_vs_gdop.png. Progress on standard error when it is a terminal.\n"
       "Exit 1 if the truth was ever missed.");
-  cmd->add_option("--out", o->out_dir, "Output directory (created)")->required();
-  cmd->add_option("--scenes", o->scenes, "Number of scenes")->check(CLI::Range(1, 10000000));
+  cmd->add_option("--out", o->out_dir, "Output directory (created)")
+      ->required()
+      ->check(non_empty_name());
+  cmd->add_option("--scenes", o->scenes, "Number of scenes")
+      ->check(whole_number(1, 10000000, "must be a whole number from 1 to 10000000"));
   cmd->add_option("--stops", o->stops, "Stops per scene (one-metre moves between them)")
-      ->check(CLI::Range(1, 100));
+      ->check(whole_number(1, 100, "must be a whole number from 1 to 100"));
   cmd->add_option("--seed", o->seed, "Seed of the first scene (scene i uses seed * 1000003 + i)")
       ->check(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
   cmd->add_option("--angle-error-arcsec", o->angle_error_arcsec,
                   "Bound on azimuth and elevation errors")
-      ->check(CLI::Range(0.0, 36000.0));
-  cmd->add_option("--epsilon", o->epsilon, "Paving precision (metres)")->check(CLI::PositiveNumber);
+      ->transform(decimal("must be a number from 0 to 36000", 0.0, 36000.0));
+  cmd->add_option("--epsilon", o->epsilon, "Paving precision (metres)")
+      ->transform(decimal("must be a finite number > 0 (metres)", 0.0,
+                          std::numeric_limits<double>::max(), true));
   cmd->add_flag("--untracked", o->untracked, "Measurements in arbitrary order at every stop");
   add_threads_option(cmd, &o->threads);
   return cmd;

@@ -49,6 +49,12 @@ struct Layout {
 };
 
 Layout parse_header(const std::string& header, const std::string& input_name, std::FILE* out) {
+  // A file with CR-only line ends reads as one line: say so, not "missing column".
+  if (const std::size_t cr = header.find('\r'); cr != std::string::npos) {
+    throw InvalidInput(input_name + ": line 1: column " + std::to_string(cr + 1) +
+                       ": a carriage return inside a line: lines end with LF or CRLF, not with "
+                       "CR alone");
+  }
   std::vector<std::string_view> fields;
   std::string error;
   std::size_t error_at = 0;
