@@ -20,10 +20,14 @@ class Budget {
   // pavings has needed more than kParallelFrom evaluations: below that, starting workers costs
   // more than they save (docs/benchmarks.md), and the pavings are the same for any thread
   // count. Without `adaptive` (many small pavings), threads = 0 is one thread.
+  // The pavings stop at kPavingShare of the deadline: the components and candidates built from
+  // what they kept take a time that grows with it (up to about two thirds of the paving's for
+  // millions of boxes), and the whole call is to end by the deadline.
   Budget(const LocateOptions& o, Clock::time_point start, bool adaptive)
       : remaining_(o.max_boxes),
-        deadline_(deadline_after(start, o.deadline_seconds)),
+        deadline_(deadline_after(start, kPavingShare * o.deadline_seconds)),
         adaptive_(adaptive) {}
+  static constexpr double kPavingShare = 0.6;
 
   // start + seconds; beyond kNoDeadline seconds (+inf included), no deadline: the clock's
   // nanoseconds would overflow from about 9.2e9 s on.

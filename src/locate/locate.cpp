@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "many_beacons.hpp"
 #include "prediction.hpp"
@@ -13,6 +14,11 @@
 #include "sivia/paver.hpp"
 
 namespace setloc {
+
+// Candidates hold their box lists (a paving's worth): vectors of them must move, not copy, when
+// they grow (a deadline's run spent most of its overtime copying boxes).
+static_assert(std::is_nothrow_move_constructible_v<Candidate>);
+static_assert(std::is_nothrow_move_constructible_v<StopResult>);
 
 bool Candidate::contains(const Eigen::Vector3d& r) const {
   const sivia::Point<3> p{r[0], r[1], r[2]};
@@ -126,7 +132,6 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   const auto report = [&](StopResult s) {
     const auto stop = static_cast<int>(result.stops.size());
     for (auto& c : s.candidates) {
-      if (!options.keep_boxes) c.box_list = {};
       if (c.world_T_vehicle) {
         c.covariance = pose_covariance(scene, stop, c.association, c.r, options.covariance);
       }
@@ -138,7 +143,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   };
   bool incomplete = !observer.init();
   std::string why = observer.why();
-  report(observer.candidates());
+  report(observer.copy_candidates(options.keep_boxes));
   for (int stop = 1; !incomplete && stop < static_cast<int>(scene.stops.size()); ++stop) {
     const StopResult& prev = result.stops.back();
     if (prev.candidates.empty()) break;
@@ -153,7 +158,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
       why = observer.why() + " during stop " + std::to_string(stop) + " (not reported)";
       break;
     }
-    report(observer.candidates());
+    report(observer.copy_candidates(options.keep_boxes));
   }
   result.stats = observer.stats();
 

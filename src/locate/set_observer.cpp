@@ -472,6 +472,27 @@ bool SetObserver::update(int stop) {
 }
 
 const StopResult& SetObserver::candidates() const { return impl_->current; }
+
+StopResult SetObserver::copy_candidates(bool with_boxes) {
+  StopResult& current = impl_->current;
+  if (with_boxes) return current;
+  // The box lists step aside for the copy and come back after it, even if it throws.
+  struct Aside {
+    StopResult& from;
+    std::vector<std::vector<DistanceBox>> lists;
+    explicit Aside(StopResult& s) : from(s) {
+      lists.reserve(s.candidates.size());
+      for (Candidate& c : s.candidates) lists.push_back(std::move(c.box_list));
+    }
+    ~Aside() {
+      for (std::size_t i = 0; i < lists.size(); ++i)
+        from.candidates[i].box_list = std::move(lists[i]);
+    }
+    Aside(const Aside&) = delete;
+    Aside& operator=(const Aside&) = delete;
+  } aside(current);
+  return current;
+}
 int SetObserver::stop() const { return impl_->ctx.stop; }
 bool SetObserver::incomplete() const { return impl_->incomplete; }
 const std::string& SetObserver::why() const { return impl_->why; }

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -211,6 +212,28 @@ TEST(SetObserver, AHugeOrInfiniteDeadlineIsNone) {
     EXPECT_EQ(r.status, reference.status) << seconds;
     EXPECT_EQ(r.stats.boxes_evaluated, reference.stats.boxes_evaluated) << seconds;
   }
+}
+
+// The deadline bounds the whole call, not only the pavings: with millions of boxes the
+// components and candidates built after the pavings took up to 2.4 times the deadline again.
+TEST(SetObserver, ADeadlineBoundsTheWholeCallOnAPavingOfMillionsOfBoxes) {
+  SimulatedScene sim = one_scene(1408, 2);
+  sim.scene.azimuth_error_arcsec = sim.scene.elevation_error_arcsec = 3600.0;
+  sim.scene.range_min = 0.001;
+  sim.scene.range_max = 1e4;
+  LocateOptions o = one_thread();
+  o.epsilon = 0.01;
+  o.method = PavingMethod::kBisect;
+  o.max_boxes = 100'000'000;
+  o.deadline_seconds = 0.4;
+  const auto start = std::chrono::steady_clock::now();
+  const LocateResult r = locate(sim.scene, o);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ASSERT_EQ(r.status, LocateStatus::kIncomplete);
+  EXPECT_GT(r.stats.boxes_evaluated, 100'000u) << "the pavings ran until the deadline";
+  // A margin for a loaded machine; the call took 0.93 s for a 1 s deadline here, 2.5 s before.
+  EXPECT_LT(seconds, 2.0 * o.deadline_seconds) << r.stats.boxes_evaluated << " boxes";
 }
 
 }  // namespace

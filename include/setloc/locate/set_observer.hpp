@@ -55,6 +55,9 @@ class SetObserver {
 
   // The candidates of stop(), with the boxes of each (Candidate::box_list).
   const StopResult& candidates() const;
+  // A copy of them, with each candidate's box list only when with_boxes: a paving of millions of
+  // boxes is not copied for a result that drops it.
+  StopResult copy_candidates(bool with_boxes);
   int stop() const;  // -1 before init()
   bool incomplete() const;
   const std::string& why() const;  // what cut the run short

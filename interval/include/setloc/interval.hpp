@@ -92,6 +92,12 @@ inline constexpr int kLibmWidenUlps = 4;
 class Interval {
  public:
   Interval() = default;
+  // Two doubles: copies cannot throw. Saying so lets containers of types that hold intervals
+  // (a candidate with its box list) move on growth instead of copying everything.
+  Interval(const Interval&) noexcept = default;
+  Interval(Interval&&) noexcept = default;
+  Interval& operator=(const Interval&) noexcept = default;
+  Interval& operator=(Interval&&) noexcept = default;
   Interval(double v) : v_(v) {}  // NOLINT: a point is an interval
   Interval(double lo, double hi) : v_(make(lo, hi)) {}
 
