@@ -581,10 +581,15 @@ TEST(SurveyKeys, TargetAndBeaconErrorsAreReadAndStatedInTheOutput) {
   r = run_setloc("locate --json -", j.dump());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(has(r.err, "beacon_error: expected 3 numbers")) << r.err;
+  // one number is named as written; one of a list by its index
   j["beacon_error"] = -1;
   r = run_setloc("locate --json -", j.dump());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(has(r.err, "beacon_error[0]: must be >= 0")) << r.err;
+  EXPECT_TRUE(has(r.err, ": beacon_error: must be >= 0")) << r.err;
+  j["beacon_error"] = {0.005, -1, 0.005};
+  r = run_setloc("locate --json -", j.dump());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, "beacon_error[1]: must be >= 0")) << r.err;
 }
 
 }  // namespace

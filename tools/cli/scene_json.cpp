@@ -322,7 +322,10 @@ SceneInput scene_from_json(const json& root) {
   if (root.contains("beacon_error")) {
     const json& e = root["beacon_error"];
     if (e.is_number()) {
-      s.beacon_error.assign(s.beacons.size(), number(e, "beacon_error"));
+      const double bound = number(e, "beacon_error");
+      // One number for every beacon: named as written, not as the first of a list.
+      if (!(bound >= 0.0)) fail("beacon_error", "must be >= 0 (metres)");
+      s.beacon_error.assign(s.beacons.size(), bound);
     } else {
       const json& per =
           array_of(e, s.beacons.size(), "beacon_error", "numbers (one per beacon) or one number");
