@@ -186,6 +186,43 @@ TEST(TriangulateCli, ByteOrderMarkAndCrlfLineEndsAreAccepted) {
   EXPECT_EQ(r.row.back(), "ok");
 }
 
+// theta is in (-180, 180]: a true heading of 180 must not come out a hair above -180, 360
+// degrees away for anyone who compares without wrapping.
+TEST(TriangulateCli, AHeadingOfAHalfTurnIsWrittenOneEightyAndNearItKeepsItsSide) {
+  std::mt19937_64 rng(180);
+  std::uniform_real_distribution<double> pos(-20.0, 30.0);
+  std::string rows = "lambda1,lambda2,lambda3\n";
+  const double headings[] = {180.0, -180.0, 540.0, 179.999, -179.999};
+  int n = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Pose p{pos(rng), pos(rng), headings[i % 5]};
+    if (std::hypot(p.x - 5.0, p.y - 39.0 / 16.0) < 8.0) continue;  // away from the circle
+    rows += bearing_row(p) + "\n";
+    ++n;
+  }
+  for (const char* method : {"ggt", "total"}) {
+    const auto r = run_setloc("triangulate " + kBeacons + " --method " + method, rows);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto lines = lines_of(r.out);
+    ASSERT_EQ(static_cast<int>(lines.size()), n + 1);
+    int half_turns = 0;
+    for (int i = 1; i <= n; ++i) {
+      const auto f = split(lines[i]);
+      ASSERT_EQ(f[3], "ok") << lines[i];
+      const double theta = std::stod(f[2]);
+      EXPECT_GT(theta, -180.0);
+      EXPECT_LE(theta, 180.0);
+      if (std::fabs(std::fabs(theta) - 180.0) < 1e-6) {
+        EXPECT_GT(theta, 179.0) << method << " row " << i;  // 180 or a hair below, not -180
+        ++half_turns;
+      } else {
+        EXPECT_NEAR(std::fabs(theta), 179.999, 1e-6) << method << " row " << i;
+      }
+    }
+    EXPECT_GT(half_turns, n / 2) << method;
+  }
+}
+
 TEST(TriangulateCli, CarriageReturnOnlyLineEndsAreNamedNotAMissingColumn) {
   const std::string good = bearing_row({3.0, 2.0, 10.0});
   const auto r = run_setloc("triangulate " + kBeacons, "lambda1,lambda2,lambda3\r" + good + "\r");

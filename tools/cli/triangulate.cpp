@@ -105,10 +105,15 @@ Layout parse_header(const std::string& header, const std::string& input_name, st
   return layout;
 }
 
+// Headings within this of -180 degrees are a half turn that rounding put on the open end.
+constexpr double kHalfTurnSnapDeg = 1e-10;
+
 double wrap_degrees(double deg) {
-  // (-180, 180]
-  if (deg <= -180.0) deg += 360.0;
-  if (deg > 180.0) deg -= 360.0;
+  // (-180, 180]; a heading of 180 that rounding leaves a hair above -180 (-179.99999999999997)
+  // is written 180, not 360 degrees away from a true 180 (1e-10 degree is far below the fixes'
+  // precision).
+  if (deg < -180.0 + kHalfTurnSnapDeg) deg += 360.0;
+  if (deg > 180.0) deg = deg - 360.0 < -180.0 + kHalfTurnSnapDeg ? 180.0 : deg - 360.0;
   return deg;
 }
 
