@@ -41,7 +41,8 @@ struct LocateOptions {
   double epsilon = 0.1;               // boxes narrower than this are not bisected (metres)
   int threads = 0;                    // 0: all cores once a paving needs them (set_observer.cpp)
   std::size_t max_boxes = 1'000'000;  // boxes evaluated, whole run; beyond: incomplete
-  double deadline_seconds = 120.0;    // whole run; beyond: incomplete (1e9 or more: none)
+  double deadline_seconds = 120.0;    // whole run (pavings stop at 0.6 of it); beyond: incomplete
+                                      // (1e9 or more: none)
   bool all_stops = false;             // go on after a unique candidate
   bool keep_boxes = false;            // return each candidate's boxes (pictures)
   CovarianceOptions covariance;       // the angle and beacon sigmas of each pose's covariance
