@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
+#include "setloc/error.hpp"
 #include "setloc/locate/pose.hpp"
 
 namespace setloc {
@@ -33,9 +35,22 @@ Direction measure(const Eigen::Vector3d& p_sensor, ErrorDraw how, double azimuth
   return d;
 }
 
+// Rejection sampling with a bound: options that no draw can meet (a path longer than the range
+// allows, as study3d --stops 60 asked for) throw instead of spinning forever. Counting draws takes
+// no random numbers, so every draw that succeeds is the one it was.
+constexpr int kMaxDraws = 1'000'000;
+
+void count_draw(int* draws, const char* what) {
+  if (++*draws > kMaxDraws) {
+    throw InvalidInput("simulation", std::string("no draw in ") + std::to_string(kMaxDraws) +
+                                         " meets the options: " + what);
+  }
+}
+
 std::array<Eigen::Vector3d, 3> draw_beacons(const SimulationOptions& o, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (;;) {
+  for (int draws = 0;;) {
+    count_draw(&draws, "three beacons with these separations");
     std::array<Eigen::Vector3d, 3> b;
     const double reach = o.beacon_max_separation / std::sqrt(3.0);
     for (auto& p : b) {
@@ -96,7 +111,8 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
   // Initial sensor pose: on a tilted rolling plane, zS normal to it.
   const Eigen::Vector3d centroid = (s.beacons[0] + s.beacons[1] + s.beacons[2]) / 3.0;
   Eigen::Isometry3d world_T_sensor = Eigen::Isometry3d::Identity();
-  for (; o.pass_distance > 0.0;) {
+  for (int draws = 0; o.pass_distance > 0.0;) {
+    count_draw(&draws, "a near pass with every distance in the range");
     const Eigen::Vector3d& near = s.beacons[(*rng)() % 3];
     const double heading = 2 * std::numbers::pi * u(*rng);
     const Eigen::Vector3d along(std::cos(heading), std::sin(heading), 0.0),
@@ -116,7 +132,10 @@ SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) 
     world_T_sensor.translation() = pos;
     break;
   }
-  for (; o.pass_distance <= 0.0;) {
+  for (int draws = 0; o.pass_distance <= 0.0;) {
+    count_draw(&draws,
+               "a start from which every stop's distances stay inside the range (fewer stops, "
+               "shorter steps or a wider range)");
     const double ang = 2 * std::numbers::pi * u(*rng),
                  rad = o.sensor_max_distance * std::sqrt(u(*rng));
     const double h = o.sensor_min_height + (o.sensor_max_height - o.sensor_min_height) * u(*rng);
@@ -211,11 +230,13 @@ SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const int q = o.outliers >= 0 ? o.outliers : o.spurious;
   const double reach = (o.stops - 1) * (o.step + o.model_noise);
-  for (;;) {
+  for (int draws = 0;;) {
+    count_draw(&draws, "a site where the sensor sees enough beacons at every stop");
     SimulatedSite sim;
     Scene& s = sim.scene;
     // Beacons at least 2 m apart, every triangle of them at least 1 m^2.
-    while (static_cast<int>(s.beacons.size()) < o.beacons) {
+    for (int beacon_draws = 0; static_cast<int>(s.beacons.size()) < o.beacons;) {
+      count_draw(&beacon_draws, "beacons 2 m apart on the site");
       const Eigen::Vector3d b(o.site_size * u(*rng), o.site_size * u(*rng),
                               o.beacon_max_height * u(*rng));
       bool ok = true;

@@ -45,6 +45,23 @@ TEST(Study3dCli, BadArgumentsExitTwo) {
   EXPECT_EQ(run_setloc("study3d --scenes 5").exit_code, 2);  // no --out
   EXPECT_EQ(run_setloc("study3d --out /tmp/x --scenes 0").exit_code, 2);
   EXPECT_EQ(run_setloc("study3d --out /dev/null/sub --scenes 1").exit_code, 2);  // cannot create
+  // A path longer than every beacon's range allows was drawn for ever (--stops 57 and up hung).
+  const auto r = run_setloc("study3d --out " + scratch_path("long") + " --scenes 1 --stops 41");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--stops: must be a whole number from 1 to 40, not '41'"), std::string::npos)
+      << r.err;
+}
+
+// Scenes a limit cut short are results marked incomplete: exit 3, as for locate.
+TEST(Study3dCli, ScenesCutShortByALimitExitThree) {
+  const std::string dir = scratch_path("study");
+  const auto r = run_setloc("study3d --out " + dir +
+                            " --scenes 1 --stops 1 --angle-error-arcsec 36000 --threads 1");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("1 of 1 scenes incomplete"), std::string::npos) << r.err;
+  const auto scenes = lines_of(read_file(dir + "/scenes.csv"));
+  ASSERT_EQ(scenes.size(), 2u);
+  EXPECT_NE(scenes[1].find(",incomplete,"), std::string::npos) << scenes[1];
 }
 
 }  // namespace

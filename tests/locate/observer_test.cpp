@@ -6,6 +6,7 @@
 #include <random>
 
 #include "locate_testing.hpp"
+#include "setloc/error.hpp"
 #include "setloc/locate/locate.hpp"
 #include "setloc/simulation.hpp"
 
@@ -161,6 +162,26 @@ TEST(Observer, OdometryFarOutsideItsBoundGivesEmptyWithTheStop) {
     }
   }
   EXPECT_GE(empty, 18);
+}
+
+// Options no draw can meet throw instead of spinning: study3d --stops 60 hung in the start-pose
+// loop (no start within 60 m keeps 59 m of path inside every beacon's range).
+TEST(Simulation, OptionsNoDrawCanMeetThrowInsteadOfHanging) {
+  std::mt19937_64 rng(3);
+  SimulationOptions o;
+  o.stops = 100;
+  EXPECT_THROW(simulate_scene(o, &rng), InvalidInput);
+  o = SimulationOptions();
+  o.beacon_min_separation = 70.0;  // above the maximum
+  EXPECT_THROW(simulate_scene(o, &rng), InvalidInput);
+  SiteOptions site;
+  site.beacons = 8;
+  site.site_size = 1.0;  // eight beacons 2 m apart do not fit
+  EXPECT_THROW(simulate_site(site, &rng), InvalidInput);
+  // what can be met still is, with the same draws
+  o = SimulationOptions();
+  o.stops = 40;
+  EXPECT_NO_THROW(simulate_scene(o, &rng));
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -102,7 +103,7 @@ CLI::App* add_study3d_command(CLI::App& app, Study3dOptions* o) {
   cmd->add_option("--scenes", o->scenes, "Number of scenes")
       ->check(whole_number(1, 10000000, "must be a whole number from 1 to 10000000"));
   cmd->add_option("--stops", o->stops, "Stops per scene (one-metre moves between them)")
-      ->check(whole_number(1, 100, "must be a whole number from 1 to 100"));
+      ->check(whole_number(1, 40, "must be a whole number from 1 to 40"));
   cmd->add_option("--seed", o->seed, "Seed of the first scene (scene i uses seed * 1000003 + i)")
       ->check(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
   cmd->add_option("--angle-error-arcsec", o->angle_error_arcsec,
@@ -192,6 +193,15 @@ int run_study3d(const Study3dOptions& o) {
                  "setloc study3d: internal error: the truth was missed in %zu scenes (see %s)\n",
                  rows.size() - covered, scenes_path.c_str());
     return kExitInternal;
+  }
+  // A scene cut short by a limit is a result marked incomplete, as for locate: exit 3.
+  const auto incomplete = std::count_if(rows.begin(), rows.end(), [](const SceneRow& r) {
+    return std::string_view(r.status) == "incomplete";
+  });
+  if (incomplete > 0) {
+    std::fprintf(stderr, "setloc study3d: %td of %zu scenes incomplete (a limit was hit; see %s)\n",
+                 incomplete, rows.size(), scenes_path.c_str());
+    return kExitIncomplete;
   }
   return kExitOk;
 }
