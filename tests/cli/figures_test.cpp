@@ -123,6 +123,21 @@ TEST(Figures, TheStudyChartsHaveTheirSizeATitleBarsAndPoints) {
 }
 
 // The example: 6 candidates at stop 0, 1 after a one-metre move; two rows of subpavings.
+// A picture that cannot be written exits 2 with its reason, but the result is not lost: the JSON
+// still goes to standard output or to --output (an empty file was left there before).
+TEST(Figures, APictureThatCannotBeWrittenLosesNoResult) {
+  const std::string dir = scratch_path("a_directory");
+  std::filesystem::create_directories(dir);
+  const std::string out = scratch_path("result.json");
+  auto r = run_setloc("locate --threads 1 --picture " + dir + " --output " + out + " " + kScene);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(dir + ": cannot write"), std::string::npos) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(read_file(out))["status"], "unique");
+  r = run_setloc("locate --threads 1 --json --picture " + dir + " " + kScene);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "unique");
+}
+
 TEST(Figures, TheLocatePictureHasItsSizeATitleTheBeaconsThePathAndTheBoxes) {
   const std::string png = scratch_path("run.png");
   ASSERT_EQ(run_setloc("locate --json --picture " + png + " " + kScene).exit_code, 0);

@@ -180,6 +180,7 @@ struct Outcome {
   std::optional<LocateResult> located;  // absent for unusable input
   int exit_code = kExitOk;
   std::vector<std::string> messages;  // for standard error
+  bool picture_failed = false;        // the result stands; the command then exits 2
 };
 
 Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
@@ -196,8 +197,14 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     out.result = result_to_json(in.scene, r);
     out.located = r;
     if (!options.picture.empty()) {
-      write_locate_picture(options.picture, format_of(options.picture, FigureFormat::kSvg),
-                           in.scene, r);
+      // A picture that cannot be written loses no result: the JSON is still written.
+      try {
+        write_locate_picture(options.picture, format_of(options.picture, FigureFormat::kSvg),
+                             in.scene, r);
+      } catch (const InvalidInput& e) {
+        out.messages.push_back(where + e.what());
+        out.picture_failed = true;
+      }
     }
     if (r.status == LocateStatus::kIncomplete) {
       out.exit_code = kExitIncomplete;
@@ -271,7 +278,7 @@ int run_text(const LocateCommandOptions& options, const std::string& text,
     write_text((options.compact ? o.result.dump() : o.result.dump(2)) + "\n", sink.get());
   }
   sink.close();
-  return o.exit_code;
+  return o.picture_failed ? kExitBadInput : o.exit_code;
 }
 
 int run_single(const LocateCommandOptions& options, std::FILE* in, const std::string& name) {
