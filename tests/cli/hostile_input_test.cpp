@@ -152,6 +152,33 @@ TEST(HostileJson, InvalidUtf8InAStringIsASyntaxErrorWithItsPlace) {
   EXPECT_NE(r.err.find("line 1, column"), std::string::npos) << r.err;
 }
 
+// nlohmann's lexer ends the input at a NUL byte: a scene followed by one and anything at all was
+// located as if the rest were not there, and a NUL first read as "unexpected end of input".
+TEST(HostileJson, ANulByteAnywhereIsRefusedWithItsPlace) {
+  const std::string scene = example().dump();
+  const std::string after = scratch_path("nul_after.json");
+  write_file(after, scene + "\n" + std::string(1, '\0') + "garbage");
+  const auto r = run_setloc("locate " + after);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(after + ": line 2, column 1: a NUL byte"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const std::string first = scratch_path("nul_first.json");
+  write_file(first, std::string(1, '\0') + scene);
+  const auto f = run_setloc("locate " + first);
+  EXPECT_EQ(f.exit_code, 2) << f.err;
+  EXPECT_NE(f.err.find("line 1, column 1: a NUL byte"), std::string::npos) << f.err;
+  // In one line of a batch: that line is refused by its number and the others are located.
+  const std::string batch = scratch_path("nul.jsonl");
+  write_file(batch, scene + "\n" + scene + std::string(1, '\0') + "\n" + scene + "\n");
+  const auto b = run_setloc("locate --threads 1 --jsonl " + batch);
+  EXPECT_EQ(b.exit_code, 2) << b.err;
+  EXPECT_NE(b.err.find("a NUL byte"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find(batch + ": line 2: line 1, column "), std::string::npos) << b.err;
+  int lines = 0;
+  for (char c : b.out) lines += c == '\n';
+  EXPECT_EQ(lines, 3) << b.out;
+}
+
 TEST(HostileJson, ANumberBeyondDoubleIsUnusableInputNotACrash) {
   // Found by fuzz_scene: nlohmann-json reports it as out_of_range, not parse_error.
   const auto r = run_setloc("locate -", "{\"beacons\": [[0.22E2222222222222212905]]}");

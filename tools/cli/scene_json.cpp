@@ -248,6 +248,10 @@ void check_structure(std::string_view text) {
 }  // namespace
 
 json parse_json_text(std::string_view text) {
+  // nlohmann's lexer takes a NUL byte for the end of the input: text after one would be ignored
+  // and a NUL first would read as "unexpected end of input". JSON text has no raw NUL anywhere.
+  if (const auto nul = text.find('\0'); nul != std::string_view::npos)
+    throw InvalidInput(place(text, nul) + ": a NUL byte (JSON text holds none)");
   check_structure(text);
   try {
     return json::parse(text.begin(), text.end());
