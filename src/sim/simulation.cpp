@@ -73,14 +73,6 @@ std::array<Eigen::Vector3d, 3> draw_beacons(const SimulationOptions& o, std::mt1
   }
 }
 
-}  // namespace
-
-Direction direction_of(const Eigen::Vector3d& p) {
-  return {std::atan2(p.y(), p.x()) / kDeg, std::atan2(p.z(), std::hypot(p.x(), p.y())) / kDeg};
-}
-
-namespace {
-
 // A point of the ball of radius r about 0: uniform in direction, half of the time on the
 // surface (0.999 r, clear of the rounding of its length).
 Eigen::Vector3d ball_drift(double r, std::mt19937_64* rng) {
@@ -92,6 +84,10 @@ Eigen::Vector3d ball_drift(double r, std::mt19937_64* rng) {
 }
 
 }  // namespace
+
+Direction direction_of(const Eigen::Vector3d& p) {
+  return {std::atan2(p.y(), p.x()) / kDeg, std::atan2(p.z(), std::hypot(p.x(), p.y())) / kDeg};
+}
 
 SimulatedScene simulate_scene(const SimulationOptions& o, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -221,10 +217,6 @@ Scene simulate_stop(const std::array<Eigen::Vector3d, 3>& beacons, const Pose& w
   s.stops.push_back(st);
   return s;
 }
-
-}  // namespace setloc
-
-namespace setloc {
 
 SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
