@@ -58,7 +58,8 @@ struct Scene {
   // Bound on the distance from the sighted point to its beacon (centring and pointing of a
   // target, metres): a direction at distance r is off by up to asin(target_error / r).
   double target_error = 0.0;
-  // Bound on the error of each coordinate of beacon k (a survey's), metres; empty: none.
+  // Bound on the error of each coordinate of beacon k (a survey's), metres: one per beacon, or
+  // empty for none (the scene file's single number for all is written out as one per beacon).
   std::vector<double> beacon_error;
   double odometry_error = 0.01;  // bound on |error| of each travelled distance
   double model_noise = 0.0;  // alpha: each stop's sensor within alpha (Euclidean) of the straight

@@ -153,8 +153,9 @@ void validate(const Scene& scene) {
   require_non_negative(scene.target_error, "target_error");
   require_length(scene.target_error, "target_error");
   if (!scene.beacon_error.empty() && scene.beacon_error.size() != scene.beacons.size()) {
-    throw InvalidInput("beacon_error",
-                       "expected " + std::to_string(n) + " numbers (one per beacon) or one number");
+    throw InvalidInput("beacon_error", "expected " + std::to_string(n) +
+                                           " numbers (one per beacon) or none, got " +
+                                           std::to_string(scene.beacon_error.size()));
   }
   for (std::size_t k = 0; k < scene.beacon_error.size(); ++k) {
     require_non_negative(scene.beacon_error[k], "beacon_error[" + std::to_string(k) + "]");

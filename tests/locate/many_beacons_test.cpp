@@ -381,6 +381,15 @@ TEST(ManyBeacons, BadScenesNameTheirPath) {
   s = sim.scene;
   s.beacon_error = {0.1, 0.1};
   EXPECT_EQ(where(s), "beacon_error");
+  s.beacon_error = {0.1};  // the scene file's single number is the file's; here one per beacon
+  try {
+    validate(s);
+    ADD_FAILURE() << "one bound for " << s.beacons.size() << " beacons was taken";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("numbers (one per beacon) or none, got 1"),
+              std::string::npos)
+        << e.what();
+  }
   s = sim.scene;
   while (static_cast<int>(s.beacons.size()) <= kMaxBeacons) {
     const double k = static_cast<double>(s.beacons.size());

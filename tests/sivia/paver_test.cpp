@@ -1,6 +1,7 @@
 #include "sivia/paver.hpp"
 
 #include <gtest/gtest.h>
+#include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
 
 #include <chrono>
@@ -130,10 +131,14 @@ TEST_P(ShellPaving, IsTheSameForOneTwoAndFourThreads) {
   const Paving<3> one = pave(shell, shell, kCube, options(GetParam(), 0.1, 1));
   const Paving<3> two = pave(shell, shell, kCube, options(GetParam(), 0.1, 2));
   const Paving<3> four = pave(shell, shell, kCube, options(GetParam(), 0.1, 4));
-  EXPECT_EQ(two.stats.threads, 2);
-  EXPECT_EQ(four.stats.threads, 4);
-  EXPECT_GT(two.stats.tasks, 1u);  // the work was shared out
-  EXPECT_GT(four.stats.tasks, 1u);
+  // As many as asked for, up to the cores TBB offers.
+  const int cores = tbb::info::default_concurrency();
+  EXPECT_EQ(two.stats.threads, std::min(2, cores));
+  EXPECT_EQ(four.stats.threads, std::min(4, cores));
+  if (cores > 1) {
+    EXPECT_GT(two.stats.tasks, 1u);  // the work was shared out
+    EXPECT_GT(four.stats.tasks, 1u);
+  }
   expect_same_paving(one, two);
   expect_same_paving(one, four);
   // The common order is the canonical one: depth first in the bisection tree.

@@ -76,7 +76,11 @@ class PaverRun {
  public:
   PaverRun(const Test& test, const Ctc& ctc, const Lattice<N>& lattice, const PaverOptions& o)
       : test_(test), ctc_(ctc), lattice_(lattice), o_(o) {
-    threads_ = o.threads == 0 ? tbb::info::default_concurrency() : o.threads;
+    // More threads than the cores TBB offers do not run (TBB keeps its workers to them, with a
+    // warning on standard error): a request beyond is as many as it offers.
+    threads_ = o.threads == 1 ? 1
+                              : std::min(o.threads == 0 ? kMaxThreads : o.threads,
+                                         tbb::info::default_concurrency());
     threads_ = std::max(threads_, 1);
     const auto max_boxes = static_cast<std::int64_t>(
         std::min<std::size_t>(o.max_boxes, std::numeric_limits<std::int64_t>::max() / 2));
