@@ -93,6 +93,9 @@ struct SiteOptions {
   // A near pass when > 0: the path, level at a measured beacon's height, passes this close to it
   // halfway; the range's lower end is then 0.1 m and holds at stop 0 only.
   double pass_distance = 0.0;
+  // The scene's target_error: each beacon's direction is of a point this far from it (on every
+  // other measurement; uniform in the ball of that radius on the others).
+  double target_error = 0.0;
 };
 
 struct SimulatedSite {

@@ -126,17 +126,29 @@ struct Base {
   std::vector<int> other_beacons;
 };
 
+// [a] of a pair of measurements taken as beacons k and l, within [-2, 2], with target_error each
+// direction within its target angle (from the nearest distance the reach allows) of the measured.
+Interval widened_for_targets(const StopData& d, const Interval& a, int k, int l) {
+  const Interval in = intersect(a, Interval(-2.0, 2.0));
+  if (d.scene->target_error == 0.0) return in;
+  const double t = (Interval(target_angle(d.scene->target_error, d.reach[k])) +
+                    target_angle(d.scene->target_error, d.reach[l]))
+                       .hi();
+  return intersect(widen_two_cos(in, t), Interval(-2.0, 2.0));
+}
+
 // Whether measurement j may be of beacon k, for the base's distances in [r], without the pose:
 // for each base beacon K_i, seen as measurement t_i, the distance r_k must satisfy
 // d(K_i, k)^2 = r_i^2 + r_k^2 - a(j, t_i) r_i r_k (eq. 4 for the pair) for some r_i in [r_i],
-// within the range; the three projections of [range] must meet (false: proven not).
+// within the range; the three projections of [range] must meet (false: proven not). With
+// target_error, a(j, t_i) is widened by both directions' target angles, as in the pair table.
 bool pairwise_possible(const StopData& d, const Base& b, const DistanceBox& r, int j, int k) {
   Interval rk = d.reach[k];
   for (int i = 0; i < 3 && !rk.is_empty(); ++i) {
     // The projection needs r > 0 on both sides: near a beacon it decides nothing.
     if (!(rk.lo() > 0.0) || !(r[i].lo() > 0.0)) continue;
     const int t = b.t[b.assoc[i]];
-    const DistanceConstraint c{intersect(d.a[j * d.m + t], Interval(-2.0, 2.0)),
+    const DistanceConstraint c{widened_for_targets(d, d.a[j * d.m + t], b.k[i], k),
                                d.d2[b.k[i] * d.n + k]};
     rk = project_distance_fast(rk, r[i], c);
   }
@@ -275,17 +287,6 @@ constexpr std::size_t kMaxExtensions = 4096;
 // Boxes kept with their matchings and enclosures (about 500 bytes each), whole stop: beyond,
 // incomplete (memory stays near 100 MB).
 constexpr std::size_t kMaxStoredBoxes = 200'000;
-
-// [a] of a pair of measurements taken as beacons k and l, within [-2, 2], with target_error each
-// direction within its target angle (from the nearest distance the reach allows) of the measured.
-Interval widened_for_targets(const StopData& d, const Interval& a, int k, int l) {
-  const Interval in = intersect(a, Interval(-2.0, 2.0));
-  if (d.scene->target_error == 0.0) return in;
-  const double t = (Interval(target_angle(d.scene->target_error, d.reach[k])) +
-                    target_angle(d.scene->target_error, d.reach[l]))
-                       .hi();
-  return intersect(widen_two_cos(in, t), Interval(-2.0, 2.0));
-}
 
 // The pairs of the base triples, one projection each, computed when first needed: where the
 // distance to beacon k may be when measurement i is of k and measurement j of l, over the reach

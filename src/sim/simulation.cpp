@@ -246,6 +246,7 @@ SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
     s.model_noise = o.model_noise;
     s.outliers = q;
     s.tracked = o.tracked;
+    s.target_error = o.target_error;
     // The sensor: level within 3 degrees (none on a near pass), at 1-3 m (a beacon's height on a
     // near pass), where it sees enough beacons at every stop.
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -315,7 +316,12 @@ SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
       for (const auto& b : s.beacons) beacon_dirs.push_back((sensor_T_world * b).normalized());
       for (int i = 0; i < m; ++i) {
         if (slot[i] >= 0) {
-          st.measurements.push_back(measure(sensor_T_world * s.beacons[slot[i]], o.angle_errors,
+          Eigen::Vector3d sighted = s.beacons[slot[i]];
+          if (o.target_error > 0.0) {
+            const Eigen::Vector3d off = ball_drift(o.target_error, rng);
+            sighted += i % 2 ? off : 0.999 * o.target_error * off.normalized();
+          }
+          st.measurements.push_back(measure(sensor_T_world * sighted, o.angle_errors,
                                             0.999 * o.bound_arcsec, 0.999 * o.bound_arcsec, rng));
           matching[slot[i]] = i;
         } else {

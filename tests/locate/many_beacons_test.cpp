@@ -277,6 +277,31 @@ TEST(ManyBeacons, MixedSitesTrackedAndUntrackedWithNearPassesCoverTheTruthAtEver
   EXPECT_EQ(r.wrong_unique, 0);
 }
 
+// Directions of points up to target_error from the beacons (at it on every other measurement):
+// the measurements beyond each base triple are checked against the base with their target angles
+// too. They were not: sites whose every beacon was measured gave a wrong unique or empty in about
+// a third of the scenes at 5 cm, and at 5 mm now and then.
+TEST(ManyBeacons, SitesSightedOffTheirBeaconsCoverTheTruthAtEveryStop) {
+  for (const double e : {0.05, 0.005}) {
+    SiteOptions all_seen;
+    all_seen.beacons = all_seen.measured = 5;
+    all_seen.spurious = 0;
+    all_seen.site_size = 60.0;
+    all_seen.stops = 2;
+    all_seen.target_error = e;
+    SiteOptions spurious;  // eight beacons, four measured and a spurious direction
+    spurious.stops = 2;
+    spurious.target_error = e;
+    for (const SiteOptions& o : {all_seen, spurious}) {
+      const SiteRun r = run_sites(o, scaled(30), e == 0.05 ? 27 : 28, false);
+      EXPECT_EQ(r.covered, r.stops) << "target_error " << e << ", " << o.beacons << " beacons";
+      EXPECT_EQ(r.wrong_unique, 0);
+      EXPECT_EQ(r.incomplete, 0);
+      EXPECT_EQ(r.unbounded, 0);
+    }
+  }
+}
+
 // A box limit that cuts a stop short never leaves a listed stop without the truth: stop 0 cut
 // short is not listed (its base triples not yet paved may hold the pose), nor is a later one.
 TEST(ManyBeacons, EveryStopListedUnderABoxLimitCoversTheTruth) {
