@@ -7,6 +7,7 @@
 #include <cstring>
 #include <exception>
 #include <iterator>
+#include <new>
 #include <string_view>
 
 #include <CLI/CLI.hpp>
@@ -160,6 +161,12 @@ int run(int argc, char** argv) {
   } catch (const setloc::InvalidInput& e) {
     std::fprintf(stderr, "setloc: %s\n", e.what());
     return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    // A resource limit: an address-space limit (ulimit -v) the work did not fit in.
+    std::fprintf(stderr,
+                 "setloc: out of memory: the run needed more memory than the process may use "
+                 "(lower --max-boxes, --size or the input's size, or raise the limit)\n");
+    return kExitIncomplete;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "setloc: internal error: %s\n", e.what());
     return kExitInternal;

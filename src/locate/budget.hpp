@@ -6,11 +6,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
+#include <stop_token>
 
 #include "setloc/locate/locate.hpp"
 #include "sivia/paver.hpp"
 
 namespace setloc::locate_detail {
+
+// Why a run that ran out of memory (std::bad_alloc under an address-space limit) is incomplete.
+inline constexpr const char* kOutOfMemory = "the memory limit was reached";
 
 class Budget {
  public:
@@ -26,6 +30,7 @@ class Budget {
   Budget(const LocateOptions& o, Clock::time_point start, bool adaptive)
       : remaining_(o.max_boxes),
         deadline_(deadline_after(start, kPavingShare * o.deadline_seconds)),
+        stop_(o.stop),
         adaptive_(adaptive) {}
   static constexpr double kPavingShare = 0.6;
 
@@ -46,6 +51,7 @@ class Budget {
     p.max_evaluations = std::max<std::uint64_t>(remaining_, 1);
     p.max_boxes = std::max<std::size_t>(remaining_, 1);
     p.deadline = deadline_;
+    p.stop = stop_;
     return p;
   }
 
@@ -54,10 +60,11 @@ class Budget {
     if (evaluations > kParallelFrom) parallel_ = true;
   }
 
-  // The limit the run has reached, or null.
+  // Why the run is to stop ("the deadline was reached"), or null.
   const char* exhausted() const {
-    if (remaining_ == 0) return "the evaluation limit";
-    if (Clock::now() >= deadline_) return "the deadline";
+    if (remaining_ == 0) return "the evaluation limit was reached";
+    if (Clock::now() >= deadline_) return "the deadline was reached";
+    if (stop_.stop_requested()) return "a stop was requested";
     return nullptr;
   }
 
@@ -65,6 +72,7 @@ class Budget {
   static constexpr std::uint64_t kParallelFrom = 20'000;
   std::uint64_t remaining_;
   Clock::time_point deadline_;
+  std::stop_token stop_;
   bool adaptive_;
   bool parallel_ = false;
 };

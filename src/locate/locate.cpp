@@ -4,8 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <new>
+#include <string>
 #include <type_traits>
 
+#include "budget.hpp"
 #include "many_beacons.hpp"
 #include "prediction.hpp"
 #include "setloc/error.hpp"
@@ -141,9 +144,22 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
     }
     result.stops.push_back(std::move(s));
   };
-  bool incomplete = !observer.init();
-  std::string why = observer.why();
-  report(observer.copy_candidates(options.keep_boxes));
+  // Memory that runs out (an address-space limit) is a limit like the others: the stop it cut
+  // short is not reported, the stops before it are, and the run is incomplete.
+  bool out_of_memory = false;
+  const auto within_memory = [&](auto&& step) {
+    try {
+      return step();
+    } catch (const std::bad_alloc&) {
+      out_of_memory = true;
+      return false;
+    }
+  };
+  bool incomplete = !within_memory([&] { return observer.init(); });
+  std::string why = out_of_memory
+                        ? std::string(locate_detail::kOutOfMemory) + " during stop 0 (not reported)"
+                        : observer.why();
+  if (!out_of_memory) report(observer.copy_candidates(options.keep_boxes));
   for (int stop = 1; !incomplete && stop < static_cast<int>(scene.stops.size()); ++stop) {
     const StopResult& prev = result.stops.back();
     if (prev.candidates.empty()) break;
@@ -151,7 +167,13 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
     observer.predict(
         locate_detail::odometry_interval(*scene.stops[stop].odometry, scene.odometry_error),
         decimal_bound(scene.model_noise));
-    if (!observer.update(stop)) {
+    if (!within_memory([&] { return observer.update(stop); })) {
+      if (out_of_memory) {
+        incomplete = true;
+        why = std::string(locate_detail::kOutOfMemory) + " during stop " + std::to_string(stop) +
+              " (not reported)";
+        break;
+      }
       // A limit cut this stop short: its candidates would not be a superset.
       // Report the stops before it, which are complete.
       incomplete = true;
@@ -168,7 +190,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   // "proven" means at most one hypothesis in the candidate (docs/locate.md);
   // the inflation then only needs r > 0.
   const int last_stop = static_cast<int>(result.stops.size()) - 1;
-  certify(scene, 0, range, &result.stops[0].candidates);
+  if (last_stop >= 0) certify(scene, 0, range, &result.stops[0].candidates);
   if (last_stop > 0) {
     certify(scene, last_stop,
             DistanceBox::filled(Interval(std::numeric_limits<double>::min(), detail::kInf)),

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <new>
 #include <optional>
 #include <string>
 #include <utility>
@@ -349,7 +350,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
         for (const auto& t : triples) {
           if (const char* limit = budget->exhausted()) {
             out.incomplete = true;
-            out.why = std::string(limit) + " was reached";
+            out.why = limit;
             break;
           }
           Base base;
@@ -461,8 +462,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
             budget->spend(paving.stats.boxes_evaluated);
             if (paving.stats.incomplete()) {
               out.incomplete = true;
-              out.why =
-                  std::string("the ") + sivia::to_string(paving.stats.termination) + " was reached";
+              out.why = sivia::why_incomplete(paving.stats.termination);
             }
             std::vector<sivia::Component<3>> components;
             sivia::connected_components(paving, &components);
@@ -830,13 +830,24 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
         }
       }
     };
-    StopParts parts = search_stop(scene, d, options, options.method, &budget, &stats);
+    // Memory that runs out is a limit like the others: the stop it cut short is not reported.
+    const auto search = [&](PavingMethod method) {
+      try {
+        return search_stop(scene, d, options, method, &budget, &stats);
+      } catch (const std::bad_alloc&) {
+        StopParts cut;
+        cut.incomplete = true;
+        cut.why = kOutOfMemory;
+        return cut;
+      }
+    };
+    StopParts parts = search(options.method);
     std::vector<std::vector<int>> parents;
     link(&parts, &parents);
     if (!parts.incomplete && parts.by_matching.empty() && options.method != PavingMethod::kBisect) {
       // "No candidate" must be a proof: pave again with the natural inclusion function.
       ++stats.empty_rechecked;
-      parts = search_stop(scene, d, options, PavingMethod::kBisect, &budget, &stats);
+      parts = search(PavingMethod::kBisect);
       link(&parts, &parents);
       if (!parts.by_matching.empty()) ++stats.empty_overturned;
       if (parts.incomplete)

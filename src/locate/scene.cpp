@@ -130,19 +130,26 @@ void validate(const Scene& scene) {
     require_finite(scene.bound_sigmas, "bound_sigmas");
     if (!(scene.bound_sigmas > 0.0)) throw InvalidInput("bound_sigmas", "must be > 0");
     const Interval k = Interval(scene.bound_sigmas) * sigma_unit_to_rad(scene.angle_sigma->unit);
-    if ((Interval(scene.angle_sigma->hz) * k).hi() >= pi().lo() ||
-        (Interval(scene.angle_sigma->v) * k).hi() >= half_pi().lo()) {
-      throw InvalidInput(
-          "angle_sigma",
-          "bounds (bound_sigmas * sigma) of half a turn or more carry no information");
+    if ((Interval(scene.angle_sigma->hz) * k).hi() >= pi().lo()) {
+      throw InvalidInput("angle_sigma.hz",
+                         "a bound (bound_sigmas * sigma) of half a turn or more carries no "
+                         "information");
+    }
+    if ((Interval(scene.angle_sigma->v) * k).hi() >= half_pi().lo()) {
+      throw InvalidInput("angle_sigma.v",
+                         "a bound (bound_sigmas * sigma) of a quarter turn or more carries no "
+                         "information");
     }
   } else {
     require_non_negative(scene.azimuth_error_arcsec, "angle_error_arcsec.azimuth");
     require_non_negative(scene.elevation_error_arcsec, "angle_error_arcsec.elevation");
-    if (scene.azimuth_error_arcsec >= 180.0 * 3600.0 ||
-        scene.elevation_error_arcsec >= 90.0 * 3600.0) {
-      throw InvalidInput("angle_error_arcsec",
-                         "bounds of half a turn or more carry no information");
+    if (scene.azimuth_error_arcsec >= 180.0 * 3600.0) {
+      throw InvalidInput("angle_error_arcsec.azimuth",
+                         "a bound of half a turn (648000) or more carries no information");
+    }
+    if (scene.elevation_error_arcsec >= 90.0 * 3600.0) {
+      throw InvalidInput("angle_error_arcsec.elevation",
+                         "a bound of a quarter turn (324000) or more carries no information");
     }
   }
   try {

@@ -120,7 +120,7 @@ PavedSet pave_association(const StopContext& ctx, const Association& m, const Di
   PavedSet out;
   if (paving.stats.incomplete()) {
     out.incomplete = true;
-    out.why = std::string("the ") + sivia::to_string(paving.stats.termination) + " was reached";
+    out.why = sivia::why_incomplete(paving.stats.termination);
   }
   sivia::connected_components(paving, &out.components);
   out.paving = std::move(paving);

@@ -138,6 +138,29 @@ TEST(Figures, APictureThatCannotBeWrittenLosesNoResult) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "unique");
 }
 
+// A PNG taller than cairo's 32767 pixels (85 stops and more, 380 a stop row) crashed the command
+// (a null image); it is now a picture that cannot be written, and the result stands.
+TEST(Figures, APngTooTallForARasterIsRefusedAndTheResultStands) {
+  nlohmann::json scene = nlohmann::json::parse(
+      read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/paper001_stop0.json"));
+  const nlohmann::json stop = scene["stops"][0];
+  for (int i = 1; i < 85; ++i) {
+    nlohmann::json next = stop;
+    next["odometry"] = 0.0;  // standing still: the same directions fit at every stop
+    scene["stops"].push_back(next);
+  }
+  const std::string path = scratch_path("standing.json"), png = scratch_path("tall.png");
+  write_file(path, scene.dump());
+  const auto r = run_setloc("locate --threads 1 --all-stops --json --picture " + png + " " + path);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(png + ": cannot write the PNG: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("more than the 32767 a side a raster image may have; write it as .svg or "
+                       ".pdf"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["stops"].size(), 85u);
+}
+
 TEST(Figures, TheLocatePictureHasItsSizeATitleTheBeaconsThePathAndTheBoxes) {
   const std::string png = scratch_path("run.png");
   ASSERT_EQ(run_setloc("locate --json --picture " + png + " " + kScene).exit_code, 0);

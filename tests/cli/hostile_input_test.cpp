@@ -179,6 +179,85 @@ TEST(HostileJson, ANulByteAnywhereIsRefusedWithItsPlace) {
   EXPECT_EQ(lines, 3) << b.out;
 }
 
+// A line whose bytes are not UTF-8 is refused by its number, and the message that quotes them is
+// written with U+FFFD: the batch lost that line and every one after it, with exit 1, before.
+TEST(HostileJson, ALineThatIsNotUtf8LosesNoOtherLine) {
+  const std::string scene = example().dump();
+  const std::string batch = scratch_path("not_utf8.jsonl");
+  write_file(batch, scene + "\n{\"beacons\": \"\xff\"}\n" + scene + "\n");
+  const auto r = run_setloc("locate --threads 1 --jsonl " + batch);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 3u) << r.out;
+  EXPECT_EQ(json::parse(lines[0])["status"], "ambiguous");
+  const json bad = json::parse(lines[1]);
+  EXPECT_EQ(bad["status"], "invalid");
+  EXPECT_NE(bad["error"].get<std::string>().find(
+                ": line 2: line 1, column 14: invalid JSON: syntax error while parsing value"),
+            std::string::npos)
+      << lines[1];
+  EXPECT_EQ(json::parse(lines[2])["status"], "ambiguous");
+}
+
+// A line of a batch is at most 1 MiB whether or not it arrived whole in one read.
+TEST(HostileJson, ABatchLineJustOverOneMebibyteIsRefused) {
+  json padded = example();
+  const std::string scene = padded.dump();
+  padded["pad"] =
+      std::string((std::size_t{1} << 20) - scene.size(), 'x');  // unknown key: a warning
+  const std::string batch = scratch_path("long.jsonl");
+  write_file(batch, scene + "\n" + padded.dump() + "\n" + scene + "\n");
+  ASSERT_GT(padded.dump().size(), std::size_t{1} << 20);
+  const auto r = run_setloc("locate --threads 1 --jsonl " + batch);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(batch + ": line 2: line longer than 1 MiB"), std::string::npos) << r.err;
+  EXPECT_EQ(lines_of(r.out).size(), 3u);
+}
+
+// Memory that runs out under an address-space limit is a limit like --max-boxes: the scene is
+// incomplete (exit 3) with what it got to, and in a batch the other lines are located; before, the
+// command died with exit 1, "internal error: std::bad_alloc", and lost every line after.
+TEST(HostileResources, RunningOutOfMemoryIsAnIncompleteResult) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
+#endif
+  json wide = example();
+  wide["angle_error_arcsec"] = {{"azimuth", 36000}, {"elevation", 36000}};
+  const std::string batch = scratch_path("memory.jsonl");
+  write_file(batch, example().dump() + "\n" + wide.dump() + "\n" + example().dump() + "\n");
+  const std::string out = scratch_path("memory.out"), err = scratch_path("memory.err");
+  const auto limited = [&](const std::string& args) {
+    const std::string cmd = "bash -c 'ulimit -v 150000; " + std::string(SETLOC_BINARY) + " " +
+                            args + "' >" + out + " 2>" + err;
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  };
+  // A box limit far beyond what 150 MB holds.
+  const std::string opts = "locate --threads 1 --epsilon 0.005 --max-boxes 50000000 ";
+  EXPECT_EQ(limited(opts + "--jsonl " + batch), 3) << read_file(err);
+  const auto lines = lines_of(read_file(out));
+  ASSERT_EQ(lines.size(), 3u) << read_file(out);
+  EXPECT_EQ(json::parse(lines[0])["status"], "ambiguous");
+  const json cut = json::parse(lines[1]);
+  EXPECT_EQ(cut["status"], "incomplete");
+  EXPECT_NE(cut["message"].get<std::string>().find(
+                "the memory limit was reached during stop 0 (not reported)"),
+            std::string::npos)
+      << lines[1];
+  EXPECT_EQ(json::parse(lines[2])["status"], "ambiguous");
+  const std::string one = scratch_path("wide.json");
+  write_file(one, wide.dump());
+  EXPECT_EQ(limited(opts + "--json " + one), 3) << read_file(err);
+  EXPECT_EQ(json::parse(read_file(out))["status"], "incomplete");
+  EXPECT_NE(read_file(err).find("incomplete: the memory limit was reached"), std::string::npos)
+      << read_file(err);
+  // Outside locate's steps: the command's message, exit 3, not "internal error".
+  EXPECT_EQ(limited("gdop --beacons 0,0,10,0,5,8 --model range --size 8000,8000 --out " +
+                    scratch_path("big.png")),
+            3);
+  EXPECT_NE(read_file(err).find("setloc: out of memory: "), std::string::npos) << read_file(err);
+}
+
 TEST(HostileJson, ANumberBeyondDoubleIsUnusableInputNotACrash) {
   // Found by fuzz_scene: nlohmann-json reports it as out_of_range, not parse_error.
   const auto r = run_setloc("locate -", "{\"beacons\": [[0.22E2222222222222212905]]}");

@@ -1,6 +1,7 @@
 // `setloc study3d` through the real command.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -50,6 +51,22 @@ TEST(Study3dCli, BadArgumentsExitTwo) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--stops: must be a whole number from 1 to 40, not '41'"), std::string::npos)
       << r.err;
+}
+
+// A CSV the disk cannot hold exits 2 naming it: the rows are buffered, so a small study's went
+// unwritten with exit 0 before the close was checked.
+TEST(Study3dCli, ACsvThatCannotBeWrittenExitsTwo) {
+  for (const char* file : {"scenes.csv", "summary.csv"}) {
+    const std::string dir = scratch_path(std::string("full_") + file);
+    std::filesystem::create_directories(dir);
+    std::filesystem::remove(dir + "/" + file);
+    std::filesystem::create_symlink("/dev/full", dir + "/" + file);
+    const auto r = run_setloc("study3d --out " + dir + " --scenes 2 --threads 1");
+    EXPECT_EQ(r.exit_code, 2) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(dir + "/" + file + ": cannot write: No space left on device"),
+              std::string::npos)
+        << r.err;
+  }
 }
 
 // Scenes a limit cut short are results marked incomplete: exit 3, as for locate.

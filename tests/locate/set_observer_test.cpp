@@ -9,6 +9,8 @@
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <stop_token>
+#include <thread>
 
 #include "locate_testing.hpp"
 #include "prediction.hpp"
@@ -214,26 +216,68 @@ TEST(SetObserver, AHugeOrInfiniteDeadlineIsNone) {
   }
 }
 
-// The deadline bounds the whole call, not only the pavings: with millions of boxes the
-// components and candidates built after the pavings took up to 2.4 times the deadline again.
-TEST(SetObserver, ADeadlineBoundsTheWholeCallOnAPavingOfMillionsOfBoxes) {
+// A scene whose paving at epsilon 0.01 holds millions of boxes: 3600-arcsecond bounds, range to
+// 10 km.
+Scene millions_of_boxes() {
   SimulatedScene sim = one_scene(1408, 2);
   sim.scene.azimuth_error_arcsec = sim.scene.elevation_error_arcsec = 3600.0;
   sim.scene.range_min = 0.001;
   sim.scene.range_max = 1e4;
+  return sim.scene;
+}
+
+// The deadline bounds the whole call, not only the pavings: with millions of boxes the
+// components and candidates built after the pavings took up to 2.4 times the deadline again.
+TEST(SetObserver, ADeadlineBoundsTheWholeCallOnAPavingOfMillionsOfBoxes) {
+  const Scene scene = millions_of_boxes();
   LocateOptions o = one_thread();
   o.epsilon = 0.01;
   o.method = PavingMethod::kBisect;
   o.max_boxes = 100'000'000;
   o.deadline_seconds = 0.4;
   const auto start = std::chrono::steady_clock::now();
-  const LocateResult r = locate(sim.scene, o);
+  const LocateResult r = locate(scene, o);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_EQ(r.status, LocateStatus::kIncomplete);
   EXPECT_GT(r.stats.boxes_evaluated, 100'000u) << "the pavings ran until the deadline";
   // A margin for a loaded machine; the call took 0.93 s for a 1 s deadline here, 2.5 s before.
   EXPECT_LT(seconds, 2.0 * o.deadline_seconds) << r.stats.boxes_evaluated << " boxes";
+}
+
+// A stop requested through LocateOptions::stop ends the run as the deadline does: requested before
+// the call, every paving stops at its first look (64 boxes); from another thread, a run that would
+// take minutes ends incomplete, with its reason, on either engine.
+TEST(SetObserver, AStopRequestEndsTheRunIncompleteWithItsReason) {
+  const Scene scene = millions_of_boxes();
+  LocateOptions o = one_thread();
+  o.epsilon = 0.01;
+  o.max_boxes = 100'000'000;
+  {
+    std::stop_source source;
+    source.request_stop();
+    o.stop = source.get_token();
+    const LocateResult r = locate(scene, o);
+    EXPECT_EQ(r.status, LocateStatus::kIncomplete);
+    EXPECT_EQ(r.message.rfind("a stop was requested", 0), 0u) << r.message;
+    EXPECT_LE(r.stats.boxes_evaluated, 6u * 64u);  // six associations, one look each
+  }
+  SiteOptions site;  // eight beacons: the many-beacon engine
+  site.bound_arcsec = 3600.0;
+  std::mt19937_64 rng(1409);
+  const Scene many = simulate_site(site, &rng).scene;
+  for (const Scene* s : {&scene, &many}) {
+    std::stop_source source;
+    o.stop = source.get_token();
+    std::thread stopper([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      source.request_stop();
+    });
+    const LocateResult r = locate(*s, o);
+    stopper.join();
+    EXPECT_EQ(r.status, LocateStatus::kIncomplete);
+    EXPECT_NE(r.message.find("a stop was requested"), std::string::npos) << r.message;
+  }
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <numbers>
 
 #include <cairo-pdf.h>
@@ -104,9 +105,27 @@ bool write_png_rows(std::FILE* f, int width, int height, bool grey, int level,
   return true;
 }
 
+constexpr int kMaxImageSide = 32767;  // pixman's, cairo's image backend's
+
+// An image surface of width x height pixels, or why none could be made: cairo's pixels are at
+// most 32767 a side (a picture of 85 stops and more is taller), and memory may run out.
+cairo_surface_t* image_surface(int width, int height, const std::string& what) {
+  cairo_surface_t* image = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
+  const cairo_status_t status = cairo_surface_status(image);
+  if (status == CAIRO_STATUS_SUCCESS) return image;
+  cairo_surface_destroy(image);
+  if (status == CAIRO_STATUS_NO_MEMORY) throw std::bad_alloc();
+  if (width > kMaxImageSide || height > kMaxImageSide) {
+    throw InvalidInput(what + ": " + std::to_string(width) + " x " + std::to_string(height) +
+                       " pixels, more than the " + std::to_string(kMaxImageSide) +
+                       " a side a raster image may have; write it as .svg or .pdf");
+  }
+  throw InvalidInput(what + ": " + cairo_status_to_string(status));
+}
+
 void write_png(cairo_surface_t* recording, int width, int height, const std::string& path,
                const PngOptions& o) {
-  cairo_surface_t* image = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
+  cairo_surface_t* image = image_surface(width, height, path + ": cannot write the PNG");
   cairo_t* cr = cairo_create(image);
   cairo_set_source_surface(cr, recording, 0.0, 0.0);
   cairo_paint(cr);
@@ -310,8 +329,7 @@ void Figure::arrow(double x0, double y0, double x1, double y1, const Stroke& s, 
 
 void Figure::raster(const Raster& image, const Rect& where) {
   if (image.width <= 0 || image.height <= 0) return;
-  cairo_surface_t* surface =
-      cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height);
+  cairo_surface_t* surface = image_surface(image.width, image.height, "an image in the figure");
   cairo_surface_flush(surface);
   unsigned char* data = cairo_image_surface_get_data(surface);
   const int stride = cairo_image_surface_get_stride(surface);
@@ -465,6 +483,13 @@ void Figure::write(const std::string& path, FigureFormat format, const PngOption
     write_png(state_->recording, static_cast<int>(std::ceil(width_)),
               static_cast<int>(std::ceil(height_)), path, png);
     return;
+  }
+  // cairo names no cause ("error while writing to output stream"): a file that cannot be made
+  // is named with the system's reason first.
+  if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
+    std::fclose(f);
+  } else {
+    throw InvalidInput(path + ": cannot write: " + std::strerror(errno));
   }
   cairo_surface_t* out = format == FigureFormat::kSvg
                              ? cairo_svg_surface_create(path.c_str(), width_, height_)

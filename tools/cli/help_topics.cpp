@@ -111,8 +111,9 @@ More: docs/cli.md, "setloc locate: output".
      setloc --version); for study3d also: the truth was missed
   2  unusable input or arguments: the message on standard error names the
      option, the file and line, or the JSON path, and what is wrong
-  3  a resource limit was hit (--max-boxes, --deadline): the results so far
-     are printed, with status "incomplete"
+  3  a resource limit was hit (--max-boxes, --deadline, or memory under an
+     address-space limit): the results so far are printed, with status
+     "incomplete"
 
 More: docs/cli.md, "Exit codes".
 )"},

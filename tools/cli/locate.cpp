@@ -11,6 +11,7 @@
 #include <cstring>
 #include <deque>
 #include <memory>
+#include <new>
 #include <optional>
 #include <string>
 #include <utility>
@@ -183,6 +184,13 @@ struct Outcome {
   bool picture_failed = false;        // the result stands; the command then exits 2
 };
 
+// The JSON text of a result. A message may quote a scene's bytes that are not UTF-8 (a parse
+// error names the byte it stopped at): they are written as U+FFFD, not thrown on, so that the
+// scene still gets its line.
+std::string dump_json(const json& j, int indent) {
+  return j.dump(indent, ' ', false, json::error_handler_t::replace);
+}
+
 Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
                    const std::string& where) {
   Outcome out;
@@ -204,6 +212,9 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
       } catch (const InvalidInput& e) {
         out.messages.push_back(where + e.what());
         out.picture_failed = true;
+      } catch (const std::bad_alloc&) {
+        out.messages.push_back(where + options.picture + ": cannot draw: out of memory");
+        out.picture_failed = true;
       }
     }
     if (r.status == LocateStatus::kIncomplete) {
@@ -216,6 +227,14 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     out.exit_code = kExitBadInput;
     out.messages.push_back(where + e.what());
     out.result = {{"status", "invalid"}, {"error", where + e.what()}};
+  } catch (const std::bad_alloc&) {
+    // Outside the engine's own steps (which report the stops done): reading the scene or writing
+    // the result. The scene gets its line, incomplete, and the batch goes on.
+    out = Outcome{};
+    out.exit_code = kExitIncomplete;
+    const std::string why = "incomplete: out of memory; nothing may be concluded";
+    out.messages.push_back(where + why);
+    out.result = {{"status", "incomplete"}, {"message", why}, {"stops", json::array()}};
   }
   return out;
 }
@@ -270,12 +289,12 @@ int run_text(const LocateCommandOptions& options, const std::string& text,
   Outcome o = solve_text(text, options, name + ": ");
   print_messages(o);
   if (o.exit_code == kExitBadInput) return kExitBadInput;  // nothing to print but the message
-  if (where.summary_on_stdout) {
+  if (where.summary_on_stdout && o.located) {
     write_text(locate_summary(*o.located), stdout);
     write_text(bounds_line(o.result), stdout);
   }
   if (where.json_on_stdout || !options.output.empty()) {
-    write_text((options.compact ? o.result.dump() : o.result.dump(2)) + "\n", sink.get());
+    write_text(dump_json(o.result, options.compact ? -1 : 2) + "\n", sink.get());
   }
   sink.close();
   return o.picture_failed ? kExitBadInput : o.exit_code;
@@ -360,6 +379,8 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
           l->number = next++;
           rest.remove_prefix(nl + 1);
           if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
+          // A line that came whole in a chunk is held to the same limit as one cut from it.
+          if (l->text.size() > kMaxLineBytes) l->text = "\x01";
           if (held.empty() && !is_blank(l->text)) return l.release();
           held.push_back(std::move(l));  // passed on at the next line with text
         }
@@ -380,7 +401,7 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
       }) & tbb::make_filter<Line*, void>(tbb::filter_mode::serial_in_order, [&](Line* l) {
         std::unique_ptr<Line> owned(l);
         print_messages(owned->outcome);
-        write_text(owned->outcome.result.dump() + "\n", out);
+        write_text(dump_json(owned->outcome.result, -1) + "\n", out);
         if (std::ferror(out) != 0) write_failed = true;
         exit_code = worst(exit_code, owned->outcome.exit_code);
         ++done;

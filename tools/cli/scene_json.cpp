@@ -258,9 +258,15 @@ json parse_json_text(std::string_view text) {
   } catch (const json::parse_error& e) {
     // e.byte is 1-based; name the line and column as well.
     const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    // "[json.exception.parse_error.101] parse error at line 1, column 14: syntax error ...":
+    // the place is ours already, the reason is what follows it.
     std::string what = e.what();
-    const auto pos = what.find("error: ");
-    if (pos != std::string::npos) what = what.substr(pos + 7);
+    if (const auto at_place = what.find("parse error at "); at_place != std::string::npos) {
+      if (const auto colon = what.find(": ", at_place); colon != std::string::npos)
+        what = what.substr(colon + 2);
+    } else if (const auto pos = what.find("error: "); pos != std::string::npos) {
+      what = what.substr(pos + 7);
+    }
     throw InvalidInput(place(text, at) + ": invalid JSON: " + what);
   } catch (const json::exception& e) {
     // out_of_range for a number beyond double (found by fuzz_scene), and the like.

@@ -5,10 +5,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -165,7 +167,8 @@ int run_study3d(const Study3dOptions& o) {
       gdop.push_back(r.gdop);
     }
   }
-  if (!csv) throw InvalidInput(scenes_path + ": cannot write");
+  csv.close();  // the buffered rows are written here: a full disk shows only now
+  if (!csv) throw InvalidInput(scenes_path + ": cannot write: " + std::strerror(errno));
   std::vector<double> candd(cand.begin(), cand.end());
   const std::string summary_path = o.out_dir + "/summary.csv";
   std::ofstream sum(summary_path);
@@ -176,18 +179,25 @@ int run_study3d(const Study3dOptions& o) {
       << *std::max_element(cand.begin(), cand.end()) << ',' << quantile(stops_to_one, 0.5) << ','
       << quantile(err, 0.5) << ',' << quantile(err, 0.95) << ',' << quantile(ms, 0.5) << ','
       << quantile(ms, 0.95) << ',' << *std::max_element(ms.begin(), ms.end()) << '\n';
-  if (!sum) throw InvalidInput(summary_path + ": cannot write");
+  sum.close();
+  if (!sum) throw InvalidInput(summary_path + ": cannot write: " + std::strerror(errno));
   write_bar_chart(cand, "Candidates at the first stop", "candidates",
                   o.out_dir + "/candidates.png");
   write_bar_chart(stops_hist, "Moves until one candidate remains", "one-metre moves",
                   o.out_dir + "/stops.png");
   write_scatter(gdop, err, "Pose error against GDOP", "GDOP = 1 / smallest singular value of dg/dr",
                 "position error (m)", o.out_dir + "/error_vs_gdop.png");
+  // The medians over unique scenes: none when no scene became unique.
+  char moves[32] = "-", error[32] = "-";
+  if (unique > 0) {
+    std::snprintf(moves, sizeof moves, "%.0f", quantile(stops_to_one, 0.5));
+    std::snprintf(error, sizeof error, "%.4f m", quantile(err, 0.5));
+  }
   std::printf(
       "scenes %zu, truth contained in %d (%.1f%%), unique %d, median candidates at stop 0 %.0f, "
-      "median moves to one %.0f, median pose error %.4f m, median %.2f ms\n",
-      rows.size(), covered, 100.0 * covered / rows.size(), unique, quantile(candd, 0.5),
-      quantile(stops_to_one, 0.5), quantile(err, 0.5), quantile(ms, 0.5));
+      "median moves to one %s, median pose error %s, median %.2f ms\n",
+      rows.size(), covered, 100.0 * covered / rows.size(), unique, quantile(candd, 0.5), moves,
+      error, quantile(ms, 0.5));
   if (covered != static_cast<int>(rows.size())) {
     std::fprintf(stderr,
                  "setloc study3d: internal error: the truth was missed in %zu scenes (see %s)\n",

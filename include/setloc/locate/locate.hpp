@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,12 @@ struct LocateOptions {
   std::size_t max_boxes = 1'000'000;  // boxes evaluated, whole run; beyond: incomplete
   double deadline_seconds = 120.0;    // whole run (pavings stop at 0.6 of it); beyond: incomplete
                                       // (1e9 or more: none)
-  bool all_stops = false;             // go on after a unique candidate
-  bool keep_boxes = false;            // return each candidate's boxes (pictures)
-  CovarianceOptions covariance;       // the angle and beacon sigmas of each pose's covariance
+  // A stop requested through its std::stop_source (another thread, a signal's flag) ends the run
+  // as the deadline does: incomplete, "a stop was requested". Default: none can be.
+  std::stop_token stop;
+  bool all_stops = false;        // go on after a unique candidate
+  bool keep_boxes = false;       // return each candidate's boxes (pictures)
+  CovarianceOptions covariance;  // the angle and beacon sigmas of each pose's covariance
 
   // Empty when valid; else what is wrong ("epsilon: must be > 0").
   std::string invalid_reason() const;

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,9 @@ struct PaverOptions {
   // Boxes contracted and tested, whole run; beyond, incomplete.
   std::uint64_t max_evaluations = std::numeric_limits<std::uint64_t>::max();
   Clock::time_point deadline = Clock::time_point::max();
+  // A stop requested through its std::stop_source ends the run as the deadline does (looked at
+  // as often: every 64 boxes a thread takes). Default: none can be.
+  std::stop_token stop;
   int threads = 1;  // 0: every core TBB offers; at most kMaxThreads
   // Where a cell is cut in its dimension: lo + ratio (hi - lo). 1/2 is the paper's halving.
   double bisection_ratio = 0.5;

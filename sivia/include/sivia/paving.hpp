@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -28,6 +29,7 @@ enum class Termination : std::uint8_t {
   kBoxLimit,         // PaverOptions::max_boxes reached
   kEvaluationLimit,  // PaverOptions::max_evaluations reached
   kDeadline,         // PaverOptions::deadline passed
+  kStopRequested,    // PaverOptions::stop: a stop was requested
 };
 
 inline const char* to_string(Termination t) {
@@ -40,8 +42,16 @@ inline const char* to_string(Termination t) {
       return "evaluation limit";
     case Termination::kDeadline:
       return "deadline";
+    case Termination::kStopRequested:
+      return "stop request";
   }
   return "?";
+}
+
+// Why a run ended short, as a clause: "the deadline was reached", "a stop was requested".
+inline std::string why_incomplete(Termination t) {
+  if (t == Termination::kStopRequested) return "a stop was requested";
+  return std::string("the ") + to_string(t) + " was reached";
 }
 
 struct PaverStats {

@@ -276,6 +276,10 @@ class PaverRun {
           request_stop(Termination::kDeadline);
           continue;
         }
+        if (o_.stop.stop_requested()) {
+          request_stop(Termination::kStopRequested);
+          continue;
+        }
         if (group != nullptr && w.stack.size() >= 2 &&
             queued_.load(std::memory_order_relaxed) < 2 * threads_)
           spawn(w, group, task);
