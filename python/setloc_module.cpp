@@ -3,13 +3,18 @@
 // the planar batch solvers over an (n, 3) array of bearings. Bad input raises ValueError whose
 // message starts with the JSON path (or the argument) of the problem.
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <limits>
 #include <optional>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <stop_token>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +27,7 @@
 #include "setloc/planar/bearings_check.hpp"
 #include "setloc/planar/fix.hpp"
 #include "setloc/version.hpp"
+#include "sivia/paver.hpp"
 
 namespace py = pybind11;
 using nlohmann::json;
@@ -88,8 +94,49 @@ json to_json(const py::handle& v, const std::string& path, int depth = 0) {
       "expected a JSON value, got a Python " + std::string(py::str(v.get_type().attr("__name__"))));
 }
 
-py::object locate(const py::object& scene, std::optional<double> epsilon, const std::string& method,
-                  bool all_stops, std::size_t max_boxes, double deadline_seconds, int threads) {
+// An option's value as a double or a whole number: a TypeError naming the option for another type
+// (pybind11's own names no argument and repeats the scene), a ValueError for one out of range.
+std::string type_name(const py::handle& v) { return py::str(v.get_type().attr("__name__")); }
+
+double number_option(const py::handle& v, const std::string& name) {
+  if (py::isinstance<py::bool_>(v) || py::isinstance<py::str>(v) || !py::hasattr(v, "__float__"))
+    throw py::type_error(name + ": expected a number, got a Python " + type_name(v));
+  return v.cast<double>();
+}
+
+long long whole_option(const py::handle& v, const std::string& name, long long lo, long long hi) {
+  // int, or what has __index__ (numpy's integers); not bool, not float.
+  if (py::isinstance<py::bool_>(v) || PyIndex_Check(v.ptr()) == 0)
+    throw py::type_error(name + ": expected a whole number, got a Python " + type_name(v));
+  const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
+  if (!index) throw py::error_already_set();
+  int overflow = 0;
+  const long long n = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || n < lo || n > hi) {
+    throw setloc::InvalidInput(name, "must be a whole number from " + std::to_string(lo) + " to " +
+                                         std::to_string(hi) + ", not " + std::string(py::str(v)));
+  }
+  return n;
+}
+
+// The names the command takes in any case ("Bisect"), as the command does.
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  return s;
+}
+
+py::object locate(const py::object& scene, const py::object& epsilon_in,
+                  const std::string& method_in, bool all_stops, const py::object& max_boxes_in,
+                  const py::object& deadline_in, const py::object& threads_in) {
+  const std::optional<double> epsilon =
+      epsilon_in.is_none() ? std::nullopt
+                           : std::optional<double>(number_option(epsilon_in, "epsilon"));
+  const auto max_boxes = static_cast<std::size_t>(
+      whole_option(max_boxes_in, "max_boxes", 1, std::numeric_limits<long long>::max()));
+  const double deadline_seconds = number_option(deadline_in, "deadline_seconds");
+  const int threads =
+      static_cast<int>(whole_option(threads_in, "threads", 0, setloc::sivia::kMaxThreads));
+  const std::string method = lower(method_in);
   const json j = py::isinstance<py::str>(scene)
                      ? setloc::cli::parse_json_text(utf8(scene, "scene", "the JSON text"))
                      : to_json(scene, "");
@@ -112,18 +159,62 @@ py::object locate(const py::object& scene, std::optional<double> epsilon, const 
   options.max_boxes = max_boxes;
   options.deadline_seconds = deadline_seconds;
   options.threads = threads;
+  // The run goes on a thread of its own while this one, taking the GIL every 50 ms, looks for a
+  // signal: Python runs its handlers only then, so Ctrl-C waited for the whole call (up to the
+  // deadline) before. A handler that raises (KeyboardInterrupt) asks the run to stop, and its
+  // exception is raised once the run has.
+  std::stop_source stop;
+  options.stop = stop.get_token();
   std::string text;
+  std::exception_ptr failed;
+  bool interrupted = false;
   {
     py::gil_scoped_release release;
-    text = setloc::cli::result_to_json(in.scene, setloc::locate(in.scene, options)).dump();
+    std::promise<void> done;
+    std::future<void> finished = done.get_future();
+    std::thread run([&] {
+      try {
+        text = setloc::cli::result_to_json(in.scene, setloc::locate(in.scene, options)).dump();
+      } catch (...) {
+        failed = std::current_exception();
+      }
+      done.set_value();
+    });
+    while (finished.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
+      if (interrupted) continue;
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        interrupted = true;  // the exception stays set until the run has stopped
+        stop.request_stop();
+      }
+    }
+    run.join();
   }
+  if (interrupted) throw py::error_already_set();
+  if (failed) std::rethrow_exception(failed);
   return py::module_::import("json").attr("loads")(text);
 }
 
 constexpr double kStatusOk = 0.0, kStatusSingular = 1.0, kStatusInvalid = 2.0;
 
+// Numbers only: numpy's cast would take booleans, complex numbers (dropping the imaginary part)
+// and numeric strings silently.
+// Text is left to the caller's own message where it has one (the beacons' shape).
+void require_numbers(const py::object& in, const std::string& name, bool text_too) {
+  const py::array a = py::module_::import("numpy").attr("asarray")(in);
+  const char kind = a.dtype().kind();
+  const bool text = kind == 'U' || kind == 'S';
+  if (kind == 'b' || kind == 'c' || kind == 'M' || kind == 'm' || kind == 'V' ||
+      (text && text_too)) {
+    throw setloc::InvalidInput(
+        name, "expected numbers, got an array of " + std::string(py::str(a.dtype())));
+  }
+}
+
 py::array_t<double> triangulate(const py::object& beacons_in, const py::object& bearings_in,
-                                const std::string& method, const std::string& inconsistent) {
+                                const std::string& method_in, const std::string& inconsistent_in) {
+  require_numbers(beacons_in, "beacons", false);
+  require_numbers(bearings_in, "bearings", true);
   // A flat sequence of 6 numbers or 3 rows of x, y; not [[X1, X2, X3], [Y1, Y2, Y3]].
   const auto beacons_array =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(beacons_in);
@@ -151,10 +242,16 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
   const auto bearings =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(bearings_in);
   if (!bearings || bearings.ndim() != 2 || bearings.shape(1) != 3) {
+    // An (n, 3) array that could not be copied as float64: memory, for a huge broadcast view.
+    const py::array given = py::module_::import("numpy").attr("asarray")(bearings_in);
+    if (!bearings && given.ndim() == 2 && given.shape(1) == 3)
+      throw setloc::InvalidInput("bearings", "cannot be copied as a C-contiguous float64 array (" +
+                                                 std::to_string(given.shape(0)) + " rows)");
     throw setloc::InvalidInput("bearings",
                                "expected an (n, 3) array of lambda1, lambda2, "
                                "lambda3 in degrees");
   }
+  const std::string method = lower(method_in), inconsistent = lower(inconsistent_in);
   setloc::cli::PlanarMethod m = setloc::cli::PlanarMethod::kGgt;
   if (method == "total") {
     m = setloc::cli::PlanarMethod::kTotal;
@@ -224,7 +321,7 @@ PYBIND11_MODULE(setloc, m) {
   });
   m.def("locate", &locate, py::arg("scene"), py::kw_only(), py::arg("epsilon") = py::none(),
         py::arg("method") = "contract", py::arg("all_stops") = false,
-        py::arg("max_boxes") = std::size_t{1'000'000}, py::arg("deadline_seconds") = 120.0,
+        py::arg("max_boxes") = 1'000'000, py::arg("deadline_seconds") = 120.0,
         py::arg("threads") = 0,
         R"(Every pose consistent with a scene (a dict or JSON text, docs/cli.md "Scene").
 
@@ -232,8 +329,13 @@ Returns the same content as `setloc locate`'s JSON, as Python objects: "status",
 "stops" (candidates with their guaranteed boxes), "stats" and, when the status is
 "unique", "pose" with "covariance", "covariance_from" and "ros" (position,
 orientation_xyzw, 36 covariance numbers in geometry_msgs/PoseWithCovariance order).
-An "incomplete" result (a limit was hit) is returned, not raised.
-Raises ValueError, its message starting with the JSON path, for unusable input.)");
+epsilon (metres; default the scene's or 0.1), method "contract" or "bisect" (any case),
+all_stops, max_boxes (>= 1), deadline_seconds (> 0), threads (0: all cores, at most 1024):
+as the command's options.
+An "incomplete" result (a limit was hit) is returned, not raised. Ctrl-C (SIGINT) stops the
+run within about a second and raises KeyboardInterrupt.
+Raises ValueError, its message starting with the JSON path or the argument, for unusable input
+or option values; TypeError for an option of the wrong type or an unknown keyword.)");
   m.def("triangulate", &triangulate, py::arg("beacons"), py::arg("bearings"), py::kw_only(),
         py::arg("method") = "ggt", py::arg("inconsistent") = "ok",
         R"(Planar three-beacon fixes, one per row, as `setloc triangulate` computes them.
@@ -247,7 +349,8 @@ Returns an (n, 4) float64 array x, y, theta, status: theta in degrees in (-180, 
 status STATUS_OK (0), STATUS_SINGULAR (1) or STATUS_INVALID (2: a non-finite bearing, or
 with inconsistent="invalid" bearings that no pose gives), as the command marks its rows ok,
 singular, invalid; x, y, theta are NaN unless the status is STATUS_OK.
-Raises ValueError for beacons of another shape and for beacons the command's --beacons
+Names are taken in any case. Raises ValueError for beacons of another shape, for values that
+are not numbers (booleans, complex numbers, strings), and for beacons the command's --beacons
 rejects (not finite, coincident or nearly, too close together or too far apart).)");
   m.attr("STATUS_OK") = kStatusOk;
   m.attr("STATUS_SINGULAR") = kStatusSingular;

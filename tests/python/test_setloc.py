@@ -324,5 +324,70 @@ class TriangulateIsTheCommandVectorised(unittest.TestCase):
             setloc.triangulate(self.BEACONS, np.zeros((4, 3)), method="best")
 
 
+
+class LocateOptionsAndInterrupts(unittest.TestCase):
+    SCENE = read_scene("paper001_scene.json")
+
+    @staticmethod
+    def long_scene():
+        """A scene whose paving at epsilon 2e-4 takes minutes: 3600-arcsecond bounds, range to 10 km."""
+        scene = json.loads(read_scene("paper001_stop0.json"))
+        scene["angle_error_arcsec"] = {"azimuth": 3600, "elevation": 3600}
+        scene["range"] = [0.001, 10000]
+        return scene
+
+    def test_ctrl_c_stops_a_long_run_and_raises_keyboard_interrupt(self):
+        # Before, the call ran to its end (up to the deadline) and only then raised.
+        import signal
+        import threading
+        import time
+        timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+        start = time.monotonic()
+        timer.start()
+        with self.assertRaises(KeyboardInterrupt):
+            setloc.locate(self.long_scene(), epsilon=2e-4, max_boxes=10**9,
+                          deadline_seconds=60, threads=1)
+        timer.join()
+        self.assertLess(time.monotonic() - start, 30)  # the deadline was 60 s
+        # The module is usable after it.
+        self.assertEqual(setloc.locate(self.SCENE)["status"], "unique")
+
+    def test_options_of_the_wrong_type_or_range_name_themselves(self):
+        for kwargs, error, pattern in [
+                ({"max_boxes": -1}, ValueError, r"^max_boxes: must be a whole number from 1 to "),
+                ({"max_boxes": 0}, ValueError, r"^max_boxes: "),
+                ({"threads": 2**40}, ValueError, r"^threads: must be a whole number from 0 to 1024"),
+                ({"threads": 2**70}, ValueError, r"^threads: "),
+                ({"max_boxes": 1e6}, TypeError, r"^max_boxes: expected a whole number, got a Python float"),
+                ({"threads": True}, TypeError, r"^threads: expected a whole number, got a Python bool"),
+                ({"epsilon": "0.1"}, TypeError, r"^epsilon: expected a number, got a Python str"),
+                ({"deadline_seconds": None}, TypeError, r"^deadline_seconds: "),
+                ({"epsilon": 0.0}, ValueError, r"epsilon"),
+                ({"method": "fastest"}, ValueError, r"^method: expected contract or bisect")]:
+            with self.subTest(**{k: repr(v) for k, v in kwargs.items()}):
+                with self.assertRaisesRegex(error, pattern):
+                    setloc.locate(self.SCENE, **kwargs)
+
+    def test_numpy_scalars_and_names_in_any_case_are_taken(self):
+        reference = without_times(setloc.locate(self.SCENE, method="bisect"))
+        result = setloc.locate(self.SCENE, method="Bisect", max_boxes=np.int64(10**6),
+                               epsilon=np.float64(0.1), threads=np.int32(1))
+        self.assertEqual(without_times(result), reference)
+        fixes = setloc.triangulate([0, 0, 30, 0, 15, 20], [[198.66, 330.91, 37.995]],
+                                   method="GGT", inconsistent="Invalid")
+        self.assertEqual(fixes[0][3], setloc.STATUS_OK)
+
+    def test_bearings_that_are_not_numbers_are_refused(self):
+        beacons = [0, 0, 30, 0, 15, 20]
+        for bad in ([[True, False, True]], np.array([[1 + 2j, 3, 4]]), [["1", "2", "3"]]):
+            with self.subTest(bearings=repr(bad)):
+                with self.assertRaisesRegex(ValueError, r"^bearings: expected numbers, got an array of "):
+                    setloc.triangulate(beacons, bad)
+        with self.assertRaisesRegex(ValueError, r"^beacons: expected numbers"):
+            setloc.triangulate([True] * 6, [[10.0, 100.0, 200.0]])
+        # None is a missing value, as an empty field in the command's CSV: an invalid row.
+        self.assertEqual(setloc.triangulate(beacons, [[10.0, 100.0, None]])[0][3],
+                         setloc.STATUS_INVALID)
+
 if __name__ == "__main__":
     unittest.main()
