@@ -161,6 +161,24 @@ TEST(Figures, APngTooTallForARasterIsRefusedAndTheResultStands) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["stops"].size(), 85u);
 }
 
+// A paving of hundreds of thousands of boxes is drawn as pixels: the SVG stays small (a vector
+// drawing of a million boxes was 335 MB and took 3.8 GB of memory).
+TEST(Figures, APictureOfHundredsOfThousandsOfBoxesStaysSmall) {
+  nlohmann::json scene = nlohmann::json::parse(
+      read_file(std::string(SETLOC_SOURCE_DIR) + "/examples/paper001_stop0.json"));
+  scene["angle_error_arcsec"] = {{"azimuth", 36000}, {"elevation", 36000}};
+  const std::string path = scratch_path("wide.json"), svg = scratch_path("wide.svg");
+  write_file(path, scene.dump());
+  const auto r =
+      run_setloc("locate --threads 1 --epsilon 0.02 --json --picture " + svg + " " + path);
+  ASSERT_EQ(r.exit_code, 3) << r.err;  // the box limit
+  const nlohmann::json out = nlohmann::json::parse(r.out);
+  EXPECT_GT(out["stats"]["boxes_evaluated"].get<double>(), 500'000.0);
+  const std::string drawn = read_file(svg);
+  EXPECT_LT(drawn.size(), 2'000'000u);
+  EXPECT_NE(drawn.find("<image"), std::string::npos) << "the boxes as pixels";
+}
+
 TEST(Figures, TheLocatePictureHasItsSizeATitleTheBeaconsThePathAndTheBoxes) {
   const std::string png = scratch_path("run.png");
   ASSERT_EQ(run_setloc("locate --json --picture " + png + " " + kScene).exit_code, 0);

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "cli/locate_summary.hpp"
@@ -179,6 +181,41 @@ std::array<int, 3> row_base(const StopResult& stop, const std::vector<const Cand
   return stop.candidates.empty() ? std::array<int, 3>{0, 1, 2} : stop.candidates[0].base_beacons;
 }
 
+// Beyond this many boxes in one panel they are drawn as pixels, not as rectangles: a vector
+// picture of a million boxes took gigabytes of memory and half a minute.
+constexpr std::size_t kMaxDrawnBoxes = 20'000;
+
+// The boxes of `lists` (one per candidate, in its colour) on distances a and b as pixels, two per
+// point of the panel: each box fills every pixel it touches, in its colour at the rectangles'
+// opacity over white.
+void draw_boxes_as_pixels(
+    const Plot& p, const Range& su, const Range& sv,
+    const std::vector<std::pair<std::size_t, const std::vector<DistanceBox>*>>& lists, int a,
+    int b) {
+  const int w = static_cast<int>(2.0 * p.area().w), h = static_cast<int>(2.0 * p.area().h);
+  if (w <= 0 || h <= 0 || !(su.hi > su.lo) || !(sv.hi > sv.lo)) return;
+  Raster image(w, h);
+  const auto column = [&](double u) { return (u - su.lo) / (su.hi - su.lo) * w; };
+  const auto row = [&](double v) { return (sv.hi - v) / (sv.hi - sv.lo) * h; };
+  const auto clamp = [](double x, int n) {
+    return static_cast<int>(std::clamp(std::floor(x), 0.0, static_cast<double>(n - 1)));
+  };
+  for (const auto& [ci, list] : lists) {
+    const Colour c = palette(ci);
+    const auto blend = [](double x) { return static_cast<std::uint8_t>(255.0 * (0.6 * x + 0.4)); };
+    const std::uint8_t r = blend(c.r), g = blend(c.g), bl = blend(c.b);
+    for (const DistanceBox& box : *list) {
+      if (box[a].hi() < su.lo || box[a].lo() > su.hi || box[b].hi() < sv.lo || box[b].lo() > sv.hi)
+        continue;
+      const int x0 = clamp(column(box[a].lo()), w), x1 = clamp(column(box[a].hi()), w);
+      const int y0 = clamp(row(box[b].hi()), h), y1 = clamp(row(box[b].lo()), h);
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) image.set(x, y, r, g, bl);
+    }
+  }
+  p.raster(image, su.lo, su.hi, sv.lo, sv.hi);
+}
+
 // One row of a stop: the subpaving on each pair of distances, coloured by candidate. With
 // `base` (many beacons), the distances to those beacons: the boxes of the candidates paved on
 // them, the hull of the others' distances to them dashed.
@@ -205,12 +242,27 @@ void draw_stop_row(Figure& f, const StopResult& stop, std::size_t index, double 
     const auto [su, sv] = square(u, v, 0.12, 1.0);
     const Rect area{kMargin + q * (kPanel + kColumnGap), y0, kPanel, kPanel};
     const Plot p = f.plot(area, {su.lo, su.hi, title(a)}, {sv.lo, sv.hi, title(b)});
+    std::size_t boxes = 0;
+    std::vector<std::pair<std::size_t, const std::vector<DistanceBox>*>> lists;
+    for (std::size_t ci = 0; ci < stop.candidates.size(); ++ci) {
+      const Candidate& c = stop.candidates[ci];
+      if (!on_base(c) || distance(c, a).is_empty() || distance(c, b).is_empty()) continue;
+      boxes += c.box_list.size();
+      lists.emplace_back(ci, &c.box_list);
+    }
+    const bool as_pixels = boxes > kMaxDrawnBoxes;
+    if (as_pixels) draw_boxes_as_pixels(p, su, sv, lists, a, b);
     for (std::size_t ci = 0; ci < stop.candidates.size(); ++ci) {
       const Candidate& c = stop.candidates[ci];
       const Interval du = distance(c, a), dv = distance(c, b);
       if (du.is_empty() || dv.is_empty()) continue;
       if (on_base(c)) {
-        for (const DistanceBox& box : c.box_list) {
+        if (as_pixels) {
+          // The candidate's hull outlined: its boxes are pixels, under the rings.
+          p.box(du.lo(), du.hi(), dv.lo(), dv.hi(), kNone, {palette(ci), 0.8});
+        }
+        static const std::vector<DistanceBox> kNoBoxes;
+        for (const DistanceBox& box : as_pixels ? kNoBoxes : c.box_list) {
           p.box(box[a].lo(), box[a].hi(), box[b].lo(), box[b].hi(), palette(ci).alpha(0.6),
                 {palette(ci), 0.3});
         }
