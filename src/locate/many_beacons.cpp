@@ -483,7 +483,10 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                 stored += extensions.size();
                 if (stored > std::min<std::size_t>(options.max_boxes, kMaxStoredBoxes)) {
                   out.incomplete = true;
-                  out.why = "the box limit was reached (boxes kept with their matchings)";
+                  out.why =
+                      "the limit on boxes kept with their matchings (" +
+                      std::to_string(std::min<std::size_t>(options.max_boxes, kMaxStoredBoxes)) +
+                      ") was reached";
                   break;
                 }
                 for (const auto& sigma : extensions) {
@@ -544,7 +547,9 @@ Prediction predict_sensor(const Scene& scene, const Candidate& c, const Interval
       continue;
     }
     // Else by the triangle inequality from the base beacons' distances, which are bounded:
-    // |r_k - r_i| <= |B_k - B_i| + the beacons' errors, then the move.
+    // |r_k - r_i| <= |B_k - B_i| + the beacons' errors, then the move. The distances over
+    // every part of the candidate, not the base part's r_hull alone: the truth may lie in a part
+    // paved on another base triple.
     Interval r(0.0, detail::kInf);
     for (int i = 0; i < 3; ++i) {
       const int bi = c.base_beacons[i];
@@ -553,7 +558,8 @@ Prediction predict_sensor(const Scene& scene, const Candidate& c, const Interval
       const Interval d = sqrt(squared_norm(IVector3(decimal_vector(scene.beacons[k]) -
                                                     decimal_vector(scene.beacons[bi])))) +
                          Interval(0.0, 2.0 * e.hi());
-      const Interval ri = c.r_hull[i];
+      const Interval ri = c.distances[static_cast<std::size_t>(bi)];
+      if (!(ri.lo() <= ri.hi()) || !(ri.hi() < detail::kInf)) continue;  // empty, NaN, unbounded
       const double hi = (Interval(ri.hi()) + d.hi() + move.hi()).hi();
       const double lo = (Interval(ri.lo()) - d.hi() - move.hi()).lo();
       r = intersect(r, Interval(std::max(0.0, lo), hi));
