@@ -102,7 +102,7 @@ geometry_msgs/PoseWithCovariance); each candidate's "pose" has the same.
 The boxes are the guarantee; the covariance is a linearisation (docs/handoff.md).
 Messages and warnings go to standard error.
 
-More: docs/cli.md, "setloc locate: output".
+More: docs/cli.md, "setloc locate", "Output".
 )"},
     {"exit-codes", "what the exit status of every subcommand means",
      R"(Exit status of every subcommand:
