@@ -138,6 +138,22 @@ TEST(Figures, APictureThatCannotBeWrittenLosesNoResult) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "unique");
 }
 
+// A picture the disk cannot hold names the system's reason in every format (cairo's own words
+// for SVG and PDF, "error while writing to output stream", and libpng's "Write Error" named none),
+// and the result stands.
+TEST(Figures, APictureTheDiskCannotHoldNamesTheReason) {
+  for (const char* ext : {"svg", "pdf", "png"}) {
+    const std::string path = scratch_path(std::string("full.") + ext);
+    std::filesystem::remove(path);
+    std::filesystem::create_symlink("/dev/full", path);
+    const auto r = run_setloc("locate --threads 1 --json --picture " + path + " " + kScene);
+    EXPECT_EQ(r.exit_code, 2) << ext << ": " << r.err;
+    EXPECT_NE(r.err.find(path + ": cannot write: No space left on device"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "unique") << ext;
+  }
+}
+
 // A PNG taller than cairo's 32767 pixels (85 stops and more, 380 a stop row) crashed the command
 // (a null image); it is now a picture that cannot be written, and the result stands.
 TEST(Figures, APngTooTallForARasterIsRefusedAndTheResultStands) {

@@ -155,8 +155,12 @@ void write_png(cairo_surface_t* recording, int width, int height, const std::str
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw InvalidInput(path + ": cannot write: " + std::strerror(errno));
   PngError error;
+  errno = 0;
   const bool ok = write_png_rows(f, width, height, o.grey, o.compression, rows, &error);
+  const int write_errno = errno;  // libpng's "Write Error" names no cause; fwrite's errno does
   const bool closed = std::fclose(f) == 0;
+  if (!ok && write_errno != 0)
+    throw InvalidInput(path + ": cannot write: " + std::strerror(write_errno));
   if (!ok) throw InvalidInput(path + ": cannot write the PNG: " + error.message);
   if (!closed) throw InvalidInput(path + ": cannot write: " + std::strerror(errno));
 }
@@ -484,16 +488,23 @@ void Figure::write(const std::string& path, FigureFormat format, const PngOption
               static_cast<int>(std::ceil(height_)), path, png);
     return;
   }
-  // cairo names no cause ("error while writing to output stream"): a file that cannot be made
-  // is named with the system's reason first.
-  if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
-    std::fclose(f);
-  } else {
-    throw InvalidInput(path + ": cannot write: " + std::strerror(errno));
-  }
+  // One stream of our own, so that a file that cannot be made or written is named with the
+  // system's reason (cairo's own says "error while writing to output stream").
+  std::FILE* const f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) throw InvalidInput(path + ": cannot write: " + std::strerror(errno));
+  struct Stream {
+    std::FILE* file;
+    int error = 0;  // errno of the first failed write
+  } stream{f};
+  const cairo_write_func_t put = [](void* closure, const unsigned char* data, unsigned int n) {
+    auto* s = static_cast<Stream*>(closure);
+    errno = 0;
+    if (s->error == 0 && std::fwrite(data, 1, n, s->file) != n) s->error = errno != 0 ? errno : EIO;
+    return s->error == 0 ? CAIRO_STATUS_SUCCESS : CAIRO_STATUS_WRITE_ERROR;
+  };
   cairo_surface_t* out = format == FigureFormat::kSvg
-                             ? cairo_svg_surface_create(path.c_str(), width_, height_)
-                             : cairo_pdf_surface_create(path.c_str(), width_, height_);
+                             ? cairo_svg_surface_create_for_stream(put, &stream, width_, height_)
+                             : cairo_pdf_surface_create_for_stream(put, &stream, width_, height_);
   cairo_t* cr = cairo_create(out);
   cairo_set_source_surface(cr, state_->recording, 0.0, 0.0);
   cairo_paint(cr);
@@ -501,6 +512,13 @@ void Figure::write(const std::string& path, FigureFormat format, const PngOption
   cairo_surface_finish(out);
   const cairo_status_t status = cairo_surface_status(out);
   cairo_surface_destroy(out);
+  errno = 0;
+  if (stream.error == 0 && (std::fflush(f) != 0 || std::ferror(f) != 0))
+    stream.error = errno != 0 ? errno : EIO;
+  errno = 0;
+  if (std::fclose(f) != 0 && stream.error == 0) stream.error = errno != 0 ? errno : EIO;
+  if (stream.error != 0)
+    throw InvalidInput(path + ": cannot write: " + std::strerror(stream.error));
   if (status != CAIRO_STATUS_SUCCESS) {
     throw InvalidInput(path + ": cannot write: " + cairo_status_to_string(status));
   }
