@@ -199,9 +199,10 @@ constexpr double kStatusOk = 0.0, kStatusSingular = 1.0, kStatusInvalid = 2.0;
 
 // Numbers only: numpy's cast would take booleans, complex numbers (dropping the imaginary part)
 // and numeric strings silently.
-// Text is left to the caller's own message where it has one (the beacons' shape).
-void require_numbers(const py::object& in, const std::string& name, bool text_too) {
-  const py::array a = py::module_::import("numpy").attr("asarray")(in);
+// Text is left to the caller's own message where it has one (the beacons' shape). Returns the
+// input as numpy.asarray gives it, converted once (a list of a million rows is not read twice).
+py::array require_numbers(const py::object& in, const std::string& name, bool text_too) {
+  py::array a = py::module_::import("numpy").attr("asarray")(in);
   const char kind = a.dtype().kind();
   const bool text = kind == 'U' || kind == 'S';
   if (kind == 'b' || kind == 'c' || kind == 'M' || kind == 'm' || kind == 'V' ||
@@ -209,15 +210,16 @@ void require_numbers(const py::object& in, const std::string& name, bool text_to
     throw setloc::InvalidInput(
         name, "expected numbers, got an array of " + std::string(py::str(a.dtype())));
   }
+  return a;
 }
 
 py::array_t<double> triangulate(const py::object& beacons_in, const py::object& bearings_in,
                                 const std::string& method_in, const std::string& inconsistent_in) {
-  require_numbers(beacons_in, "beacons", false);
-  require_numbers(bearings_in, "bearings", true);
+  const py::array beacons_given = require_numbers(beacons_in, "beacons", false);
+  const py::array bearings_given = require_numbers(bearings_in, "bearings", true);
   // A flat sequence of 6 numbers or 3 rows of x, y; not [[X1, X2, X3], [Y1, Y2, Y3]].
   const auto beacons_array =
-      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(beacons_in);
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(beacons_given);
   const bool flat = beacons_array && beacons_array.ndim() == 1 && beacons_array.shape(0) == 6;
   const bool three_rows = beacons_array && beacons_array.ndim() == 2 &&
                           beacons_array.shape(0) == 3 && beacons_array.shape(1) == 2;
@@ -240,13 +242,13 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
   // The command's --beacons checks: not finite, coincident, too close or too far apart.
   setloc::planar::check_beacons(beacons, "beacons");
   const auto bearings =
-      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(bearings_in);
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(bearings_given);
   if (!bearings || bearings.ndim() != 2 || bearings.shape(1) != 3) {
     // An (n, 3) array that could not be copied as float64: memory, for a huge broadcast view.
-    const py::array given = py::module_::import("numpy").attr("asarray")(bearings_in);
-    if (!bearings && given.ndim() == 2 && given.shape(1) == 3)
+    if (!bearings && bearings_given.ndim() == 2 && bearings_given.shape(1) == 3)
       throw setloc::InvalidInput("bearings", "cannot be copied as a C-contiguous float64 array (" +
-                                                 std::to_string(given.shape(0)) + " rows)");
+                                                 std::to_string(bearings_given.shape(0)) +
+                                                 " rows)");
     throw setloc::InvalidInput("bearings",
                                "expected an (n, 3) array of lambda1, lambda2, "
                                "lambda3 in degrees");
