@@ -285,8 +285,8 @@ struct StopParts {
 
 // Beyond this many matchings of one box's other measurements the stop is incomplete.
 constexpr std::size_t kMaxExtensions = 4096;
-// Boxes kept with their matchings and enclosures (about 500 bytes each), whole stop: beyond,
-// incomplete (memory stays near 100 MB).
+// Boxes kept with their matchings and enclosures, whole stop: beyond, incomplete (the memory
+// this bounds is measured in docs/locate.md).
 constexpr std::size_t kMaxStoredBoxes = 200'000;
 
 // The pairs of the base triples, one projection each, computed when first needed: where the
