@@ -408,6 +408,14 @@ TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
       {"410000+00000001 42...0+01.2.500\n" + good, "1:28", "data: expected a number"},
       // CR alone as the line end would read the file as one line
       {good.substr(0, good.size() - 1) + "\r" + good, "1:48", "a carriage return inside a line"},
+      // a code block's words after a measurement's: the stop's beginning and its odometry were
+      // dropped without a word (two stops read as one)
+      {good + "110002+00000002 21.102+29681645 22.102+10364692 41....+0000STOP 42....+0002.658\n",
+       "2:49", "word 41 (a code block) must begin its block"},
+      {good + "110002+00000002 21.102+29681645 22.102+10364692 42....+0002.658\n", "2:49",
+       "word 42 (odometry) outside a code block"},
+      {good + "840000+00001000 850000+00002000 860000+00000300 42....+0002.658\n", "2:49",
+       "word 42 (odometry) outside a code block"},
   };
   expect_refused(scratch_path("bad.gsi"), bad_case_site(), cases, {"import", "locate"});
 }
@@ -418,6 +426,9 @@ TEST(Import, MalformedCsvRowsAreNamedByFileLineAndColumn) {
   const std::vector<BadCase> cases = {
       {head + "0,331.8,abc,\n", "2:9", "v: expected a finite number"},
       {head + stop0 + "1,331.8,100.8,\n", "5:15", "odometry: missing"},
+      // stop values are labels: "00" after "0" begins a stop, which the message says
+      {head + stop0 + "00,331.8,100.8,\n", "5:16",
+       "odometry: missing (distance from the previous stop; stop '00' begins here)"},
       {head + "0,331.8,100.8,1.0\n", "2:15", "must be empty at the first stop"},
       {head + stop0 + "1,331.8,100.8,1\n1,296.8,103.6,2\n", "6:15",
        "differs from the stop's first"},

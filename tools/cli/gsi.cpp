@@ -240,6 +240,18 @@ class Reader {
     }
     if (hz.has_value() != v.has_value())
       fail(col0, hz ? "Hz (word 21) without V (word 22)" : "V (word 22) without Hz (word 21)");
+    // A code block's words count only where they begin a block: 41 or 42 after other words
+    // would lose a stop's beginning or its odometry.
+    if (first != 41) {
+      for (int i : {41, 42}) {
+        if (has(i)) {
+          fail(words.at(i).column,
+               i == 41 ? "word 41 (a code block) must begin its block"
+                       : "word 42 (odometry) outside a code block: it must follow word 41 at the "
+                         "beginning of a block");
+        }
+      }
+    }
     if (first == 41) {  // a code block: a new stop, its odometry in word 42
       begin_stop(col0, "code block (41)");
       if (has(42)) {

@@ -92,7 +92,12 @@ Recording read_csv_recording(std::string_view text, const std::string& file) {
       if (rec.stops.size() == 1 && !empty) {
         fail_at(file, n, col(oi), "odometry: must be empty at the first stop");
       } else if (rec.stops.size() > 1) {
-        if (empty) fail_at(file, n, col(oi), "odometry: missing (distance from the previous stop)");
+        if (empty) {
+          // Stop values are labels, compared as text ("00" is not "0"): say which stop begins.
+          fail_at(file, n, col(oi),
+                  "odometry: missing (distance from the previous stop" +
+                      (new_stop ? "; stop '" + stop + "' begins here" : std::string()) + ")");
+        }
         const double d = number_at("odometry");
         if (!(d >= 0.0)) fail_at(file, n, col(oi), "odometry: must be >= 0");
         if (new_stop) {
