@@ -156,10 +156,14 @@ std::optional<PoseCovariance> pose_covariance(const Scene& scene, int stop, cons
   Eigen::Matrix<double, 15, 1> var;
   var.segment<3>(kAzimuth).setConstant(s_az * s_az * kArcsec * kArcsec);
   var.segment<3>(kElevation).setConstant(s_el * s_el * kArcsec * kArcsec);
+  // A sighted point off its beacon by delta moves the directions as a beacon moved by -delta
+  // would, with the beacon's coordinates taken as surveyed: target_error adds to the beacon
+  // coordinates' variance that of a point uniform in the ball of radius e, e^2 / 5 each.
+  const double target_var = scene.target_error * scene.target_error / 5.0;
   for (int k = 0; k < 3; ++k) {
     const double sb = options.beacon_sigma > 0.0 ? options.beacon_sigma
                                                  : scene.beacon_error_at(k) / std::sqrt(3.0);
-    var.segment<3>(kBeacon + 3 * k).setConstant(sb * sb);
+    var.segment<3>(kBeacon + 3 * k).setConstant(sb * sb + target_var);
   }
   out.matrix = *J * var.asDiagonal() * J->transpose();
   out.matrix = 0.5 * (out.matrix + out.matrix.transpose()).eval();

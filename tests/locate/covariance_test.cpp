@@ -81,6 +81,32 @@ Eigen::Vector3d root(const Chain& chain, const Eigen::Vector3d& r_true) {
   return newton_distances(a, d2, r_true).value();
 }
 
+// The sample covariance of pose errors, and how far its diagonal is from a linearisation's.
+struct SampleCovariance {
+  Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+  PoseMatrix6 sum2 = PoseMatrix6::Zero();
+  int n = 0;
+
+  void add(const Pose& p, const Pose& truth) {
+    const auto e = pose_error(p, truth);
+    sum += e;
+    sum2 += e * e.transpose();
+    ++n;
+  }
+  // Expects each diagonal term within `tolerance` of C's (relative); returns the worst.
+  double worst_diagonal(const PoseMatrix6& C, double tolerance, int seed) const {
+    const Eigen::Matrix<double, 6, 1> mean = sum / n;
+    const PoseMatrix6 sample = (sum2 - n * mean * mean.transpose()) / (n - 1);
+    double worst = 0.0;
+    for (int d = 0; d < 6; ++d) {
+      const double ratio = sample(d, d) / C(d, d);
+      worst = std::max(worst, std::fabs(ratio - 1.0));
+      EXPECT_NEAR(ratio, 1.0, tolerance) << "seed " << seed << ", term " << d;
+    }
+    return worst;
+  }
+};
+
 TEST(PoseCovariance, JacobianMatchesCentralDifferencesOnSeededScenes) {
   double worst = 0.0;
   for (int seed = 0; seed < 20; ++seed) {
@@ -132,9 +158,7 @@ TEST(PoseCovariance, DiagonalMatchesTheSampleCovarianceOfPerturbedMeasurements) 
     const double el = sim.scene.elevation_error_arcsec * kArcsec;
     std::uniform_real_distribution<double> u_az(-az, az), u_el(-el, el);
     std::normal_distribution<double> n_b(0.0, options.beacon_sigma);
-    Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
-    PoseMatrix6 sum2 = PoseMatrix6::Zero();
-    int n = 0;
+    SampleCovariance sample;
     for (int i = 0; i < samples; ++i) {
       Z dz;
       for (int k = 0; k < 3; ++k) dz[k] = u_az(rng);
@@ -142,23 +166,60 @@ TEST(PoseCovariance, DiagonalMatchesTheSampleCovarianceOfPerturbedMeasurements) 
       for (int k = 6; k < 15; ++k) dz[k] = options.beacon_sigma > 0 ? n_b(rng) : 0.0;
       const auto p = chain(dz, sim.r[0]);
       if (!p) continue;
-      const auto e = pose_error(*p, sim.world_T_vehicle[0]);
-      sum += e;
-      sum2 += e * e.transpose();
-      ++n;
+      sample.add(*p, sim.world_T_vehicle[0]);
     }
-    ASSERT_GE(n, samples - samples / 1000) << "seed " << seed;
-    const Eigen::Matrix<double, 6, 1> mean = sum / n;
-    const PoseMatrix6 sample = (sum2 - n * mean * mean.transpose()) / (n - 1);
-    for (int d = 0; d < 6; ++d) {
-      const double ratio = sample(d, d) / C->matrix(d, d);
-      worst = std::max(worst, std::fabs(ratio - 1.0));
-      EXPECT_NEAR(ratio, 1.0, 0.10) << "seed " << seed << ", term " << d;
-    }
+    ASSERT_GE(sample.n, samples - samples / 1000) << "seed " << seed;
+    worst = std::max(worst, sample.worst_diagonal(C->matrix, 0.10, seed));
   }
   std::printf("covariance vs sample covariance (%d poses each): worst |ratio - 1| %.3f\n", samples,
               worst);
   ::testing::Test::RecordProperty("worst_diagonal_deviation", std::to_string(worst));
+}
+
+// With target_error the directions go to points within e of the beacons: the covariance holds
+// their spread (it held only the angles' before, 100 to 400 times too small at e = 5 cm and 1").
+// Each sample sights points uniform in the ball of radius e about the beacons from the true pose;
+// e = 5 mm keeps the samples where the linearisation holds (at 5 cm one scene's weakest axis has
+// a standard deviation of 1.1 m, and there the spread is 1.5 times the linear one).
+TEST(PoseCovariance, TargetErrorsAreInTheCovariance) {
+  const int samples = std::max(4000, testing::scaled(4000));
+  double worst = 0.0;
+  for (int seed = 0; seed < 10; ++seed) {
+    std::mt19937_64 rng(3000 + seed);
+    SimulationOptions o = scene_options(seed);
+    o.angle_errors = ErrorDraw::kZero;
+    o.azimuth_error_arcsec = o.elevation_error_arcsec = 1.0;
+    SimulatedScene sim = simulate_scene(o, &rng);
+    sim.scene.target_error = 0.005;
+    const Chain chain{sim.scene.stops[0], beacon_triple(sim.scene), sim.association[0],
+                      sim.scene.sensor_in_vehicle};
+    const auto C = pose_covariance(sim.scene, 0, chain.m, sim.r[0]);
+    ASSERT_TRUE(C) << "seed " << seed;
+    const Pose& truth = sim.world_T_sensor[0];
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    SampleCovariance sample;
+    for (int i = 0; i < samples; ++i) {
+      Chain sighted = chain;
+      for (int k = 0; k < 3; ++k) {
+        Eigen::Vector3d delta;
+        do delta = {u(rng), u(rng), u(rng)};
+        while (delta.squaredNorm() > 1.0);
+        const Eigen::Vector3d d =
+            truth.rotation().transpose() *
+            (chain.beacons[k] + sim.scene.target_error * delta - truth.translation());
+        Direction& meas = sighted.stop.measurements[chain.m[k]];
+        meas.azimuth_deg = std::atan2(d.y(), d.x()) / kDeg;
+        meas.elevation_deg = std::atan2(d.z(), d.head<2>().norm()) / kDeg;
+      }
+      const auto p = sighted(Z::Zero(), sim.r[0]);
+      if (!p) continue;
+      sample.add(*p, sim.world_T_vehicle[0]);
+    }
+    ASSERT_GE(sample.n, samples - samples / 100) << "seed " << seed;
+    worst = std::max(worst, sample.worst_diagonal(C->matrix, 0.10, seed));
+  }
+  std::printf("target_error covariance vs sample (%d poses each): worst |ratio - 1| %.3f\n",
+              samples, worst);
 }
 
 TEST(PoseCovariance, GivenSigmasAreUsedAndSaidSo) {

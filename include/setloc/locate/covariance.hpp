@@ -34,7 +34,10 @@ struct AngleSigmaArcsec {
 // What the covariance is computed from. By default from the scene: its `angle_sigma` (the
 // datasheet's, any unit) when it has one, else each angle's bound divided by sqrt(3), the
 // standard deviation of an error uniform within the bound; each beacon coordinate's
-// `beacon_error` divided by sqrt(3) likewise. These fields override the scene.
+// `beacon_error` divided by sqrt(3) likewise, plus, with `target_error` e, the variance e^2 / 5
+// of a sighted point uniform in the ball of radius e about its beacon (a point off its beacon by
+// delta moves the directions as the beacon moved by -delta would). These fields override the
+// scene's angle sigmas and beacon errors; the target's term stays.
 struct CovarianceOptions {
   std::optional<AngleSigmaArcsec> angle_sigma;
   double beacon_sigma = 0.0;  // metres, each beacon coordinate, independent; 0: from the scene
