@@ -54,6 +54,19 @@ TEST(Pose, RpyRoundTripsThroughTheRotation) {
     const Eigen::Vector3d back = rpy_deg_from_rotation(rotation_from_rpy_deg(rpy));
     ASSERT_LT((back - rpy).norm(), 1e-9) << rpy.transpose();
   }
+  // Near and at gimbal lock the angles still rebuild the rotation to rounding (roll was forced to
+  // 0 within 8e-5 degrees of the lock, 2.25e-6 off per entry), and pitch stays within [-90, 90].
+  std::uniform_real_distribution<double> turn(-180.0, 180.0), log_gap(-16.0, -1.0);
+  double worst = 0.0;
+  for (int i = 0; i < 10000; ++i) {
+    const double gap = std::pow(10.0, log_gap(rng)) * (i % 2 == 0 ? 1.0 : -1.0);
+    const double p = i % 10 == 0 ? (i % 20 == 0 ? 90.0 : -90.0) : (gap > 0 ? 90.0 : -90.0) - gap;
+    const Eigen::Matrix3d R = rotation_from_rpy_deg({turn(rng), p, turn(rng)});
+    const Eigen::Vector3d back = rpy_deg_from_rotation(R);
+    worst = std::max(worst, (rotation_from_rpy_deg(back) - R).cwiseAbs().maxCoeff());
+    ASSERT_LE(std::fabs(back[1]), 90.0) << back.transpose();
+  }
+  EXPECT_LT(worst, 1e-14);
   // R = Rz(yaw) Ry(pitch) Rx(roll): a yaw of 90 degrees turns x into y.
   const Eigen::Matrix3d R = rotation_from_rpy_deg({0, 0, 90});
   EXPECT_LT((R * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 1e-15);
