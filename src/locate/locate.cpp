@@ -12,6 +12,7 @@
 #include "many_beacons.hpp"
 #include "prediction.hpp"
 #include "setloc/error.hpp"
+#include "setloc/locate/pose.hpp"
 #include "setloc/locate/set_observer.hpp"
 #include "setloc/locate/target_error.hpp"
 #include "sivia/paver.hpp"
@@ -141,6 +142,13 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
       c.matching.assign(c.association.begin(), c.association.end());
       c.distances = {c.r_hull[0], c.r_hull[1], c.r_hull[2]};
       c.r_all = c.r;
+      // Without convergence the pose is the rigid fit at the component's centre, whose
+      // triangles need not be congruent: the distances reported are the pose's own.
+      if (c.world_T_vehicle && !c.newton_converged) {
+        const Pose world_T_sensor = *c.world_T_vehicle * vehicle_T_sensor(scene.sensor_in_vehicle);
+        for (int k = 0; k < 3; ++k)
+          c.r_all[k] = (scene.beacons[k] - world_T_sensor.translation()).norm();
+      }
     }
     result.stops.push_back(std::move(s));
   };

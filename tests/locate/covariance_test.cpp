@@ -331,6 +331,15 @@ TEST(PoseCovariance, EveryCandidatePoseCarriesACovarianceConvergedOrNot) {
         if (!c.world_T_vehicle) continue;
         ++poses;
         if (!c.newton_converged) ++without_root;
+        // The distances reported are the pose's own, converged or not (they were the
+        // component centre's, up to 0.38 m from the pose's, when Newton did not converge).
+        const Pose world_T_sensor =
+            *c.world_T_vehicle * vehicle_T_sensor(sim.scene.sensor_in_vehicle);
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_NEAR(c.r_all[k], (sim.scene.beacons[k] - world_T_sensor.translation()).norm(),
+                      1e-6 * c.r_all[k])
+              << "scene " << n << ", beacon " << k << ", converged " << c.newton_converged;
+        }
         ASSERT_TRUE(c.covariance) << "scene " << n;
         const PoseMatrix6& C = c.covariance->matrix;
         EXPECT_TRUE(C.allFinite());
