@@ -127,8 +127,17 @@ class PaverRun {
  private:
   static constexpr int kCheckPeriod = 64;  // boxes between looks at the clock and at idle threads
 
+  // A box waiting on a worker's stack, with its cell's bounds: the walk down the tree has them
+  // when it bisects, and Lattice::bounds would give the same bits (neighbouring cells share
+  // their faces bit for bit), at about a tenth of a box's cost.
+  struct Pending {
+    PavingBox<N> item;
+    Box<N> cell_box;
+  };
+
   struct Worker {
-    std::vector<PavingBox<N>> inner, boundary, outside, stack;
+    std::vector<PavingBox<N>> inner, boundary, outside;
+    std::vector<Pending> stack;
     std::uint64_t evaluated = 0, bisections = 0, unprocessed = 0, resolution_limited = 0;
     int max_depth = 0;
     std::int64_t box_credit = 0;   // room reserved for more held boxes
@@ -261,12 +270,12 @@ class PaverRun {
   }
 
   void drain(Worker& w, const PavingBox<N>& root, tbb::task_group* group, std::uint32_t task) {
-    w.stack.push_back(root);
+    w.stack.push_back({root, lattice_.box(root.cell)});
     while (!w.stack.empty()) {
       if (stop_.load(std::memory_order_relaxed)) {
         // Top first: the pending boxes in depth-first order, after all that was emitted.
         w.unprocessed += w.stack.size();
-        w.boundary.insert(w.boundary.end(), w.stack.rbegin(), w.stack.rend());
+        for (auto p = w.stack.rbegin(); p != w.stack.rend(); ++p) w.boundary.push_back(p->item);
         w.stack.clear();
         return;
       }
@@ -284,7 +293,7 @@ class PaverRun {
             queued_.load(std::memory_order_relaxed) < 2 * threads_)
           spawn(w, group, task);
       }
-      const PavingBox<N> item = w.stack.back();
+      const Pending item = w.stack.back();
       w.stack.pop_back();
       if (!take(&w.eval_credit, &eval_budget_, eval_chunk_, 1)) {
         request_stop(Termination::kEvaluationLimit);
@@ -297,7 +306,7 @@ class PaverRun {
 
   // Hands the oldest pending box (the largest subtree) to whichever thread is idle.
   void spawn(Worker& w, tbb::task_group* group, std::uint32_t parent) {
-    const PavingBox<N> item = w.stack.front();
+    const PavingBox<N> item = w.stack.front().item;
     w.stack.erase(w.stack.begin());
     const auto child = static_cast<std::uint32_t>(tasks_.grow_by(1) - tasks_.begin());
     tasks_[parent].children.push_back(child);
@@ -348,7 +357,8 @@ class PaverRun {
     emit(w.boundary, w, x, c, level);
   }
 
-  void process(Worker& w, const PavingBox<N>& item) {
+  void process(Worker& w, const Pending& pending) {
+    const PavingBox<N>& item = pending.item;
     ++w.evaluated;
     Box<N> x = item.box;
     constexpr bool kSeparated = std::is_same_v<Ctc, Separated>;
@@ -369,8 +379,7 @@ class PaverRun {
     // Walk down the tree while x lies in one half of its cell; cut x where it straddles a cut.
     Cell<N> c = item.cell;
     int level = c.level();
-    std::array<Interval, N> cb;
-    for (int k = 0; k < N; ++k) cb[k] = lattice_.bounds(k, c.code[k]);
+    Box<N> cb = pending.cell_box;
     for (;;) {
       if (v == Verdict::kUnknown) {
         bool small = true;
@@ -407,10 +416,12 @@ class PaverRun {
         return;
       }
       ++w.bisections;
-      PavingBox<N> lower{x, c.child(k, 0)};
-      PavingBox<N> upper{x, c.child(k, 1)};
-      lower.box[k] = Interval(x[k].lo(), m);
-      upper.box[k] = Interval(m, x[k].hi());
+      Pending lower{{x, c.child(k, 0)}, cb};
+      Pending upper{{x, c.child(k, 1)}, cb};
+      lower.item.box[k] = Interval(x[k].lo(), m);
+      upper.item.box[k] = Interval(m, x[k].hi());
+      lower.cell_box[k] = Interval(cb[k].lo(), m);
+      upper.cell_box[k] = Interval(m, cb[k].hi());
       w.stack.push_back(upper);
       w.stack.push_back(lower);
       return;
