@@ -284,6 +284,67 @@ struct SetObserver::Impl {
     ctx.stop = -1;
   }
 
+  // Predictions that may hold one hypothesis, paved as one set: the predictions whose hulls meet
+  // (touching included), transitively, among those of one association (tracked) or all
+  // (untracked). Paved one by one, two parents whose predicted sets overlap gave the same region
+  // twice, as two candidates, and an ambiguity where one pose was left; untracked, the copies
+  // multiplied at every stop. A prediction alone is paved as before: its hull and its boxes.
+  struct Cluster {
+    Association association{};         // tracked: the parents'
+    std::vector<std::size_t> members;  // indices into predictions, increasing
+    std::vector<DistanceBox> boxes;
+    DistanceBox hull = DistanceBox::empty();
+  };
+
+  std::vector<Cluster> clusters() const {
+    const std::size_t n = predictions.size();
+    std::vector<std::size_t> root(n);
+    for (std::size_t i = 0; i < n; ++i) root[i] = i;
+    const auto find = [&](std::size_t i) {
+      while (root[i] != i) i = root[i] = root[root[i]];
+      return i;
+    };
+    const auto association = [&](std::size_t i) {
+      return current.candidates[predictions[i].parent].association;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        if (scene->tracked && association(i) != association(j)) continue;
+        if (intersect(predictions[i].hull, predictions[j].hull).is_empty()) continue;
+        const std::size_t a = find(i), b = find(j);
+        if (a != b) root[std::max(a, b)] = std::min(a, b);  // the root is the lowest index
+      }
+    }
+    std::vector<Cluster> out;
+    std::vector<std::size_t> at(n, n);  // cluster of each root
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t r = find(i);
+      if (at[r] == n) {
+        at[r] = out.size();
+        out.emplace_back();
+        out.back().association = association(i);
+      }
+      Cluster& cl = out[at[r]];
+      cl.members.push_back(i);
+      cl.boxes.insert(cl.boxes.end(), predictions[i].boxes.begin(), predictions[i].boxes.end());
+      cl.hull = hull(cl.hull, predictions[i].hull);
+    }
+    return out;
+  }
+
+  // The first parent in the cluster with a predicted box that meets one of the candidate's boxes
+  // (each of its boxes meets the union of the predicted boxes).
+  int parent_of(const Cluster& cl, const Candidate& cand) const {
+    for (const std::size_t i : cl.members) {
+      for (const DistanceBox& b : predictions[i].boxes) {
+        if (intersect(b, cand.r_hull).is_empty()) continue;
+        for (const DistanceBox& mine : cand.box_list)
+          if (!intersect(b, mine).is_empty()) return predictions[i].parent;
+      }
+    }
+    return predictions[cl.members.front()].parent;
+  }
+
   // One stop's candidates with a method: at stop 0 (first) the six
   // associations over the range box; later each prediction paved again with
   // the associations it may have at this stop, inside its predicted boxes.
@@ -298,6 +359,7 @@ struct SetObserver::Impl {
         *cut = true;
         *cut_why = set.why;
       }
+      const std::size_t before = out.candidates.size();
       for (const auto& comp : set.components) {
         std::optional<Candidate> cand =
             make_candidate(c, m, set.paving, comp, roots[association_index(m)]);
@@ -306,6 +368,7 @@ struct SetObserver::Impl {
         cand->parent = parent;
         out.candidates.push_back(std::move(*cand));
       }
+      return out.candidates.size() - before;
     };
     if (first) {
       for (int a = 0; a < 6; ++a) {
@@ -325,19 +388,24 @@ struct SetObserver::Impl {
         }
       }
     } else {
-      for (std::size_t pi = 0; pi < predictions.size() && !*cut; ++pi) {
-        const Predicted& pr = predictions[pi];
+      for (const Cluster& cl : clusters()) {
+        if (*cut) break;
         std::vector<Association> assocs;
         if (scene->tracked) {
-          assocs.push_back(current.candidates[pr.parent].association);
+          assocs.push_back(cl.association);
         } else {
           assocs.assign(kAssociations.begin(), kAssociations.end());
         }
         for (const Association& m : assocs) {
           const auto t = Clock::now();
-          PavedSet set = pave_association(c, m, pr.hull, &pr.boxes, o, &budget, &stats);
+          PavedSet set = pave_association(c, m, cl.hull, &cl.boxes, o, &budget, &stats);
           stats.paving_ms += ms_since(t);
-          add(m, set, pr.parent);
+          const std::size_t added = add(m, set, predictions[cl.members.front()].parent);
+          if (cl.members.size() > 1) {
+            // Each candidate from the first parent whose predicted boxes meet its own.
+            for (std::size_t i = out.candidates.size() - added; i < out.candidates.size(); ++i)
+              out.candidates[i].parent = parent_of(cl, out.candidates[i]);
+          }
           if (*cut) break;
         }
       }

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -15,6 +17,7 @@
 #include "locate_testing.hpp"
 #include "prediction.hpp"
 #include "setloc/error.hpp"
+#include "setloc/locate/locate.hpp"
 #include "setloc/simulation.hpp"
 
 namespace setloc {
@@ -75,6 +78,80 @@ TEST(SetObserver, HoldsTheTruthAfterEveryPredictAndUpdate) {
   }
   EXPECT_EQ(missed, 0) << "of " << stops << " later stops";
   EXPECT_GT(narrowed, scaled(200) / 2) << "the moves prune hypotheses";
+}
+
+// Whether two candidates' boxes meet (touching included): then they are one connected region.
+bool boxes_meet(const Candidate& a, const Candidate& b) {
+  if (intersect(a.r_hull, b.r_hull).is_empty()) return false;
+  for (const DistanceBox& x : a.box_list)
+    for (const DistanceBox& y : b.box_list)
+      if (!intersect(x, y).is_empty()) return true;
+  return false;
+}
+
+// One candidate per connected region of an association at every stop: parents whose predicted
+// sets overlap are paved as one set. Paved one by one, they gave the same region twice (66 of
+// 1 550 long paths, most of them untracked), so `ambiguous` with one pose left, and untracked
+// the copies doubled at every stop (17 078 candidates at stop 28 of a hunt's scene).
+TEST(SetObserver, OneCandidatePerConnectedRegionOfAnAssociation) {
+  std::mt19937_64 rng(1402);
+  int stops = 0, split = 0;
+  for (int i = 0; i < scaled(300); ++i) {
+    SimulationOptions so;
+    so.stops = 8;
+    so.tracked = i % 3 == 0;
+    so.azimuth_error_arcsec = so.elevation_error_arcsec = 20.0 + 10.0 * (i % 5);
+    so.model_noise = i % 2 == 0 ? 0.0 : 0.05;
+    so.max_turn_deg = 20.0;
+    const SimulatedScene sim = simulate_scene(so, &rng);
+    SetObserver obs(sim.scene, one_thread());
+    ASSERT_TRUE(obs.init());
+    for (int s = 1; s < so.stops; ++s) {
+      const std::size_t parents = obs.candidates().candidates.size();
+      obs.predict(odometry_of(sim.scene, s), decimal_bound(sim.scene.model_noise));
+      ASSERT_TRUE(obs.update(s));
+      ++stops;
+      const auto& cs = obs.candidates().candidates;
+      EXPECT_TRUE(covered(obs.candidates(), sim.association[s], sim.r[s])) << i << ", " << s;
+      for (std::size_t a = 0; a < cs.size(); ++a) {
+        EXPECT_LT(static_cast<std::size_t>(cs[a].parent), parents);
+        for (std::size_t b = a + 1; b < cs.size(); ++b)
+          if (cs[a].association == cs[b].association && boxes_meet(cs[a], cs[b])) ++split;
+      }
+    }
+  }
+  EXPECT_EQ(split, 0) << "pairs of candidates that are one region, over " << stops << " stops";
+}
+
+// Untracked, with loose bounds and a coarse epsilon, every stop's candidates stay those of its
+// regions: paved parent by parent they doubled at every stop (a hunt's 28-stop scene: 17 078
+// candidates, 9.5 s against a 1 s deadline, and at 40 stops 24 GB and the process killed).
+TEST(SetObserver, UntrackedCandidatesDoNotMultiplyAlongAPath) {
+  std::mt19937_64 rng(1403);
+  std::size_t most = 0;
+  for (int i = 0; i < scaled(6); ++i) {
+    SimulationOptions so;
+    so.stops = 28;
+    so.step = i % 2 == 0 ? 0.0 : 0.001;  // standing (nearly) still: the predictions overlap most
+    so.tracked = false;
+    so.azimuth_error_arcsec = 300.0;
+    so.elevation_error_arcsec = 0.0;
+    so.model_noise = 0.5;
+    so.odometry_error = 0.05;
+    so.max_turn_deg = 20.0;
+    const SimulatedScene sim = simulate_scene(so, &rng);
+    LocateOptions o = one_thread();
+    o.epsilon = 5.0;
+    o.all_stops = true;
+    const LocateResult r = locate(sim.scene, o);
+    ASSERT_EQ(r.stops.size(), 28u) << i << ": " << r.message;  // not cut short by a limit
+    for (int s = 0; s < 28; ++s) {
+      most = std::max(most, r.stops[s].candidates.size());
+      EXPECT_TRUE(covered(r.stops[s], sim.association[s], sim.r[s])) << i << ", " << s;
+    }
+  }
+  std::printf("most candidates at a stop: %zu\n", most);
+  EXPECT_LE(most, 64u);
 }
 
 TEST(SetObserver, GivesTheCandidatesLocateReports) {

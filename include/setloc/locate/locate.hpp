@@ -62,9 +62,10 @@ struct Candidate {
   Association association{};  // at this stop: m_k of beacon k
   DistanceBox r_hull;         // hull of the component
   std::size_t boxes = 0;
-  double volume = 0.0;      // total volume of its boxes (m^3)
-  int parent = -1;          // index of the candidate it came from at the previous stop
-  bool holds_root = false;  // a P3P root of the measured angles lies in it
+  double volume = 0.0;  // total volume of its boxes (m^3)
+  int parent =
+      -1;  // index of the candidate it came from at the previous stop (the first of several)
+  bool holds_root = false;                          // a P3P root of the measured angles lies in it
   Uniqueness uniqueness = Uniqueness::kNotChecked;  // checked at the first and last stop
   PoseEnclosure enclosure;                          // every pose of the component is inside
   // Newton-Raphson from inside the component, and the distances it was computed from.
