@@ -89,6 +89,21 @@ void certify(const Scene& scene, int stop, const DistanceBox& domain,
              std::vector<Candidate>* candidates) {
   const StopIntervals intervals = stop_intervals(scene.stops[stop], scene);
   const IVector3 d2 = squared_beacon_distances(scene);
+  // The candidates of each association by the lower end of their r0 hull, so that a candidate
+  // is compared only with those that may meet its widened hull (thousands of candidates made
+  // the pairwise comparison the call's longest part).
+  const auto association_index = [](const Association& m) {
+    return static_cast<int>(std::find(kAssociations.begin(), kAssociations.end(), m) -
+                            kAssociations.begin());
+  };
+  std::vector<std::size_t> order(candidates->size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto key = [&](std::size_t i) {
+    const Candidate& c = (*candidates)[i];
+    return std::make_pair(association_index(c.association), c.r_hull[0].lo());
+  };
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
   for (auto& c : *candidates) {
     auto a = intervals.for_association(c.association);
     if (scene.target_error != 0.0) a = target_widened(a, c.r_hull, scene.target_error);
@@ -101,8 +116,13 @@ void certify(const Scene& scene, int stop, const DistanceBox& domain,
     }
     if (!wide.subset_of(domain)) continue;
     bool alone = true;
-    for (const auto& o : *candidates) {
-      if (&o != &c && o.association == c.association && wide.intersects(o.r_hull)) alone = false;
+    const int group = association_index(c.association);
+    auto it = std::lower_bound(order.begin(), order.end(), group,
+                               [&](std::size_t i, int g) { return key(i).first < g; });
+    for (; alone && it != order.end(); ++it) {
+      const Candidate& o = (*candidates)[*it];
+      if (key(*it).first != group || o.r_hull[0].lo() > wide[0].hi()) break;
+      if (&o != &c && wide.intersects(o.r_hull)) alone = false;
     }
     if (!alone) continue;
     if (scene.target_error != 0.0) {
