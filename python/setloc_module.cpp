@@ -150,8 +150,10 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
     options.method = setloc::PavingMethod::kContract;
   } else if (method == "bisect") {
     options.method = setloc::PavingMethod::kBisect;
+  } else if (method == "hc4") {
+    options.method = setloc::PavingMethod::kHc4;
   } else {
-    throw setloc::InvalidInput("method", "expected contract or bisect, got '" + method + "'");
+    throw setloc::InvalidInput("method", "expected contract, bisect or hc4, got '" + method + "'");
   }
   if (in.epsilon) options.epsilon = *in.epsilon;
   if (epsilon) options.epsilon = *epsilon;
@@ -331,7 +333,7 @@ Returns the same content as `setloc locate`'s JSON, as Python objects: "status",
 "stops" (candidates with their guaranteed boxes), "stats" and, when the status is
 "unique", "pose" with "covariance", "covariance_from" and "ros" (position,
 orientation_xyzw, 36 covariance numbers in geometry_msgs/PoseWithCovariance order).
-epsilon (metres; default the scene's or 0.1), method "contract" or "bisect" (any case),
+epsilon (metres; default the scene's or 0.1), method "contract", "bisect" or "hc4" (any case),
 all_stops, max_boxes (>= 1), deadline_seconds (> 0), threads (0: all cores, at most 1024):
 as the command's options.
 An "incomplete" result (a limit was hit) is returned, not raised. Ctrl-C (SIGINT) stops the

@@ -363,10 +363,20 @@ class LocateOptionsAndInterrupts(unittest.TestCase):
                 ({"epsilon": "0.1"}, TypeError, r"^epsilon: expected a number, got a Python str"),
                 ({"deadline_seconds": None}, TypeError, r"^deadline_seconds: "),
                 ({"epsilon": 0.0}, ValueError, r"epsilon"),
-                ({"method": "fastest"}, ValueError, r"^method: expected contract or bisect")]:
+                ({"method": "fastest"}, ValueError, r"^method: expected contract, bisect or hc4")]:
             with self.subTest(**{k: repr(v) for k, v in kwargs.items()}):
                 with self.assertRaisesRegex(error, pattern):
                     setloc.locate(self.SCENE, **kwargs)
+
+    def test_every_method_of_the_command_is_taken_with_its_result(self):
+        # hc4 was the command's only --method the module refused.
+        for method in ("contract", "bisect", "hc4"):
+            with self.subTest(method=method):
+                cli = run_cli("locate", "--json", "--threads", "1", "--method", method,
+                              os.path.join(EXAMPLES, "paper001_scene.json"))
+                self.assertEqual(cli.returncode, 0, cli.stderr)
+                self.assertEqual(without_times(setloc.locate(self.SCENE, method=method.upper(), threads=1)),
+                                 without_times(json.loads(cli.stdout)))
 
     def test_numpy_scalars_and_names_in_any_case_are_taken(self):
         reference = without_times(setloc.locate(self.SCENE, method="bisect"))
