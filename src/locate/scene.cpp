@@ -25,10 +25,12 @@ void require_length(double v, const std::string& where) {
   if (std::fabs(v) > kMaxLength) throw InvalidInput(where, "magnitude above 1e9 (metres)");
 }
 
-void require_non_negative(double v, const std::string& where) {
+// what: the quantity's name in the message ("a bound on |error|", "a standard deviation").
+void require_non_negative(double v, const std::string& where,
+                          const char* what = "a bound on |error|") {
   require_finite(v, where);
   if (v < 0.0)
-    throw InvalidInput(where, "must be >= 0 (a bound on |error|), got " + std::to_string(v));
+    throw InvalidInput(where, std::string("must be >= 0 (") + what + "), got " + std::to_string(v));
 }
 
 }  // namespace
@@ -125,8 +127,8 @@ void validate(const Scene& scene) {
     throw InvalidInput("range", "must be [min, max] with min < max");
   }
   if (scene.angle_sigma) {
-    require_non_negative(scene.angle_sigma->hz, "angle_sigma.hz");
-    require_non_negative(scene.angle_sigma->v, "angle_sigma.v");
+    require_non_negative(scene.angle_sigma->hz, "angle_sigma.hz", "a standard deviation");
+    require_non_negative(scene.angle_sigma->v, "angle_sigma.v", "a standard deviation");
     require_finite(scene.bound_sigmas, "bound_sigmas");
     if (!(scene.bound_sigmas > 0.0)) throw InvalidInput("bound_sigmas", "must be > 0");
     const Interval k = Interval(scene.bound_sigmas) * sigma_unit_to_rad(scene.angle_sigma->unit);

@@ -169,7 +169,13 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
        },
        "range[0]: must be > 0"},
       {"negative bound", [](json& j) { j["angle_error_arcsec"]["azimuth"] = -5; },
-       "angle_error_arcsec.azimuth: must be >= 0"},
+       "angle_error_arcsec.azimuth: must be >= 0 (a bound on |error|)"},
+      {"negative sigma",
+       [](json& j) {
+         j.erase("angle_error_arcsec");
+         j["angle_sigma"] = {{"hz", -1.0}, {"v", 1.0}, {"unit", "arcsec"}};
+       },
+       "angle_sigma.hz: must be >= 0 (a standard deviation)"},
       {"epsilon zero", [](json& j) { j["epsilon"] = 0; }, "epsilon: must be > 0"},
       {"two measurements", [](json& j) { j["stops"][1]["measurements"].erase(0); },
        "stops[1].measurements: expected at least 3 measurements, got 2"},
