@@ -333,13 +333,24 @@ struct SetObserver::Impl {
   }
 
   // The first parent in the cluster with a predicted box that meets one of the candidate's boxes
-  // (each of its boxes meets the union of the predicted boxes).
+  // (each of its boxes meets the union of the predicted boxes). The candidate's boxes are sorted
+  // by their lower r0, so a predicted box is compared only with those whose r0 may meet its own.
   int parent_of(const Cluster& cl, const Candidate& cand) const {
+    std::vector<std::pair<double, std::size_t>> by_lo;
+    by_lo.reserve(cand.box_list.size());
+    double widest = 0.0;
+    for (std::size_t k = 0; k < cand.box_list.size(); ++k) {
+      by_lo.emplace_back(cand.box_list[k][0].lo(), k);
+      widest = std::max(widest, cand.box_list[k][0].width());
+    }
+    std::sort(by_lo.begin(), by_lo.end());
     for (const std::size_t i : cl.members) {
       for (const DistanceBox& b : predictions[i].boxes) {
         if (intersect(b, cand.r_hull).is_empty()) continue;
-        for (const DistanceBox& mine : cand.box_list)
-          if (!intersect(b, mine).is_empty()) return predictions[i].parent;
+        auto it = std::lower_bound(by_lo.begin(), by_lo.end(),
+                                   std::make_pair(b[0].lo() - widest, std::size_t{0}));
+        for (; it != by_lo.end() && it->first <= b[0].hi(); ++it)
+          if (!intersect(b, cand.box_list[it->second]).is_empty()) return predictions[i].parent;
       }
     }
     return predictions[cl.members.front()].parent;
