@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <stop_token>
+#include <string>
 
 #include "setloc/locate/locate.hpp"
 #include "sivia/paver.hpp"
@@ -15,6 +17,18 @@ namespace setloc::locate_detail {
 
 // Why a run that ran out of memory (std::bad_alloc under an address-space limit) is incomplete.
 inline constexpr const char* kOutOfMemory = "the memory limit was reached";
+
+// Candidates a result may hold, all stops together: beyond, the run is incomplete (so many are
+// no answer a user can act on, and each holds kilobytes of boxes, enclosures and JSON: 10 000
+// took about 190 MB at the peak, measured on a many-beacon scene of 6 561 per stop).
+inline constexpr std::size_t kMaxCandidates = 10'000;
+
+// Why a stop with `n` candidates, after `reported` in the stops before it, is cut short (empty:
+// it is not).
+inline std::string candidate_limit(std::size_t n, std::size_t reported) {
+  if (reported + n <= kMaxCandidates) return {};
+  return "the limit of " + std::to_string(kMaxCandidates) + " candidates in the result was reached";
+}
 
 class Budget {
  public:

@@ -187,7 +187,20 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   std::string why = out_of_memory
                         ? std::string(locate_detail::kOutOfMemory) + " during stop 0 (not reported)"
                         : observer.why();
-  if (!out_of_memory) report(observer.copy_candidates(options.keep_boxes));
+  // Too many candidates are no answer: the stop is cut short, as by the other limits.
+  std::size_t reported = 0;
+  const auto within_candidates = [&](int stop) {
+    const std::string limit =
+        locate_detail::candidate_limit(observer.candidates().candidates.size(), reported);
+    if (limit.empty()) return true;
+    incomplete = true;
+    why = limit + " during stop " + std::to_string(stop) + " (not reported)";
+    return false;
+  };
+  if (!out_of_memory && within_candidates(0)) {
+    reported += observer.candidates().candidates.size();
+    report(observer.copy_candidates(options.keep_boxes));
+  }
   for (int stop = 1; !incomplete && stop < static_cast<int>(scene.stops.size()); ++stop) {
     const StopResult& prev = result.stops.back();
     if (prev.candidates.empty()) break;
@@ -208,6 +221,8 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
       why = observer.why() + " during stop " + std::to_string(stop) + " (not reported)";
       break;
     }
+    if (!within_candidates(stop)) break;
+    reported += observer.candidates().candidates.size();
     report(observer.copy_candidates(options.keep_boxes));
   }
   result.stats = observer.stats();

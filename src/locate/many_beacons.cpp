@@ -776,9 +776,12 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
                          Clock::time_point start) {
   LocateResult result;
   Budget budget(options, start, /*adaptive=*/false);
+  // The pavings stop at a share of the deadline; what is built from them at the deadline itself.
+  const Clock::time_point call_deadline = Budget::deadline_after(start, options.deadline_seconds);
   LocateStats& stats = result.stats;
   bool incomplete = false;
   std::string why;
+  std::size_t reported = 0;  // candidates in the stops kept so far
   std::vector<Prediction> predictions;
   for (int stop = 0; stop < static_cast<int>(scene.stops.size()); ++stop) {
     if (stop > 0) {
@@ -847,67 +850,85 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
         return cut;
       }
     };
-    StopParts parts = search(options.method);
-    std::vector<std::vector<int>> parents;
-    link(&parts, &parents);
-    if (!parts.incomplete && parts.by_matching.empty() && options.method != PavingMethod::kBisect) {
-      // "No candidate" must be a proof: pave again with the natural inclusion function.
-      ++stats.empty_rechecked;
-      parts = search(PavingMethod::kBisect);
+    // The stop after its search: the link to the predictions, then one candidate per region.
+    // Empty when it is kept; else why it is cut short (memory, the deadline, the candidates).
+    StopResult sr;
+    const auto build = [&]() -> std::string {
+      StopParts parts = search(options.method);
+      std::vector<std::vector<int>> parents;
       link(&parts, &parents);
-      if (!parts.by_matching.empty()) ++stats.empty_overturned;
-      if (parts.incomplete)
-        parts.why += " while checking with bisect that the stop has no solution";
-    }
-    stats.paving_ms += ms_since(t0);
-    if (parts.incomplete) {
+      if (!parts.incomplete && parts.by_matching.empty() &&
+          options.method != PavingMethod::kBisect) {
+        // "No candidate" must be a proof: pave again with the natural inclusion function.
+        ++stats.empty_rechecked;
+        parts = search(PavingMethod::kBisect);
+        link(&parts, &parents);
+        if (!parts.by_matching.empty()) ++stats.empty_overturned;
+        if (parts.incomplete)
+          parts.why += " while checking with bisect that the stop has no solution";
+      }
+      stats.paving_ms += ms_since(t0);
       // A search cut short has not paved every base triple, and those left may hold the pose:
       // its candidates are no superset, so the stop is not reported, stop 0 included.
+      if (parts.incomplete) return parts.why;
+      std::size_t pi = 0;
+      for (auto& [matching, ps] : parts.by_matching) {
+        // One candidate per connected region: parts of a matching from different bases whose
+        // sensor boxes meet are one pose hypothesis (the same poses found from several bases);
+        // the components of one base's paving stay distinct, as in the three-beacon engine.
+        std::vector<IVector3> hulls;
+        for (const Part& p : ps) {
+          IVector3 h = p.enclosures.front().sensor_position;
+          for (const PoseEnclosure& e : p.enclosures)
+            for (int i = 0; i < 3; ++i) h[i] = hull(h[i], e.sensor_position[i]);
+          hulls.push_back(h);
+        }
+        std::vector<int> group(ps.size());
+        for (std::size_t i = 0; i < ps.size(); ++i) group[i] = static_cast<int>(i);
+        const auto root = [&group](int i) {
+          while (group[i] != i) i = group[i] = group[group[i]];
+          return i;
+        };
+        for (std::size_t i = 0; i < ps.size(); ++i)
+          for (std::size_t j = i + 1; j < ps.size(); ++j)
+            if ((ps[i].base.k != ps[j].base.k || ps[i].base.t != ps[j].base.t) &&
+                meets(hulls[i], hulls[j]))
+              group[root(static_cast<int>(j))] = root(static_cast<int>(i));
+        std::map<int, std::vector<Part>> regions;
+        for (std::size_t i = 0; i < ps.size(); ++i)
+          regions[root(static_cast<int>(i))].push_back(std::move(ps[i]));
+        for (const auto& [g, region] : regions) {
+          if (Clock::now() >= call_deadline) return "the deadline was reached";
+          if (std::string limit = candidate_limit(sr.candidates.size() + 1, reported);
+              !limit.empty())
+            return limit;
+          Candidate c = make_candidate(scene, d, matching, region, options);
+          // The parent: the first prediction whose sensor box meets the candidate's.
+          for (const int p : parents[pi]) {
+            if (meets(predictions[p].sensor, c.enclosure.sensor_position)) {
+              c.parent = p;
+              break;
+            }
+          }
+          sr.boxes += c.boxes;
+          sr.candidates.push_back(std::move(c));
+        }
+        ++pi;
+      }
+      return {};
+    };
+    std::string cut;
+    try {
+      cut = build();
+    } catch (const std::bad_alloc&) {
+      cut = kOutOfMemory;
+    }
+    if (!cut.empty()) {
       incomplete = true;
-      why = parts.why + " during stop " + std::to_string(stop) + " (not reported)";
+      why = cut + " during stop " + std::to_string(stop) + " (not reported)";
       break;
     }
-    StopResult sr;
-    std::size_t pi = 0;
-    for (auto& [matching, ps] : parts.by_matching) {
-      // One candidate per connected region: parts of a matching from different bases whose
-      // sensor boxes meet are one pose hypothesis (the same poses found from several bases);
-      // the components of one base's paving stay distinct, as in the three-beacon engine.
-      std::vector<IVector3> hulls;
-      for (const Part& p : ps) {
-        IVector3 h = p.enclosures.front().sensor_position;
-        for (const PoseEnclosure& e : p.enclosures)
-          for (int i = 0; i < 3; ++i) h[i] = hull(h[i], e.sensor_position[i]);
-        hulls.push_back(h);
-      }
-      std::vector<int> group(ps.size());
-      for (std::size_t i = 0; i < ps.size(); ++i) group[i] = static_cast<int>(i);
-      const auto root = [&group](int i) {
-        while (group[i] != i) i = group[i] = group[group[i]];
-        return i;
-      };
-      for (std::size_t i = 0; i < ps.size(); ++i)
-        for (std::size_t j = i + 1; j < ps.size(); ++j)
-          if ((ps[i].base.k != ps[j].base.k || ps[i].base.t != ps[j].base.t) &&
-              meets(hulls[i], hulls[j]))
-            group[root(static_cast<int>(j))] = root(static_cast<int>(i));
-      std::map<int, std::vector<Part>> regions;
-      for (std::size_t i = 0; i < ps.size(); ++i)
-        regions[root(static_cast<int>(i))].push_back(std::move(ps[i]));
-      for (const auto& [g, region] : regions) {
-        Candidate c = make_candidate(scene, d, matching, region, options);
-        // The parent: the first prediction whose sensor box meets the candidate's.
-        for (const int p : parents[pi]) {
-          if (meets(predictions[p].sensor, c.enclosure.sensor_position)) {
-            c.parent = p;
-            break;
-          }
-        }
-        sr.boxes += c.boxes;
-        sr.candidates.push_back(std::move(c));
-      }
-      ++pi;
-    }
+    reported += sr.candidates.size();
     result.stops.push_back(std::move(sr));
   }
   decide_status(&result, incomplete, why, "the stated error bounds or the number of outliers");

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <numbers>
 #include <random>
 #include <set>
 #include <vector>
@@ -360,6 +361,45 @@ TEST(ManyBeacons, ABoxLimitGivesIncomplete) {
   const LocateResult r = locate(sim.scene, lo);
   EXPECT_EQ(r.status, LocateStatus::kIncomplete);
   EXPECT_FALSE(r.message.empty());
+}
+
+// Beacons three to a ray on eight rays from the sensor, standing still: each direction may be
+// any of its ray's three beacons, 3^8 = 6 561 candidates a stop. A result that would hold more
+// than the limit is incomplete, with the stops before it (30 such stops took 3.5 GB and 32 s,
+// and a memory limit in the middle of building the result aborted the process).
+TEST(ManyBeacons, TooManyCandidatesForAResultCutTheRunShort) {
+  Scene scene;
+  const Eigen::Vector3d sensor(100.0, 100.0, 2.0);
+  Stop stop;
+  for (int ray = 0; ray < 8; ++ray) {
+    const double az = (45.0 * ray + 7.0) * std::numbers::pi / 180.0;
+    const double el = (2.0 + 6.0 * (ray % 3)) * std::numbers::pi / 180.0;
+    const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    const Eigen::Vector3d across(-std::sin(az), std::cos(az), 0.0);
+    for (int k = 0; k < 3; ++k) {
+      const double off = 0.0005 * (k + 1) * (k % 2 == 1 ? 1.0 : -1.0);
+      scene.beacons.push_back(sensor + (20.0 + 15.0 * k) * u + off * across);
+    }
+    stop.measurements.push_back({(45.0 * ray + 7.0), 2.0 + 6.0 * (ray % 3)});
+  }
+  scene.range_min = 1.0;
+  scene.range_max = 120.0;
+  scene.azimuth_error_arcsec = scene.elevation_error_arcsec = 20.0;
+  scene.odometry_error = 0.01;
+  scene.tracked = false;
+  scene.stops = {stop, stop};
+  scene.stops[1].odometry = 0.0;
+  LocateOptions o;
+  o.threads = 1;
+  o.all_stops = true;
+  const LocateResult r = locate(scene, o);
+  ASSERT_EQ(r.stops.size(), 1u) << r.message;
+  EXPECT_EQ(r.stops[0].candidates.size(), 6561u);
+  EXPECT_EQ(r.status, LocateStatus::kIncomplete);
+  EXPECT_NE(r.message.find("the limit of 10000 candidates in the result was reached during stop 1 "
+                           "(not reported)"),
+            std::string::npos)
+      << r.message;
 }
 
 // Bad scenes name the JSON path.
