@@ -19,8 +19,8 @@ namespace setloc::locate_detail {
 inline constexpr const char* kOutOfMemory = "the memory limit was reached";
 
 // Candidates a result may hold, all stops together: beyond, the run is incomplete (so many are
-// no answer a user can act on, and each holds kilobytes of boxes, enclosures and JSON: 10 000
-// took about 190 MB at the peak, measured on a many-beacon scene of 6 561 per stop).
+// no answer a user can act on, and each holds kilobytes of boxes, enclosures and JSON: on a
+// many-beacon scene of 6 561 a stop, one stop peaked at 205 MB and three at 380 MB).
 inline constexpr std::size_t kMaxCandidates = 10'000;
 
 // Why a stop with `n` candidates, after `reported` in the stops before it, is cut short (empty:
