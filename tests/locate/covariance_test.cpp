@@ -177,7 +177,8 @@ TEST(PoseCovariance, DiagonalMatchesTheSampleCovarianceOfPerturbedMeasurements) 
 }
 
 // With target_error the directions go to points within e of the beacons: the covariance holds
-// their spread (it held only the angles' before, 100 to 400 times too small at e = 5 cm and 1").
+// their spread (it held only the angles' before: a hunt's scene at e = 5 cm and 1" had position
+// sigmas 210 to 260 times too small).
 // Each sample sights points uniform in the ball of radius e about the beacons from the true pose;
 // e = 5 mm keeps the samples where the linearisation holds (at 5 cm one scene's weakest axis has
 // a standard deviation of 1.1 m, and there the spread is 1.5 times the linear one).

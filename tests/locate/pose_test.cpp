@@ -55,7 +55,8 @@ TEST(Pose, RpyRoundTripsThroughTheRotation) {
     ASSERT_LT((back - rpy).norm(), 1e-9) << rpy.transpose();
   }
   // Near and at gimbal lock the angles still rebuild the rotation to rounding (roll was forced to
-  // 0 within 8e-5 degrees of the lock, 2.25e-6 off per entry), and pitch stays within [-90, 90].
+  // 0 within 8e-5 degrees of the lock, and these rotations came back 2.8e-6 off per entry), and
+  // pitch stays within [-90, 90].
   std::uniform_real_distribution<double> turn(-180.0, 180.0), log_gap(-16.0, -1.0);
   double worst = 0.0;
   for (int i = 0; i < 10000; ++i) {

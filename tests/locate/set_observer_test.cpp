@@ -90,8 +90,8 @@ bool boxes_meet(const Candidate& a, const Candidate& b) {
 }
 
 // One candidate per connected region of an association at every stop: parents whose predicted
-// sets overlap are paved as one set. Paved one by one, they gave the same region twice (66 of
-// 1 550 long paths, most of them untracked), so `ambiguous` with one pose left, and untracked
+// sets overlap are paved as one set. Paved one by one, they gave the same region twice (a hunt:
+// 66 of 1 550 long paths, most of them untracked), so `ambiguous` with one pose left, and untracked
 // the copies doubled at every stop (17 078 candidates at stop 28 of a hunt's scene).
 TEST(SetObserver, OneCandidatePerConnectedRegionOfAnAssociation) {
   std::mt19937_64 rng(1402);
@@ -125,7 +125,7 @@ TEST(SetObserver, OneCandidatePerConnectedRegionOfAnAssociation) {
 
 // Untracked, with loose bounds and a coarse epsilon, every stop's candidates stay those of its
 // regions: paved parent by parent they doubled at every stop (a hunt's 28-stop scene: 17 078
-// candidates, 9.5 s against a 1 s deadline, and at 40 stops 24 GB and the process killed).
+// candidates, 4.9 s and 467 MB against a 1 s deadline; at 40 stops the hunt saw 24 GB and a kill).
 TEST(SetObserver, UntrackedCandidatesDoNotMultiplyAlongAPath) {
   std::mt19937_64 rng(1403);
   std::size_t most = 0;
