@@ -840,6 +840,7 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
       }
     };
     // Memory that runs out is a limit like the others: the stop it cut short is not reported.
+    // Caught here as well as around build() so that a recheck with bisect that runs out says so.
     const auto search = [&](PavingMethod method) {
       try {
         return search_stop(scene, d, options, method, &budget, &stats);

@@ -292,10 +292,18 @@ struct SetObserver::Impl {
   struct Cluster {
     Association association{};         // tracked: the parents'
     std::vector<std::size_t> members;  // indices into predictions, increasing
-    std::vector<DistanceBox> boxes;
+    std::vector<DistanceBox> merged;   // the members' boxes, when there are several
     DistanceBox hull = DistanceBox::empty();
   };
 
+  // The boxes a cluster paves within: a lone prediction's own, not a copy.
+  const std::vector<DistanceBox>& boxes_of(const Cluster& cl) const {
+    return cl.members.size() == 1 ? predictions[cl.members.front()].boxes : cl.merged;
+  }
+
+  // The pairs whose hulls meet are found by a sweep over the hulls sorted by their lower r0: a
+  // hull is compared only with those whose r0 may meet its own. The clusters depend only on which
+  // pairs meet (each one's root is its lowest index), not on the order they are found in.
   std::vector<Cluster> clusters() const {
     const std::size_t n = predictions.size();
     std::vector<std::size_t> root(n);
@@ -307,8 +315,18 @@ struct SetObserver::Impl {
     const auto association = [&](std::size_t i) {
       return current.candidates[predictions[i].parent].association;
     };
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t j = i + 1; j < n; ++j) {
+    std::vector<std::size_t> by_lo;
+    by_lo.reserve(n);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!predictions[i].hull.is_empty()) by_lo.push_back(i);  // an empty hull meets nothing
+    const auto r0 = [&](std::size_t i) { return predictions[i].hull[0]; };
+    std::sort(by_lo.begin(), by_lo.end(), [&](std::size_t a, std::size_t b) {
+      return r0(a).lo() < r0(b).lo() || (r0(a).lo() == r0(b).lo() && a < b);
+    });
+    for (std::size_t s = 0; s < by_lo.size(); ++s) {
+      const std::size_t i = by_lo[s];
+      for (std::size_t t = s + 1; t < by_lo.size() && r0(by_lo[t]).lo() <= r0(i).hi(); ++t) {
+        const std::size_t j = by_lo[t];
         if (scene->tracked && association(i) != association(j)) continue;
         if (intersect(predictions[i].hull, predictions[j].hull).is_empty()) continue;
         const std::size_t a = find(i), b = find(j);
@@ -326,8 +344,12 @@ struct SetObserver::Impl {
       }
       Cluster& cl = out[at[r]];
       cl.members.push_back(i);
-      cl.boxes.insert(cl.boxes.end(), predictions[i].boxes.begin(), predictions[i].boxes.end());
       cl.hull = hull(cl.hull, predictions[i].hull);
+    }
+    for (Cluster& cl : out) {
+      if (cl.members.size() == 1) continue;
+      for (const std::size_t i : cl.members)
+        cl.merged.insert(cl.merged.end(), predictions[i].boxes.begin(), predictions[i].boxes.end());
     }
     return out;
   }
@@ -409,7 +431,7 @@ struct SetObserver::Impl {
         }
         for (const Association& m : assocs) {
           const auto t = Clock::now();
-          PavedSet set = pave_association(c, m, cl.hull, &cl.boxes, o, &budget, &stats);
+          PavedSet set = pave_association(c, m, cl.hull, &boxes_of(cl), o, &budget, &stats);
           stats.paving_ms += ms_since(t);
           const std::size_t added = add(m, set, predictions[cl.members.front()].parent);
           if (cl.members.size() > 1) {
