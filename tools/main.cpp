@@ -1,4 +1,7 @@
 // The setloc command: parses arguments, calls the library, prints.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -9,6 +12,7 @@
 #include <iterator>
 #include <new>
 #include <string_view>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 
@@ -85,6 +89,68 @@ int checked_output(int code) {
   return code;
 }
 
+// A standard descriptor the caller closed (`setloc ... >&-`) is held by /dev/null opened the wrong
+// way: the first file a command opens would otherwise take its number and receive what was meant
+// for standard output, while a write to the held one fails as to a closed one (EBADF), and
+// checked_output() reports it.
+void hold_closed_standard_descriptors() {
+  for (int fd = 0; fd <= 2; ++fd) {
+    if (::fcntl(fd, F_GETFD) != -1 || errno != EBADF) continue;
+    const int held = ::open("/dev/null", fd == 0 ? O_WRONLY : O_RDONLY);  // lowest free: fd
+    if (held >= 0 && held != fd) {
+      (void)::dup2(held, fd);
+      (void)::close(held);
+    }
+  }
+}
+
+// The exit code and message for an exception that ended a command. TBB throws
+// std::runtime_error("pthread_create has failed: ...") when it cannot start a worker thread (its
+// stack does not fit under an address-space limit), even with --threads 1: a resource limit (exit
+// 3) like memory that runs out, not an internal error.
+int report(const std::exception_ptr& e) {
+  using namespace setloc::cli;
+  try {
+    std::rethrow_exception(e);
+  } catch (const setloc::InvalidInput& x) {
+    std::fprintf(stderr, "setloc: %s\n", x.what());
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    // A resource limit: an address-space limit (ulimit -v) the work did not fit in.
+    std::fprintf(stderr,
+                 "setloc: out of memory: the run needed more memory than the process may use "
+                 "(lower --max-boxes, --size or the input's size, or raise the limit)\n");
+    return kExitIncomplete;
+  } catch (const std::exception& x) {
+    const auto* sys = dynamic_cast<const std::system_error*>(&x);
+    if ((sys != nullptr && sys->code() == std::errc::resource_unavailable_try_again) ||
+        std::string_view(x.what()).find("pthread_create") != std::string_view::npos) {
+      std::fprintf(stderr,
+                   "setloc: out of memory: cannot start a thread (%s); what was written before is "
+                   "cut short (raise the process's memory limit)\n",
+                   x.what());
+      return kExitIncomplete;
+    }
+    std::fprintf(stderr, "setloc: internal error: %s\n", x.what());
+    return kExitInternal;
+  } catch (...) {
+    std::fprintf(stderr, "setloc: internal error: an exception of unknown type\n");
+    return kExitInternal;
+  }
+}
+
+// An exception that reaches no handler ends the process here: TBB's (above) is thrown inside
+// its scheduler, beyond run()'s handlers. What was written so far is flushed.
+[[noreturn]] void on_terminate() {
+  std::fflush(stdout);
+  const std::exception_ptr e = std::current_exception();
+  if (!e) {
+    std::fprintf(stderr, "setloc: internal error: terminated\n");
+    std::_Exit(setloc::cli::kExitInternal);
+  }
+  std::_Exit(report(e));
+}
+
 int run(int argc, char** argv) {
   using namespace setloc::cli;
   warm_heap();
@@ -158,22 +224,16 @@ int run(int argc, char** argv) {
     if (parsed(gdop_cmd)) return run_gdop(gdop);
     if (parsed(study3d_cmd)) return run_study3d(study3d);
     if (parsed(help_cmd)) return run_help(help);
-  } catch (const setloc::InvalidInput& e) {
-    std::fprintf(stderr, "setloc: %s\n", e.what());
-    return kExitBadInput;
-  } catch (const std::bad_alloc&) {
-    // A resource limit: an address-space limit (ulimit -v) the work did not fit in.
-    std::fprintf(stderr,
-                 "setloc: out of memory: the run needed more memory than the process may use "
-                 "(lower --max-boxes, --size or the input's size, or raise the limit)\n");
-    return kExitIncomplete;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "setloc: internal error: %s\n", e.what());
-    return kExitInternal;
+  } catch (...) {
+    return report(std::current_exception());
   }
   return kExitInternal;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) { return checked_output(run(argc, argv)); }
+int main(int argc, char** argv) {
+  hold_closed_standard_descriptors();
+  std::set_terminate(on_terminate);
+  return checked_output(run(argc, argv));
+}

@@ -50,6 +50,61 @@ TEST(HostileOutput, ResultsThatCannotBeWrittenExitTwo) {
   }
 }
 
+// A closed standard output must not become the first file the command opens: simulate2d then
+// wrote its summary twice into summary.csv and exited 0.
+TEST(HostileOutput, AClosedStandardOutputIsNotTheFirstFileOpened) {
+  const std::string dir = scratch_path("closed_stdout");
+  const std::string err = scratch_path("closed_stdout.err");
+  const std::string cmd = std::string(SETLOC_BINARY) + " simulate2d --threads 1 --step 50 --out " +
+                          dir + " >&- 2>" + err;
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2) << read_file(err);
+  EXPECT_NE(read_file(err).find("setloc: standard output: cannot write the results"),
+            std::string::npos)
+      << read_file(err);
+  const auto rows = lines_of(read_file(dir + "/summary.csv"));
+  EXPECT_EQ(rows.size(), 6u) << "the header and one row per configuration, once";
+}
+
+// Under an address-space limit a command may find no room for a thread's stack (TBB then throws
+// from inside its scheduler, even with --threads 1) or for the figures module: a resource limit,
+// exit 3 with its reason, never an abort (exit 134) or an internal error (exit 1).
+TEST(HostileResources, NoRoomForAThreadOrTheFiguresModuleIsAResourceLimit) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
+#endif
+  const std::string source = SETLOC_SOURCE_DIR;
+  const std::string out = scratch_path("limit.out"), err = scratch_path("limit.err");
+  const std::string commands[] = {
+      "triangulate --threads 1 " + kBeacons + " " + source + "/examples/triangulate.csv",
+      "triangulate " + kBeacons + " " + source + "/examples/triangulate.csv",
+      "gdop --threads 1 --beacons 0,0,10,0,5,8 --model range --size 20,20 --out " +
+          scratch_path("limit.png"),
+      "simulate2d --step 50 --out " + scratch_path("limit_sim"),
+      "locate --threads 1 --picture " + scratch_path("limit.svg") + " " + source +
+          "/examples/paper001_scene.json",
+  };
+  int limited_runs = 0;
+  for (const std::string& c : commands) {
+    for (int kb = 10000; kb <= 40000; kb += 2500) {
+      const std::string cmd = "bash -c 'ulimit -v " + std::to_string(kb) + "; exec " +
+                              std::string(SETLOC_BINARY) + " " + c + "' >" + out + " 2>" + err;
+      const int status = std::system(cmd.c_str());
+      ASSERT_TRUE(WIFEXITED(status)) << c << " at " << kb << " kB: killed by a signal";
+      const int code = WEXITSTATUS(status);
+      EXPECT_TRUE(code == 0 || code == 3)
+          << c << " at " << kb << " kB: exit " << code << ": " << read_file(err);
+      if (code == 3) {
+        ++limited_runs;
+        EXPECT_NE(read_file(err).find("out of memory"), std::string::npos)
+            << c << " at " << kb << " kB: " << read_file(err);
+      }
+    }
+  }
+  EXPECT_GT(limited_runs, 0) << "no limit was tight enough to test anything";
+}
+
 TEST(HostileCsv, AnEmptyFileIsUnusable) {
   const std::string path = scratch_path("empty.csv");
   write_file(path, "");
@@ -338,6 +393,13 @@ TEST(HostileArguments, AnUnknownCommandAndAnEmptyFileNameAreNamed) {
   r = run_setloc("simulate2d --step 50 --out ''");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err.rfind("--out: empty name", 0), 0u) << r.err;
+  // An empty input name is no name: standard input is '-' or no argument.
+  for (const std::string& c :
+       {"triangulate " + kBeacons + " ''", std::string("locate ''"), std::string("import ''")}) {
+    r = run_setloc(c, "lambda1,lambda2,lambda3\n1,2,3\n");
+    EXPECT_EQ(r.exit_code, 2) << c;
+    EXPECT_EQ(r.err.rfind("input: empty name", 0), 0u) << c << ": " << r.err;
+  }
 }
 
 TEST(HostileJson, HugeCoordinatesAreRejectedByName) {

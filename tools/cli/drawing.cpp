@@ -1,10 +1,13 @@
 #include "cli/drawing.hpp"
 
 #include <dlfcn.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
+#include <cstddef>
 #include <cstdlib>
 #include <filesystem>
+#include <new>
 #include <stdexcept>
 #include <system_error>
 
@@ -38,7 +41,13 @@ const DrawingModule* load() {
   for (const std::string& path : candidates()) {
     void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!handle) {
-      tried += "\n  " + path + ": " + ::dlerror();
+      const std::string why = ::dlerror();
+      // The module is there but does not fit under the process's memory limit: a resource
+      // limit (exit 3), not a broken installation.
+      if (why.find("failed to map segment") != std::string::npos ||
+          why.find("Cannot allocate memory") != std::string::npos)
+        throw std::bad_alloc();
+      tried += "\n  " + path + ": " + why;
       continue;
     }
     using Entry = const DrawingModule* (*)();
@@ -54,7 +63,17 @@ const DrawingModule* load() {
 
 }  // namespace
 
+// The font libraries a picture draws its text with (fontconfig through cairo) do not survive
+// memory running out: under an address-space limit they crashed (a hunt: segmentation faults at
+// 32 and 37 MB) where the rest of the command reports exit 3. So a picture is begun only with
+// kDrawingHeadroom of address space to spare (reserved and given back at once, no memory
+// touched); else it is a resource limit like any other (std::bad_alloc, exit 3).
+constexpr std::size_t kDrawingHeadroom = std::size_t{64} << 20;
+
 const DrawingModule& drawing_module() {
+  void* room = ::mmap(nullptr, kDrawingHeadroom, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (room == MAP_FAILED) throw std::bad_alloc();
+  ::munmap(room, kDrawingHeadroom);
   static const DrawingModule* module = load();  // a throw leaves it to the next call
   return *module;
 }

@@ -134,7 +134,8 @@ CLI::App* add_import_command(CLI::App& app, ImportOptions* o) {
       "The scene goes to standard output; malformed input: FILE:LINE:COLUMN: reason, exit 2.\n"
       "Full description: docs/cli.md (setloc import).");
   add_recording_options(cmd, &o->recording, true);
-  cmd->add_option("input", o->input, "The recording (.gsi or .csv), or - for standard input");
+  cmd->add_option("input", o->input, "The recording (.gsi or .csv), or - for standard input")
+      ->check(non_empty_name());
   return cmd;
 }
 

@@ -181,7 +181,8 @@ struct Outcome {
   std::optional<LocateResult> located;  // absent for unusable input
   int exit_code = kExitOk;
   std::vector<std::string> messages;  // for standard error
-  bool picture_failed = false;        // the result stands; the command then exits 2
+  // The result stands; the command then exits 2, or 3 when memory ran out while drawing.
+  int picture_exit = kExitOk;
 };
 
 // The JSON text of a result. A message may quote a scene's bytes that are not UTF-8 (a parse
@@ -211,10 +212,10 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
                              in.scene, r);
       } catch (const InvalidInput& e) {
         out.messages.push_back(where + e.what());
-        out.picture_failed = true;
+        out.picture_exit = kExitBadInput;
       } catch (const std::bad_alloc&) {
         out.messages.push_back(where + options.picture + ": cannot draw: out of memory");
-        out.picture_failed = true;
+        out.picture_exit = kExitIncomplete;
       }
     }
     if (r.status == LocateStatus::kIncomplete) {
@@ -297,7 +298,7 @@ int run_text(const LocateCommandOptions& options, const std::string& text,
     write_text(dump_json(o.result, options.compact ? -1 : 2) + "\n", sink.get());
   }
   sink.close();
-  return o.picture_failed ? kExitBadInput : o.exit_code;
+  return o.picture_exit != kExitOk ? o.picture_exit : o.exit_code;
 }
 
 int run_single(const LocateCommandOptions& options, std::FILE* in, const std::string& name) {
@@ -542,7 +543,8 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   add_recording_options(cmd, &o->recording, false);
   cmd->add_option("input", o->input,
                   "Scene file (JSON, or JSON lines with --jsonl), or with --site a GSI or CSV "
-                  "recording; - for standard input");
+                  "recording; - for standard input")
+      ->check(non_empty_name());
   return cmd;
 }
 

@@ -393,7 +393,8 @@ CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options) {
              "to a beacon or the circle, a swapped beacon): ok, the fix with a warning on standard "
              "error 'line N: warning: ...', or invalid, no fix");
   add_threads_option(cmd, &options->threads);
-  cmd->add_option("input", options->input, "CSV file, or - for standard input (default)");
+  cmd->add_option("input", options->input, "CSV file, or - for standard input (default)")
+      ->check(non_empty_name());
   cmd->final_callback([options, beacons_text] {
     if (beacons_text->find(',') == std::string::npos) {
       // Also what an empty --beacons= gives: the parser then takes the next argument as the value.
