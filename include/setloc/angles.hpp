@@ -25,6 +25,15 @@ struct AngleConventions {
   double hz_zero = 0.0;  // hz of the sensor's x axis, in unit
 };
 
+// The largest magnitude an angle reading may have, in any unit (10^15; 3.6 * 10^14 degrees is 10^12
+// turns): no instrument counts that many turns, and a double so large is known only to 1/8 of its
+// unit or worse, so that a reading beyond, as 1e20 degrees (known to +-16 384 degrees), would carry
+// no information but cost the whole box budget. Refused with kAngleReadingTooLarge.
+inline constexpr double kMaxAngleReading = 1e15;
+inline constexpr const char* kAngleReadingTooLarge =
+    "magnitude above 1e15: no reading counts that many turns, and a double so large is known "
+    "only to 1/8 of its unit or worse";
+
 // A reading (hz, v) in the scene's AngleConventions.
 struct Reading {
   double hz = 0.0;

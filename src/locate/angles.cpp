@@ -50,8 +50,14 @@ Interval dms_to_deg(double x, const char* what) {
   return x < 0.0 ? -deg : deg;
 }
 
-Interval in_unit(double x, AngleUnit unit, const char* what) {
+// Every angle read: finite, and within kMaxAngleReading of 0 (angles.hpp).
+void require_reading(double x, const char* what) {
   if (!std::isfinite(x)) throw InvalidInput(what, "must be a finite number");
+  if (std::fabs(x) > kMaxAngleReading) throw InvalidInput(what, kAngleReadingTooLarge);
+}
+
+Interval in_unit(double x, AngleUnit unit, const char* what) {
+  require_reading(x, what);
   return unit == AngleUnit::kDms ? dms_to_deg(x, what) : decimal(x);
 }
 
@@ -72,7 +78,7 @@ ReadingBox reading_box(const Reading& r, const AngleConventions& c) {
   const UnitDomain d = domain(c.unit);
   const Interval half = d.turn * Interval(0.5);
   const Interval quarter = d.turn * Interval(0.25);
-  if (!std::isfinite(r.hz)) throw InvalidInput("hz", "must be a finite number");
+  require_reading(r.hz, "hz");
   Interval hz = d.exact_turn > 0.0 ? decimal_mod(r.hz, d.exact_turn)
                                    : wrap(in_unit(r.hz, c.unit, "hz"), d, 0.0);
   Interval v = in_unit(r.v, c.unit, "v");

@@ -1,5 +1,6 @@
 #include "setloc/scene.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -25,12 +26,20 @@ void require_length(double v, const std::string& where) {
   if (std::fabs(v) > kMaxLength) throw InvalidInput(where, "magnitude above 1e9 (metres)");
 }
 
+// v as it would be read back: the shortest decimal that gives the same double (-1e-09, not
+// -0.000000).
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 // what: the quantity's name in the message ("a bound on |error|", "a standard deviation").
 void require_non_negative(double v, const std::string& where,
                           const char* what = "a bound on |error|") {
   require_finite(v, where);
   if (v < 0.0)
-    throw InvalidInput(where, std::string("must be >= 0 (") + what + "), got " + std::to_string(v));
+    throw InvalidInput(where, std::string("must be >= 0 (") + what + "), got " + shortest(v));
 }
 
 }  // namespace
@@ -241,6 +250,8 @@ void validate(const Scene& scene) {
         }
       }
       require_finite(stop.measurements[m].azimuth_deg, mw + ".azimuth_deg");
+      if (std::fabs(stop.measurements[m].azimuth_deg) > kMaxAngleReading)
+        throw InvalidInput(mw + ".azimuth_deg", kAngleReadingTooLarge);
       require_finite(stop.measurements[m].elevation_deg, mw + ".elevation_deg");
       if (std::fabs(stop.measurements[m].elevation_deg) > 90.0) {
         throw InvalidInput(mw + ".elevation_deg", "must be within [-90, 90]");

@@ -219,6 +219,22 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
       {"elevation", [](json& j) { j["stops"][0]["measurements"][0]["elevation_deg"] = 95; },
        "stops[0].measurements[0].elevation_deg: must be within [-90, 90]"},
       {"tracked type", [](json& j) { j["tracked"] = "yes"; }, "tracked: expected true or false"},
+      {"an azimuth too large to mean an angle",
+       [](json& j) { j["stops"][0]["measurements"][2]["azimuth_deg"] = 1e20; },
+       "stops[0].measurements[2].azimuth_deg: magnitude above 1e15"},
+      {"a reading too large to mean an angle",
+       [](json& j) {
+         for (auto& m : j["stops"][0]["measurements"]) {
+           m["hz"] = m["azimuth_deg"];
+           m["v"] = m["elevation_deg"];
+           m.erase("azimuth_deg");
+           m.erase("elevation_deg");
+         }
+         j["stops"][0]["measurements"][1]["hz"] = -1e300;
+       },
+       "stops[0].measurements[1].hz: magnitude above 1e15"},
+      {"a tiny negative bound is written as read", [](json& j) { j["odometry_error"] = -1e-9; },
+       "odometry_error: must be >= 0 (a bound on |error|), got -1e-09"},
   };
   for (const auto& c : cases) {
     json j = example();
