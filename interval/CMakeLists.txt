@@ -2,7 +2,7 @@
 # self-check, interval vectors and matrices on Eigen (setloc/interval_matrix.hpp),
 # and the exception for bad input (setloc/error.hpp) that every layer above
 # throws. Knows nothing of boxes, beacons or files.
-add_library(setloc_interval src/interval.cpp)
+add_library(setloc_interval src/interval.cpp src/fp_environment.cpp)
 add_library(setloc::interval ALIAS setloc_interval)
 set_target_properties(setloc_interval PROPERTIES EXPORT_NAME interval
                       POSITION_INDEPENDENT_CODE ON)

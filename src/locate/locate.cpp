@@ -12,6 +12,7 @@
 #include "many_beacons.hpp"
 #include "prediction.hpp"
 #include "setloc/error.hpp"
+#include "setloc/fp_environment.hpp"
 #include "setloc/locate/pose.hpp"
 #include "setloc/locate/set_observer.hpp"
 #include "setloc/locate/target_error.hpp"
@@ -135,6 +136,7 @@ void certify(const Scene& scene, int stop, const DistanceBox& domain,
 }  // namespace
 
 LocateResult locate(const Scene& scene, const LocateOptions& options) {
+  const GuaranteedFloatingPoint fp;  // whatever the caller's thread had set (A3)
   const auto start = SetObserver::Clock::now();
   validate(scene);
   if (const std::string why = options.invalid_reason(); !why.empty()) {

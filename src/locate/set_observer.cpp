@@ -11,6 +11,7 @@
 #include "budget.hpp"
 #include "prediction.hpp"
 #include "setloc/error.hpp"
+#include "setloc/fp_environment.hpp"
 #include "setloc/locate/distance_set.hpp"
 #include "setloc/locate/target_error.hpp"
 #include "setloc/p3p.hpp"
@@ -507,11 +508,13 @@ SetObserver::SetObserver(const Scene& scene, const LocateOptions& options, Clock
 SetObserver::~SetObserver() = default;
 
 bool SetObserver::init() {
+  const GuaranteedFloatingPoint fp;  // A3, whatever the caller set
   if (impl_->ctx.stop != -1) throw std::logic_error("SetObserver::init(): called twice");
   return impl_->advance(0, true);
 }
 
 void SetObserver::predict(const Interval& delta, const Interval& alpha) {
+  const GuaranteedFloatingPoint fp;  // A3, whatever the caller set
   Impl& s = *impl_;
   if (s.ctx.stop == -1) throw std::logic_error("SetObserver::predict(): before init()");
   if (delta.is_empty() || !delta.is_bounded()) {
@@ -560,6 +563,7 @@ void SetObserver::predict(const Interval& delta, const Interval& alpha) {
 }
 
 bool SetObserver::update(int stop) {
+  const GuaranteedFloatingPoint fp;  // A3, whatever the caller set
   Impl& s = *impl_;
   if (s.ctx.stop == -1) throw std::logic_error("SetObserver::update(): before init()");
   if (!s.predicted) throw std::logic_error("SetObserver::update(): without predict() first");

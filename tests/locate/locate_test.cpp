@@ -9,6 +9,10 @@
 #include <cstdlib>
 #include <random>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 #include "locate_testing.hpp"
 #include "setloc/error.hpp"
 #include "setloc/simulation.hpp"
@@ -218,6 +222,41 @@ TEST(Locate, ResultsAreIdenticalForOneAndTwoThreads) {
     }
   }
 }
+
+#if defined(__SSE2__)
+// A caller whose thread flushes subnormals (FTZ/DAZ, as a -ffast-math library loaded in the
+// process leaves it) gets the result of a clean thread, and its settings back (A3).
+TEST(Locate, ACallerThatFlushesSubnormalsGetsTheCleanResultAndItsSettingsBack) {
+  std::mt19937_64 rng(11);
+  constexpr unsigned kFlush = (1u << 15) | (1u << 6);
+  for (int i = 0; i < scaled(20); ++i) {
+    const SimulatedScene sim = simulate_scene({}, &rng);
+    LocateOptions o;
+    o.threads = 1 + i % 2;
+    o.keep_boxes = true;
+    const LocateResult clean = locate(sim.scene, o);
+    const unsigned before = _mm_getcsr();
+    _mm_setcsr(before | kFlush);
+    const LocateResult flushed = locate(sim.scene, o);
+    const unsigned after = _mm_getcsr();
+    _mm_setcsr(before);
+    EXPECT_EQ(after, before | kFlush) << "the caller's settings were not put back";
+    ASSERT_EQ(clean.stops.size(), flushed.stops.size());
+    EXPECT_EQ(clean.stats.boxes_evaluated, flushed.stats.boxes_evaluated);
+    for (std::size_t s = 0; s < clean.stops.size(); ++s) {
+      ASSERT_EQ(clean.stops[s].candidates.size(), flushed.stops[s].candidates.size());
+      for (std::size_t c = 0; c < clean.stops[s].candidates.size(); ++c) {
+        const auto& x = clean.stops[s].candidates[c];
+        const auto& y = flushed.stops[s].candidates[c];
+        EXPECT_EQ(x.association, y.association);
+        ASSERT_EQ(x.box_list.size(), y.box_list.size());
+        for (std::size_t k = 0; k < x.box_list.size(); ++k)
+          EXPECT_TRUE(x.box_list[k] == y.box_list[k]);
+      }
+    }
+  }
+}
+#endif
 
 TEST(Locate, ABoxLimitGivesAnIncompleteButGuaranteedResult) {
   std::mt19937_64 rng(8);

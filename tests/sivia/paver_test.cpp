@@ -3,13 +3,20 @@
 #include <gtest/gtest.h>
 #include <oneapi/tbb/info.h>
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <random>
 #include <thread>
 #include <vector>
 
+#include "setloc/fp_environment.hpp"
 #include "sivia/components.hpp"
 #include "sivia/hc4.hpp"
 #include "sivia_testing.hpp"
@@ -325,6 +332,47 @@ TEST(Paver, SeparatorOfATestAndAContractorPavesAsTheContractMode) {
   ASSERT_GT(b.outside.size(), 200u);
   expect_same_paving(a, b);
 }
+
+#if defined(__SSE2__)
+// A separator that notes whether any thread it ran on flushed subnormals (FTZ or DAZ).
+struct FlushWatch {
+  const Hc4<3>* shell;
+  std::atomic<int>* flushed;
+  std::atomic<int>* calls;
+  Verdict separate(Box<3>& x) const {
+    calls->fetch_add(1, std::memory_order_relaxed);
+    if (subnormals_flushed()) flushed->fetch_add(1, std::memory_order_relaxed);
+    shell->contract(x);
+    return x.is_empty() ? Verdict::kOutside : shell->test(x);
+  }
+};
+
+// Whatever FTZ/DAZ the calling thread and TBB's workers were left with (a -ffast-math library in
+// the process sets them), every box is separated without them, the same paving results, and the
+// caller's settings are back afterwards (A3 in docs/guarantee.md).
+TEST(Paver, PavesWithoutFlushToZeroWhateverTheThreadsHadSet) {
+  const Hc4<3> shell = testing::shell(1.0, 2.0);
+  const Paving<3> clean = pave(shell, shell, kCube, options(Mode::kContract, 0.02, 1));
+  constexpr unsigned kFlush = (1u << 15) | (1u << 6);
+  const unsigned before = _mm_getcsr();
+  // TBB's workers keep the settings their tasks leave: set them on every worker that runs one.
+  tbb::task_arena arena(2);
+  arena.execute([&] { tbb::parallel_for(0, 64, [&](int) { _mm_setcsr(_mm_getcsr() | kFlush); }); });
+  _mm_setcsr(before | kFlush);
+  ASSERT_TRUE(subnormals_flushed());
+  std::atomic<int> flushed{0}, calls{0};
+  const FlushWatch watch{&shell, &flushed, &calls};
+  for (int threads : {1, 2}) {
+    const Paving<3> p = pave_separated(watch, kCube, options(Mode::kBisect, 0.02, threads));
+    expect_same_paving(clean, p);
+  }
+  const bool still_flushing = subnormals_flushed();
+  _mm_setcsr(before);
+  EXPECT_GT(calls.load(), 1000);
+  EXPECT_EQ(flushed.load(), 0) << "boxes separated with FTZ or DAZ on";
+  EXPECT_TRUE(still_flushing) << "the caller's settings were not put back";
+}
+#endif
 
 TEST(Paver, SeparatorLimitsGiveIncompletePavingsThatStillCoverTheSet) {
   std::mt19937_64 rng(testing::seed_from_test_name());

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "setloc/error.hpp"
+#include "setloc/fp_environment.hpp"
 #include "sivia/box.hpp"
 #include "sivia/inclusion_test.hpp"
 #include "sivia/lattice.hpp"
@@ -261,6 +262,9 @@ class PaverRun {
 
   void run_subtree(Worker& w, const PavingBox<N>& root, tbb::task_group* group,
                    std::uint32_t task) {
+    // Every thread that paves, the caller's and TBB's workers alike, without FTZ or DAZ (A3):
+    // a worker keeps whatever settings it was started or last left with.
+    const GuaranteedFloatingPoint fp;
     TaskRecord& record = tasks_[task];
     record.worker = &w;
     const auto l = lists(w);
