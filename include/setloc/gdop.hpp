@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "setloc/eigen.hpp"
 #include "setloc/planar/fix.hpp"
 
 namespace setloc::gdop {

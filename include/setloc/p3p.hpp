@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "setloc/eigen.hpp"
 #include "setloc/se3.hpp"
 
 namespace setloc {

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "setloc/angles.hpp"
+#include "setloc/eigen.hpp"
 
 namespace setloc {
 

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "setloc/eigen.hpp"
+
 namespace setloc {
 
 // R = Rz(yaw) Ry(pitch) Rx(roll) for rpy = [roll, pitch, yaw] in degrees, and back

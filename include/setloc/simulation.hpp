@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "setloc/eigen.hpp"
 #include "setloc/measurement.hpp"
 #include "setloc/scene.hpp"
 #include "setloc/se3.hpp"

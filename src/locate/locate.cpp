@@ -163,7 +163,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
       }
       c.matching.assign(c.association.begin(), c.association.end());
       c.distances = {c.r_hull[0], c.r_hull[1], c.r_hull[2]};
-      c.r_all = c.r;
+      c.r_all.assign(c.r.data(), c.r.data() + 3);
       // Without convergence the pose is the rigid fit at the component's centre, whose
       // triangles need not be congruent: the distances reported are the pose's own.
       if (c.world_T_vehicle && !c.newton_converged) {

@@ -29,3 +29,16 @@ if(PYTHON)
   run(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${PYTHON} -c
       "import setloc; assert setloc.triangulate([0,0,30,0,15,20], [[10,100,200]]).shape == (1, 4)")
 endif()
+# A consumer built for AVX (as navigation stacks often are, -march=native) sees the library's
+# structures as the library does: the targets pin Eigen's static alignment. Without it, a 6x6
+# covariance was 32-byte aligned in the consumer and 16 in the library, and the consumer read
+# garbage counts and crashed. Built always; run where the processor has AVX.
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${WORK_DIR}/build-avx -G ${GENERATOR}
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_FLAGS=-mavx)
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build-avx)
+file(READ /proc/cpuinfo cpuinfo)
+if(cpuinfo MATCHES " avx ")
+  run(${WORK_DIR}/build-avx/consumer)
+  run(${WORK_DIR}/build-avx/locate_example)
+  run(${WORK_DIR}/build-avx/handoff_example)
+endif()

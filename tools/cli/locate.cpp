@@ -50,9 +50,9 @@ json ints_json(const std::vector<int>& v) {
   return j;
 }
 
-json doubles_json(const Eigen::VectorXd& v) {
+json doubles_json(const std::vector<double>& v) {
   json j = json::array();
-  for (Eigen::Index i = 0; i < v.size(); ++i) j.push_back(v[i]);
+  for (const double x : v) j.push_back(x);
   return j;
 }
 

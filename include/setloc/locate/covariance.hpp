@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "setloc/angles.hpp"
+#include "setloc/eigen.hpp"
 #include "setloc/measurement.hpp"
 #include "setloc/scene.hpp"
 #include "setloc/se3.hpp"

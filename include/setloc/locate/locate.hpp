@@ -85,7 +85,10 @@ struct Candidate {
   std::vector<int> matching;
   std::vector<int> spurious;
   std::vector<Interval> distances;
-  Eigen::VectorXd r_all;
+  // A std::vector, not an Eigen::VectorXd: Eigen's dynamic allocation depends on the consumer's
+  // -m flags (under -mavx it frees with its own aligned scheme what the library allocated with
+  // malloc), so no public type holds one.
+  std::vector<double> r_all;
   // The beacons and measurements the distance boxes (r_hull, box_list, r) are of: the base
   // triple the component was paved on. association maps these beacons to these measurements:
   // beacon base_beacons[i] is measurement base_measurements[association[i]].

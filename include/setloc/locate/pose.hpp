@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "setloc/eigen.hpp"
 #include "setloc/locate/distance_box.hpp"
 #include "setloc/measurement.hpp"
 #include "setloc/scene.hpp"

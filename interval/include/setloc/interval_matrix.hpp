@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "setloc/eigen.hpp"
 #include "setloc/interval.hpp"
 
 namespace Eigen {
