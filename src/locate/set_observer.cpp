@@ -90,30 +90,37 @@ PavedSet pave_association(const StopContext& ctx, const Association& m, const Di
   const DistanceSet set(ctx.intervals.for_association(m), ctx.d2);
   const sivia::PaverOptions po = budget->paver_options(options, options.method);
   sivia::Paving<3> paving;
-  if (ctx.scene->target_error != 0.0) {
-    // Each box against [a] widened for its own distances (target_error.hpp); hc4 has no
-    // per-box form and takes the contract method's separator.
-    const TargetDistanceSet target(ctx.intervals.for_association(m), ctx.d2,
-                                   ctx.scene->target_error);
-    if (options.method == PavingMethod::kBisect) {
-      paving = pave_set(sivia::test_only<3>(TargetNaturalTest(target)), x0, predicted, false, po);
+  try {
+    if (ctx.scene->target_error != 0.0) {
+      // Each box against [a] widened for its own distances (target_error.hpp); hc4 has no
+      // per-box form and takes the contract method's separator.
+      const TargetDistanceSet target(ctx.intervals.for_association(m), ctx.d2,
+                                     ctx.scene->target_error);
+      if (options.method == PavingMethod::kBisect) {
+        paving = pave_set(sivia::test_only<3>(TargetNaturalTest(target)), x0, predicted, false, po);
+      } else {
+        paving = pave_set(target, x0, predicted, true, po);
+      }
     } else {
-      paving = pave_set(target, x0, predicted, true, po);
-    }
-  } else {
-    switch (options.method) {
-      case PavingMethod::kContract:
-        paving = pave_set(set, x0, predicted, true, po);
-        break;
-      case PavingMethod::kBisect:
-        paving = pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false, po);
-        break;
-      case PavingMethod::kHc4: {
-        const sivia::Hc4<3> hc4 = distance_hc4(set);
-        paving = pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
-        break;
+      switch (options.method) {
+        case PavingMethod::kContract:
+          paving = pave_set(set, x0, predicted, true, po);
+          break;
+        case PavingMethod::kBisect:
+          paving =
+              pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false, po);
+          break;
+        case PavingMethod::kHc4: {
+          const sivia::Hc4<3> hc4 = distance_hc4(set);
+          paving = pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
+          break;
+        }
       }
     }
+  } catch (const sivia::PavingOutOfMemory& e) {
+    stats->boxes_evaluated += e.stats.boxes_evaluated;  // what it cost is kept
+    stats->bisections += e.stats.bisections;
+    throw;
   }
   stats->boxes_evaluated += paving.stats.boxes_evaluated;
   stats->bisections += paving.stats.bisections;
@@ -252,6 +259,17 @@ std::vector<PlanarFix> planar_fixes(const StopContext& ctx) {
     out.push_back(pf);
   }
   return out;
+}
+
+// f(), its wall time added to *ms also when it throws (memory running out while paving).
+template <class F>
+auto timed(double* ms, F&& f) {
+  struct Add {
+    double* ms;
+    Clock::time_point t;
+    ~Add() { *ms += ms_since(t); }
+  } add{ms, Clock::now()};
+  return f();
 }
 
 // A candidate of the current stop moved to the next one: its boxes predicted
@@ -406,9 +424,9 @@ struct SetObserver::Impl {
     };
     if (first) {
       for (int a = 0; a < 6; ++a) {
-        const auto t = Clock::now();
-        PavedSet set = pave_association(c, kAssociations[a], range, nullptr, o, &budget, &stats);
-        stats.paving_ms += ms_since(t);
+        PavedSet set = timed(&stats.paving_ms, [&] {
+          return pave_association(c, kAssociations[a], range, nullptr, o, &budget, &stats);
+        });
         add(kAssociations[a], set, -1);
         // The cross-check of the guarantee: every exact root inside the range box is covered.
         for (const auto& root : roots[a]) {
@@ -431,9 +449,9 @@ struct SetObserver::Impl {
           assocs.assign(kAssociations.begin(), kAssociations.end());
         }
         for (const Association& m : assocs) {
-          const auto t = Clock::now();
-          PavedSet set = pave_association(c, m, cl.hull, &boxes_of(cl), o, &budget, &stats);
-          stats.paving_ms += ms_since(t);
+          PavedSet set = timed(&stats.paving_ms, [&] {
+            return pave_association(c, m, cl.hull, &boxes_of(cl), o, &budget, &stats);
+          });
           const std::size_t added = add(m, set, predictions[cl.members.front()].parent);
           if (cl.members.size() > 1) {
             // Each candidate from the first parent whose predicted boxes meet its own.

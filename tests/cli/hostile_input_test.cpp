@@ -303,9 +303,15 @@ TEST(HostileResources, RunningOutOfMemoryIsAnIncompleteResult) {
   const std::string one = scratch_path("wide.json");
   write_file(one, wide.dump());
   EXPECT_EQ(limited(opts + "--json " + one), 3) << read_file(err);
-  EXPECT_EQ(json::parse(read_file(out))["status"], "incomplete");
+  const json cut_one = json::parse(read_file(out));
+  EXPECT_EQ(cut_one["status"], "incomplete");
   EXPECT_NE(read_file(err).find("incomplete: the memory limit was reached"), std::string::npos)
       << read_file(err);
+  // What the paving cost before memory ran out is counted (it read 0: the paving's own counts
+  // were lost with it).
+  EXPECT_GT(cut_one["stats"]["boxes_evaluated"].get<double>(), 100000.0) << cut_one["stats"];
+  EXPECT_GT(cut_one["stats"]["bisections"].get<double>(), 10000.0) << cut_one["stats"];
+  EXPECT_GT(cut_one["stats"]["paving_ms"].get<double>(), 0.0) << cut_one["stats"];
   // Outside locate's steps: the command's message, exit 3, not "internal error".
   EXPECT_EQ(limited("gdop --beacons 0,0,10,0,5,8 --model range --size 8000,8000 --out " +
                     scratch_path("big.png")),

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <new>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -66,6 +67,15 @@ struct PaverStats {
   Termination termination = Termination::kComplete;
 
   bool incomplete() const { return termination != Termination::kComplete; }
+};
+
+// Memory ran out while paving (a std::bad_alloc from a box list or a worker's stack, under an
+// address-space limit): the paving is lost, but not what it cost, which the caller's statistics
+// keep (boxes_evaluated, bisections, threads, tasks, seconds).
+struct PavingOutOfMemory : std::bad_alloc {
+  PaverStats stats;
+  explicit PavingOutOfMemory(const PaverStats& s) : stats(s) {}
+  const char* what() const noexcept override { return "out of memory while paving"; }
 };
 
 template <int N>

@@ -97,31 +97,39 @@ class PaverRun {
     const auto start = PaverOptions::Clock::now();
     const PavingBox<N> root{lattice_.initial(), Cell<N>::root()};
     tasks_.grow_by(1);
-    if (threads_ == 1) {
-      run_subtree(solo_, root, nullptr, 0);
-    } else {
-      workers_.emplace();
-      shared_arena(threads_).execute([&] {
-        tbb::task_group group;
-        group.run([&, root] { run_subtree(workers_->local(), root, &group, 0); });
-        group.wait();
+    const auto count = [&](PaverStats* s) {
+      for_each_worker([s](Worker& w) {
+        s->boxes_evaluated += w.evaluated;
+        s->bisections += w.bisections;
+        s->unprocessed += w.unprocessed;
+        s->resolution_limited += w.resolution_limited;
+        s->max_depth = std::max(s->max_depth, w.max_depth);
       });
-    }
+      s->threads = threads_;
+      s->tasks = tasks_.size();
+      s->seconds = std::chrono::duration<double>(PaverOptions::Clock::now() - start).count();
+    };
     Paving<N> p;
-    p.lattice = lattice_;
-    assemble(&p);
-    PaverStats& s = p.stats;
-    for_each_worker([&s](Worker& w) {
-      s.boxes_evaluated += w.evaluated;
-      s.bisections += w.bisections;
-      s.unprocessed += w.unprocessed;
-      s.resolution_limited += w.resolution_limited;
-      s.max_depth = std::max(s.max_depth, w.max_depth);
-    });
-    s.threads = threads_;
-    s.tasks = tasks_.size();
-    s.termination = static_cast<Termination>(reason_.load());
-    s.seconds = std::chrono::duration<double>(PaverOptions::Clock::now() - start).count();
+    try {
+      if (threads_ == 1) {
+        run_subtree(solo_, root, nullptr, 0);
+      } else {
+        workers_.emplace();
+        shared_arena(threads_).execute([&] {
+          tbb::task_group group;
+          group.run([&, root] { run_subtree(workers_->local(), root, &group, 0); });
+          group.wait();  // after every task has ended, rethrows what one threw
+        });
+      }
+      p.lattice = lattice_;
+      assemble(&p);
+    } catch (const std::bad_alloc&) {
+      PaverStats s;
+      count(&s);
+      throw PavingOutOfMemory(s);
+    }
+    count(&p.stats);
+    p.stats.termination = static_cast<Termination>(reason_.load());
     return p;
   }
 
