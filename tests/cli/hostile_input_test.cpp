@@ -125,6 +125,35 @@ TEST(HostileCsv, AVeryLongLineIsAnInvalidRowAndTheRestIsKept) {
   EXPECT_EQ(lines[3].substr(0, 2), "3,");
 }
 
+// The line limit is 1 MiB wherever the line lies: a block read past the limit brought a longer
+// line's end with it, so lines up to about 1 MiB + 64 KiB were taken or refused by what came
+// before.
+TEST(HostileCsv, TheLineLimitIsTheSameWhereverTheLineLies) {
+  constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;  // as docs/cli.md states it
+  const std::string tail = ",10,130,250";
+  for (const std::size_t before : {std::size_t{0}, std::size_t{125}, std::size_t{5000}}) {
+    for (const std::size_t length : {kMaxLineBytes - 1, kMaxLineBytes, kMaxLineBytes + 1,
+                                     kMaxLineBytes + 1000, kMaxLineBytes + 60000}) {
+      std::string csv = "id,lambda1,lambda2,lambda3\n";
+      for (std::size_t i = 0; i < before; ++i) csv += "s,10,130,250\n";
+      csv += std::string(length - tail.size(), 'x') + tail + "\n";
+      csv += "after,10,130,250\n";
+      const auto r = run_setloc("triangulate --threads 1 " + kBeacons, csv);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      const auto lines = lines_of(r.out);
+      ASSERT_EQ(lines.size(), before + 3) << before << " " << length;
+      const std::string& row = lines[before + 1];
+      const bool refused = length > kMaxLineBytes;
+      EXPECT_EQ(row.substr(row.size() - 7) == "invalid", refused) << before << " " << length;
+      EXPECT_EQ(r.err.find("line " + std::to_string(before + 2) + ": line longer than") !=
+                    std::string::npos,
+                refused)
+          << before << " " << length;
+      EXPECT_EQ(lines.back().substr(0, 6), "after,") << before << " " << length;
+    }
+  }
+}
+
 TEST(HostileCsv, NanInfAndHugeValuesAreHandledRowByRow) {
   const auto r = run_setloc(
       "triangulate " + kBeacons,

@@ -27,10 +27,8 @@ bool LineReader::read_header(std::string* line) {
   }
   if (buf_.empty()) return false;
   std::size_t end = buf_.find('\n');
-  if (end == std::string::npos) {
-    if (buf_.size() > kMaxLineBytes) throw InvalidInput("line 1: header longer than 1 MiB");
-    end = buf_.size();
-  }
+  if (end == std::string::npos) end = buf_.size();
+  if (end > kMaxLineBytes) throw InvalidInput("line 1: header longer than 1 MiB");
   *line = buf_.substr(0, end);
   buf_.erase(0, std::min(buf_.size(), end + 1));
   next_line_ = 2;
@@ -60,13 +58,43 @@ std::size_t LineReader::records_end() const {
   return pos;
 }
 
+std::size_t LineReader::record_size(std::size_t pos) const {
+  const std::string_view text = std::string_view(buf_).substr(pos);
+  if (unit_ == Unit::kLines) return text.find('\n') + 1;
+  return csv_record_size(text, true, kMaxLineBytes);
+}
+
+std::size_t LineReader::first_overlong(std::size_t end) const {
+  for (std::size_t pos = 0; pos < end;) {
+    const std::size_t size = record_size(pos);
+    // size counts the line end; a record spanning lines counts each of its line ends.
+    if (size - 1 > kMaxLineBytes) return pos;
+    pos += size;
+  }
+  return std::string::npos;
+}
+
 bool LineReader::next(LineChunk* chunk) {
   chunk->text.clear();
   chunk->overlong = false;
   chunk->first_line = next_line_;
   for (;;) {
     if (buf_.size() >= kChunkBytes || eof_) {
-      const std::size_t cut = records_end();
+      std::size_t cut = records_end();
+      // The whole records may include one longer than the limit (a block read past the limit
+      // brought its line end): the chunk ends before it, or it is dropped when it comes first,
+      // so that the limit is the same wherever the record lies.
+      if (const std::size_t at = first_overlong(cut); at != std::string::npos) {
+        if (at == 0) {
+          const std::size_t size = record_size(0);
+          chunk->overlong = true;
+          next_line_ +=
+              static_cast<std::size_t>(std::count(buf_.begin(), buf_.begin() + size, '\n'));
+          buf_.erase(0, size);
+          return true;
+        }
+        cut = at;
+      }
       if (cut > 0) {
         chunk->text.assign(buf_, 0, cut);
         buf_.erase(0, cut);

@@ -36,6 +36,11 @@ class LineReader {
  private:
   bool fill();
   std::size_t records_end() const;  // of the last whole record in buf_, 0 if none
+  // The size, line end included, of the whole record at pos of buf_.
+  std::size_t record_size(std::size_t pos) const;
+  // Where the first record longer than kMaxLineBytes (its line end not counted) begins among the
+  // whole records before end; npos if none.
+  std::size_t first_overlong(std::size_t end) const;
   std::FILE* in_;
   Unit unit_;
   std::string buf_;  // bytes read but not yet handed out
