@@ -210,6 +210,30 @@ TEST(Import, CsvRecordingsComeBackAsWrittenAndLocateInOneCommand) {
   EXPECT_EQ(a, b);
 }
 
+// A measurement block's words the scene does not take (a hunt's reflector height 87, ppm 51,
+// target coordinates 81-83) were dropped without a word: now each word index is said once.
+TEST(Import, UnusedWordsOfAMeasurementAreReportedOncePerWord) {
+  const std::string site = scratch_path("site.json");
+  Scene s;
+  s.beacons = {Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(32, 6, 2.5),
+               Eigen::Vector3d(9, 27, 1.2)};
+  write_file(site, site_of(s, "gon", 0.0).dump());
+  const std::string gsi = scratch_path("unused.gsi");
+  write_file(gsi,
+             "110001+00000001 21.102+33184202 22.102+10085188 87..10+00001000\n"
+             "110002+00000002 21.102+29681645 22.102+10364692 87..10+00001000\n"
+             "110003+00000003 21.102+37984612 22.102+09854122 81..10+00001000 "
+             "82..10+00002000 83..10+00000100\n");
+  const auto r = run_setloc("import --site " + site + " " + gsi);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(has(r.err, "warning: " + gsi + ":1:49: word 87 in a measurement block: not used"))
+      << r.err;
+  EXPECT_FALSE(has(r.err, gsi + ":2:49: word 87")) << "said once per word: " << r.err;
+  for (const char* w : {":3:49: word 81", ":3:65: word 82", ":3:81: word 83"})
+    EXPECT_TRUE(has(r.err, gsi + w)) << w << ": " << r.err;
+  EXPECT_EQ(json::parse(r.out)["stops"][0]["measurements"].size(), 3u);
+}
+
 TEST(Import, StopsAreCodeBlocksStationBlocksOrAFixedCount) {
   const std::string site = scratch_path("site.json");
   Scene s;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <set>
 
 #include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
@@ -277,6 +278,21 @@ class Reader {
           where(col0) + ": block without Hz and V (words 21, 22): not a measurement, not used");
       return;
     }
+    // A measurement's other words are checked but carry nothing the scene takes (target
+    // coordinates 81-83: the beacons come from the site; station words beside Hz and V; a
+    // reflector height 87, a ppm 51, ...): said once per word index, so that nothing is dropped
+    // silently.
+    for (const auto& [index, word] : words) {
+      if (index == 11 || index == 21 || index == 22 || index == 31) continue;
+      if (!unused_reported_.insert(index).second) continue;
+      recording_.warnings.push_back(
+          where(word.column) + ": word " + std::to_string(index) +
+          " in a measurement block: not used (" +
+          (index >= 81 && index <= 83   ? "target coordinates: the beacons come from the site"
+           : index >= 84 && index <= 86 ? "station coordinates beside Hz and V"
+                                        : "not a word the scene takes") +
+          "; said once per word)");
+    }
     RecordedReading r;
     r.hz = *hz;
     r.v = *v;
@@ -339,6 +355,7 @@ class Reader {
   std::size_t line_ = 0;
   bool any_word_ = false;
   std::optional<AngleUnit> unit_;
+  std::set<int> unused_reported_;  // word indices of measurement blocks said not used
   Recording recording_;
   RecordedStop current_;
   // With --per-stop, what a code or station block gives the stop that the next K measurements
