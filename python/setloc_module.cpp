@@ -101,7 +101,35 @@ std::string type_name(const py::handle& v) { return py::str(v.get_type().attr("_
 double number_option(const py::handle& v, const std::string& name) {
   if (py::isinstance<py::bool_>(v) || py::isinstance<py::str>(v) || !py::hasattr(v, "__float__"))
     throw py::type_error(name + ": expected a number, got a Python " + type_name(v));
-  return v.cast<double>();
+  // Not v.cast<double>(): an int beyond a double (10**400) made pybind11's "Unable to cast".
+  const double d = PyFloat_AsDouble(v.ptr());
+  if (d == -1.0 && PyErr_Occurred()) {
+    const bool overflow = PyErr_ExceptionMatches(PyExc_OverflowError) != 0;
+    const bool wrong_type = PyErr_ExceptionMatches(PyExc_TypeError) != 0;
+    if (!overflow && !wrong_type) throw py::error_already_set();
+    PyErr_Clear();
+    if (wrong_type)
+      throw py::type_error(name + ": expected a number, got a Python " + type_name(v));
+    throw setloc::InvalidInput(name, "out of the range of a double");
+  }
+  return d;
+}
+
+// A bool option: Python's bool or numpy's, nothing else (None, 0.5 and 2 were taken as truth
+// values).
+bool bool_option(const py::handle& v, const std::string& name) {
+  if (!PyBool_Check(v.ptr()) && !py::isinstance(v, py::module_::import("numpy").attr("bool_")))
+    throw py::type_error(name + ": expected a bool, got a Python " + type_name(v));
+  return PyObject_IsTrue(v.ptr()) == 1;
+}
+
+// A name option (method, prediction, inconsistent): a str, in any case, as the command takes it.
+std::string name_option(const py::handle& v, const std::string& name) {
+  if (!py::isinstance<py::str>(v))
+    throw py::type_error(name + ": expected a str, got a Python " + type_name(v));
+  std::string s = utf8(v, name, "the name");
+  for (char& c : s) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  return s;
 }
 
 long long whole_option(const py::handle& v, const std::string& name, long long lo, long long hi) {
@@ -114,38 +142,22 @@ long long whole_option(const py::handle& v, const std::string& name, long long l
   const long long n = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
   if (overflow != 0 || n < lo || n > hi) {
     throw setloc::InvalidInput(name, "must be a whole number from " + std::to_string(lo) + " to " +
-                                         std::to_string(hi) + ", not " + std::string(py::str(v)));
+                                         std::to_string(hi) + ", not " +
+                                         (overflow != 0 ? "a larger number" : std::to_string(n)));
   }
   return n;
 }
 
-// The names the command takes in any case ("Bisect"), as the command does.
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
-  return s;
-}
-
 py::object locate(const py::object& scene, const py::object& epsilon_in,
-                  const std::string& method_in, bool all_stops, const py::object& max_boxes_in,
-                  const py::object& deadline_in, const py::object& threads_in) {
+                  const py::object& method_in, const py::object& all_stops_in,
+                  const py::object& max_boxes_in, const py::object& deadline_in,
+                  const py::object& threads_in) {
+  // The options first, each named by its argument (not "options: ..."), before the scene is read.
+  setloc::LocateOptions options;
   const std::optional<double> epsilon =
       epsilon_in.is_none() ? std::nullopt
                            : std::optional<double>(number_option(epsilon_in, "epsilon"));
-  const auto max_boxes = static_cast<std::size_t>(
-      whole_option(max_boxes_in, "max_boxes", 1, std::numeric_limits<long long>::max()));
-  const double deadline_seconds = number_option(deadline_in, "deadline_seconds");
-  const int threads =
-      static_cast<int>(whole_option(threads_in, "threads", 0, setloc::sivia::kMaxThreads));
-  const std::string method = lower(method_in);
-  const json j = py::isinstance<py::str>(scene)
-                     ? setloc::cli::parse_json_text(utf8(scene, "scene", "the JSON text"))
-                     : to_json(scene, "");
-  const setloc::cli::SceneInput in = setloc::cli::scene_from_json(j);
-  if (!in.warnings.empty()) {
-    const py::object warn = py::module_::import("warnings").attr("warn");
-    for (const auto& w : in.warnings) warn(w);
-  }
-  setloc::LocateOptions options;
+  const std::string method = name_option(method_in, "method");
   if (method == "contract") {
     options.method = setloc::PavingMethod::kContract;
   } else if (method == "bisect") {
@@ -155,12 +167,26 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
   } else {
     throw setloc::InvalidInput("method", "expected contract, bisect or hc4, got '" + method + "'");
   }
-  if (in.epsilon) options.epsilon = *in.epsilon;
+  options.all_stops = bool_option(all_stops_in, "all_stops");
+  options.max_boxes = static_cast<std::size_t>(
+      whole_option(max_boxes_in, "max_boxes", 1, std::numeric_limits<long long>::max()));
+  options.deadline_seconds = number_option(deadline_in, "deadline_seconds");
+  options.threads =
+      static_cast<int>(whole_option(threads_in, "threads", 0, setloc::sivia::kMaxThreads));
   if (epsilon) options.epsilon = *epsilon;
-  options.all_stops = all_stops;
-  options.max_boxes = max_boxes;
-  options.deadline_seconds = deadline_seconds;
-  options.threads = threads;
+  // The engine's own checks, whose reasons start with the option's name ("epsilon: must be a
+  // finite number > 0"); locate() would raise them as "options: epsilon: ...".
+  if (const std::string why = options.invalid_reason(); !why.empty())
+    throw setloc::InvalidInput(why);
+  const json j = py::isinstance<py::str>(scene)
+                     ? setloc::cli::parse_json_text(utf8(scene, "scene", "the JSON text"))
+                     : to_json(scene, "");
+  const setloc::cli::SceneInput in = setloc::cli::scene_from_json(j);
+  if (!in.warnings.empty()) {
+    const py::object warn = py::module_::import("warnings").attr("warn");
+    for (const auto& w : in.warnings) warn(w);
+  }
+  if (in.epsilon && !epsilon) options.epsilon = *in.epsilon;
   // The run goes on a thread of its own while this one, taking the GIL every 50 ms, looks for a
   // signal: Python runs its handlers only then, so Ctrl-C waited for the whole call (up to the
   // deadline) before. A handler that raises (KeyboardInterrupt) asks the run to stop, and its
@@ -216,7 +242,7 @@ py::array require_numbers(const py::object& in, const std::string& name, bool te
 }
 
 py::array_t<double> triangulate(const py::object& beacons_in, const py::object& bearings_in,
-                                const std::string& method_in, const std::string& inconsistent_in) {
+                                const py::object& method_in, const py::object& inconsistent_in) {
   const py::array beacons_given = require_numbers(beacons_in, "beacons", false);
   const py::array bearings_given = require_numbers(bearings_in, "bearings", true);
   // A flat sequence of 6 numbers or 3 rows of x, y; not [[X1, X2, X3], [Y1, Y2, Y3]].
@@ -255,7 +281,8 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
                                "expected an (n, 3) array of lambda1, lambda2, "
                                "lambda3 in degrees");
   }
-  const std::string method = lower(method_in), inconsistent = lower(inconsistent_in);
+  const std::string method = name_option(method_in, "method"),
+                    inconsistent = name_option(inconsistent_in, "inconsistent");
   setloc::cli::PlanarMethod m = setloc::cli::PlanarMethod::kGgt;
   if (method == "total") {
     m = setloc::cli::PlanarMethod::kTotal;
@@ -334,8 +361,9 @@ Returns the same content as `setloc locate`'s JSON, as Python objects: "status",
 "unique", "pose" with "covariance", "covariance_from" and "ros" (position,
 orientation_xyzw, 36 covariance numbers in geometry_msgs/PoseWithCovariance order).
 epsilon (metres; default the scene's or 0.1), method "contract", "bisect" or "hc4" (any case),
-all_stops, max_boxes (>= 1), deadline_seconds (> 0), threads (0: all cores, at most 1024):
-as the command's options.
+all_stops (a bool), max_boxes (>= 1), deadline_seconds (> 0), threads (0: all cores, at most
+1024): as the command's options (--epsilon, --method, --all-stops, --max-boxes, --deadline,
+--threads).
 An "incomplete" result (a limit was hit) is returned, not raised. Ctrl-C (SIGINT) stops the
 run within about a second and raises KeyboardInterrupt.
 Raises ValueError, its message starting with the JSON path or the argument, for unusable input
@@ -355,7 +383,8 @@ with inconsistent="invalid" bearings that no pose gives), as the command marks i
 singular, invalid; x, y, theta are NaN unless the status is STATUS_OK.
 Names are taken in any case. Raises ValueError for beacons of another shape, for values that
 are not numbers (booleans, complex numbers, strings), and for beacons the command's --beacons
-rejects (not finite, coincident or nearly, too close together or too far apart).)");
+rejects (not finite, coincident or nearly, too close together or too far apart);
+TypeError for a name that is not a str.)");
   m.attr("STATUS_OK") = kStatusOk;
   m.attr("STATUS_SINGULAR") = kStatusSingular;
   m.attr("STATUS_INVALID") = kStatusInvalid;

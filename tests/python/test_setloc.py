@@ -78,7 +78,7 @@ class LocateGivesTheCommandsJson(unittest.TestCase):
         text = read_scene("paper001_scene.json")
         result = setloc.locate(text, all_stops=True)
         self.assertEqual(len(result["stops"]), len(json.loads(text)["stops"]))
-        with self.assertRaisesRegex(ValueError, "^options: epsilon"):
+        with self.assertRaisesRegex(ValueError, "^epsilon: must be a finite number > 0"):
             setloc.locate(text, epsilon=-1.0)
 
 
@@ -398,6 +398,47 @@ class LocateOptionsAndInterrupts(unittest.TestCase):
         # None is a missing value, as an empty field in the command's CSV: an invalid row.
         self.assertEqual(setloc.triangulate(beacons, [[10.0, 100.0, None]])[0][3],
                          setloc.STATUS_INVALID)
+
+
+class LocateOptionsAreCheckedByName(unittest.TestCase):
+    SCENE = read_scene("paper001_scene.json")
+
+    def test_numbers_beyond_a_double_raise_value_error_naming_the_option(self):
+        # Before: RuntimeError "Unable to cast Python instance".
+        for name in ("epsilon", "deadline_seconds"):
+            with self.subTest(option=name):
+                with self.assertRaisesRegex(ValueError, "^" + name + ": out of the range of a double$"):
+                    setloc.locate(self.SCENE, **{name: 10**400})
+
+    def test_all_stops_takes_a_bool_only(self):
+        # Before: None was taken as False, 0.5 and 2 as True.
+        for bad in (None, 0.5, 2, 0, "yes"):
+            with self.subTest(all_stops=repr(bad)):
+                with self.assertRaisesRegex(TypeError, r"^all_stops: expected a bool, got a Python "):
+                    setloc.locate(self.SCENE, all_stops=bad)
+        n = len(json.loads(self.SCENE)["stops"])
+        self.assertEqual(len(setloc.locate(self.SCENE, all_stops=np.bool_(True))["stops"]), n)
+        self.assertEqual(without_times(setloc.locate(self.SCENE, all_stops=False)),
+                         without_times(setloc.locate(self.SCENE)))
+
+    def test_range_errors_start_with_the_option_not_options(self):
+        for kwargs, pattern in [({"epsilon": -1.0}, r"^epsilon: must be a finite number > 0$"),
+                                ({"epsilon": float("inf")}, r"^epsilon: "),
+                                ({"deadline_seconds": 0}, r"^deadline_seconds: must be > 0$"),
+                                ({"deadline_seconds": float("nan")}, r"^deadline_seconds: ")]:
+            with self.subTest(**{k: repr(v) for k, v in kwargs.items()}):
+                with self.assertRaisesRegex(ValueError, pattern):
+                    setloc.locate(self.SCENE, **kwargs)
+
+    def test_names_that_are_not_str_raise_type_error_naming_the_option(self):
+        for kwargs in ({"method": None},):
+            name = next(iter(kwargs))
+            with self.subTest(option=name):
+                with self.assertRaisesRegex(TypeError, "^" + name + ": expected a str"):
+                    setloc.locate(self.SCENE, **kwargs)
+        with self.assertRaisesRegex(TypeError, "^inconsistent: expected a str"):
+            setloc.triangulate([0, 0, 30, 0, 15, 20], [[1.0, 2.0, 3.0]], inconsistent=True)
+
 
 if __name__ == "__main__":
     unittest.main()
