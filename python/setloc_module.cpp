@@ -149,9 +149,9 @@ long long whole_option(const py::handle& v, const std::string& name, long long l
 }
 
 py::object locate(const py::object& scene, const py::object& epsilon_in,
-                  const py::object& method_in, const py::object& all_stops_in,
-                  const py::object& max_boxes_in, const py::object& deadline_in,
-                  const py::object& threads_in) {
+                  const py::object& method_in, const py::object& prediction_in,
+                  const py::object& all_stops_in, const py::object& max_boxes_in,
+                  const py::object& deadline_in, const py::object& threads_in) {
   // The options first, each named by its argument (not "options: ..."), before the scene is read.
   setloc::LocateOptions options;
   const std::optional<double> epsilon =
@@ -166,6 +166,14 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
     options.method = setloc::PavingMethod::kHc4;
   } else {
     throw setloc::InvalidInput("method", "expected contract, bisect or hc4, got '" + method + "'");
+  }
+  const std::string prediction = name_option(prediction_in, "prediction");
+  if (prediction == "boxes") {
+    options.prediction = setloc::Prediction::kBoxes;
+  } else if (prediction == "hull") {
+    options.prediction = setloc::Prediction::kHull;
+  } else {
+    throw setloc::InvalidInput("prediction", "expected boxes or hull, got '" + prediction + "'");
   }
   options.all_stops = bool_option(all_stops_in, "all_stops");
   options.max_boxes = static_cast<std::size_t>(
@@ -351,9 +359,9 @@ PYBIND11_MODULE(setloc, m) {
     }
   });
   m.def("locate", &locate, py::arg("scene"), py::kw_only(), py::arg("epsilon") = py::none(),
-        py::arg("method") = "contract", py::arg("all_stops") = false,
-        py::arg("max_boxes") = 1'000'000, py::arg("deadline_seconds") = 120.0,
-        py::arg("threads") = 0,
+        py::arg("method") = "contract", py::arg("prediction") = "boxes",
+        py::arg("all_stops") = false, py::arg("max_boxes") = 1'000'000,
+        py::arg("deadline_seconds") = 120.0, py::arg("threads") = 0,
         R"(Every pose consistent with a scene (a dict or JSON text, docs/cli.md "Scene").
 
 Returns the same content as `setloc locate`'s JSON, as Python objects: "status",
@@ -361,9 +369,9 @@ Returns the same content as `setloc locate`'s JSON, as Python objects: "status",
 "unique", "pose" with "covariance", "covariance_from" and "ros" (position,
 orientation_xyzw, 36 covariance numbers in geometry_msgs/PoseWithCovariance order).
 epsilon (metres; default the scene's or 0.1), method "contract", "bisect" or "hc4" (any case),
-all_stops (a bool), max_boxes (>= 1), deadline_seconds (> 0), threads (0: all cores, at most
-1024): as the command's options (--epsilon, --method, --all-stops, --max-boxes, --deadline,
---threads).
+prediction "boxes" (the default) or "hull" (any case), all_stops (a bool), max_boxes (>= 1),
+deadline_seconds (> 0), threads (0: all cores, at most 1024): as the command's options
+(--epsilon, --method, --prediction, --all-stops, --max-boxes, --deadline, --threads).
 An "incomplete" result (a limit was hit) is returned, not raised. Ctrl-C (SIGINT) stops the
 run within about a second and raises KeyboardInterrupt.
 Raises ValueError, its message starting with the JSON path or the argument, for unusable input

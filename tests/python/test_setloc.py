@@ -431,13 +431,33 @@ class LocateOptionsAreCheckedByName(unittest.TestCase):
                     setloc.locate(self.SCENE, **kwargs)
 
     def test_names_that_are_not_str_raise_type_error_naming_the_option(self):
-        for kwargs in ({"method": None},):
+        for kwargs in ({"method": None}, {"prediction": 1}):
             name = next(iter(kwargs))
             with self.subTest(option=name):
                 with self.assertRaisesRegex(TypeError, "^" + name + ": expected a str"):
                     setloc.locate(self.SCENE, **kwargs)
         with self.assertRaisesRegex(TypeError, "^inconsistent: expected a str"):
             setloc.triangulate([0, 0, 30, 0, 15, 20], [[1.0, 2.0, 3.0]], inconsistent=True)
+
+    def test_prediction_is_the_commands_option(self):
+        results = {}
+        for prediction in ("boxes", "hull"):
+            with self.subTest(prediction=prediction):
+                cli = run_cli("locate", "--json", "--threads", "1", "--all-stops", "--prediction",
+                              prediction, os.path.join(EXAMPLES, "paper001_scene.json"))
+                self.assertEqual(cli.returncode, 0, cli.stderr)
+                ours = setloc.locate(self.SCENE, prediction=prediction.upper(), all_stops=True,
+                                     threads=1)
+                self.assertEqual(without_times(ours), without_times(json.loads(cli.stdout)))
+                results[prediction] = without_times(ours)
+        # The hull predicts more (66 bisections here, 65 with boxes): the option is passed on.
+        self.assertNotEqual(results["boxes"], results["hull"])
+        # The default is the command's: boxes.
+        self.assertEqual(without_times(setloc.locate(self.SCENE, threads=1)),
+                         without_times(setloc.locate(self.SCENE, prediction="boxes", threads=1)))
+        with self.assertRaisesRegex(ValueError, r"^prediction: expected boxes or hull, got 'hulls'$"):
+            setloc.locate(self.SCENE, prediction="hulls")
+        self.assertIn("prediction", setloc.locate.__doc__)
 
 
 if __name__ == "__main__":
