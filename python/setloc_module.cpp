@@ -30,6 +30,7 @@
 #include "sivia/paver.hpp"
 
 namespace py = pybind11;
+using namespace pybind11::literals;
 using nlohmann::json;
 
 namespace {
@@ -233,26 +234,133 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
 
 constexpr double kStatusOk = 0.0, kStatusSingular = 1.0, kStatusInvalid = 2.0;
 
-// Numbers only: numpy's cast would take booleans, complex numbers (dropping the imaginary part)
-// and numeric strings silently.
-// Text is left to the caller's own message where it has one (the beacons' shape). Returns the
-// input as numpy.asarray gives it, converted once (a list of a million rows is not read twice).
-py::array require_numbers(const py::object& in, const std::string& name, bool text_too) {
-  py::array a = py::module_::import("numpy").attr("asarray")(in);
-  const char kind = a.dtype().kind();
-  const bool text = kind == 'U' || kind == 'S';
-  if (kind == 'b' || kind == 'c' || kind == 'M' || kind == 'm' || kind == 'V' ||
-      (text && text_too)) {
-    throw setloc::InvalidInput(
-        name, "expected numbers, got an array of " + std::string(py::str(a.dtype())));
+// "[i, j]": where the flat (C-order) index `flat` is in an array of this shape.
+std::string index_text(py::ssize_t flat, const std::vector<py::ssize_t>& shape) {
+  std::vector<py::ssize_t> at(shape.size());
+  for (std::size_t d = shape.size(); d-- > 0;) {
+    at[d] = shape[d] == 0 ? 0 : flat % shape[d];
+    flat = shape[d] == 0 ? 0 : flat / shape[d];
   }
-  return a;
+  std::string out = "[";
+  for (std::size_t d = 0; d < at.size(); ++d) {
+    if (d != 0) out += ", ";
+    out += std::to_string(at[d]);
+  }
+  out += "]";
+  return out;
+}
+
+// A short repr of a value for a message (at most 40 characters).
+std::string short_repr(const py::handle& v) {
+  std::string r;
+  try {
+    r = py::repr(v);
+  } catch (const py::error_already_set&) {
+    return "?";
+  }
+  return r.size() > 40 ? r.substr(0, 37) + "..." : r;
+}
+
+// The types an element of an object array is checked against, looked up once per call.
+struct NumberTypes {
+  py::object np_bool, np_integer, np_floating, real;
+  NumberTypes()
+      : np_bool(py::module_::import("numpy").attr("bool_")),
+        np_integer(py::module_::import("numpy").attr("integer")),
+        np_floating(py::module_::import("numpy").attr("floating")),
+        real(py::module_::import("numbers").attr("Real")) {}
+};
+
+// Why an element is not a real number the solvers can read, or "" if it is: int (within a
+// double), float, numpy's integer and floating scalars, another numbers.Real (a Fraction), or
+// None (a missing value, read as NaN as an empty CSV field). A bool is not a number here.
+std::string why_not_a_number(const py::handle& v, const NumberTypes& t) {
+  PyObject* o = v.ptr();
+  if (o == Py_None || PyFloat_Check(o)) return {};
+  if (PyBool_Check(o) || py::isinstance(v, t.np_bool)) return "booleans are not numbers here";
+  if (PyLong_Check(o)) {
+    if (PyLong_AsDouble(o) == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      return "integer out of the range of a double";
+    }
+    return {};
+  }
+  if (py::isinstance(v, t.np_integer) || py::isinstance(v, t.np_floating)) return {};
+  if (PyUnicode_Check(o) || PyBytes_Check(o) || PyByteArray_Check(o)) return "text is not a number";
+  if (py::isinstance(v, t.real)) return {};
+  return "not a real number";  // complex numbers among others
+}
+
+// The shape triangulate() takes as beacons, for its messages.
+constexpr const char* kBeaconsExpected =
+    "expected 6 numbers X1,Y1,X2,Y2,X3,Y3 or a 3x2 array (3 rows of x, y), got ";
+
+// Numbers only, as float64: numpy's cast would take booleans, complex numbers (dropping the
+// imaginary part) and numeric strings silently, and read a list's True as 1. A list or tuple
+// is read as an object array so that each element is seen as given; an object array's
+// elements are checked one by one. Errors name the argument: ValueError for a value that is
+// not a real number or rows of different lengths, TypeError for a masked array (its mask would
+// be ignored). Text as a whole (a str, an array of str) gets `text_expected` + what it is when
+// given (the beacons' shape message). Returns the array converted once (a list of a million
+// rows is not read as Python objects twice).
+py::array require_numbers(const py::object& in, const std::string& name,
+                          const char* text_expected = nullptr) {
+  const py::module_ np = py::module_::import("numpy");
+  if (py::isinstance(in, np.attr("ma").attr("MaskedArray"))) {
+    throw py::type_error(name +
+                         ": a masked array is not taken (its mask would be ignored); pass a "
+                         "plain array, e.g. a.filled(numpy.nan)");
+  }
+  const bool sequence = py::isinstance<py::list>(in) || py::isinstance<py::tuple>(in);
+  py::array a;
+  try {
+    a = sequence ? np.attr("asarray")(in, "dtype"_a = "object") : np.attr("asarray")(in);
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError)) throw;
+    throw setloc::InvalidInput(name,
+                               "not an array of numbers (" + std::string(py::str(e.value())) + ")");
+  }
+  const char kind = a.dtype().kind();
+  const std::string got = "an array of " + std::string(py::str(a.dtype()));
+  if ((kind == 'U' || kind == 'S') && text_expected != nullptr)
+    throw setloc::InvalidInput(name, std::string(text_expected) + got);
+  if (kind == 'b' || kind == 'c' || kind == 'M' || kind == 'm' || kind == 'V' || kind == 'U' ||
+      kind == 'S') {
+    throw setloc::InvalidInput(name, "expected numbers, got " + got);
+  }
+  if (kind != 'O') return a;
+  const py::array flat = np.attr("ascontiguousarray")(a).attr("reshape")(-1);
+  const std::vector<py::ssize_t> shape(a.shape(), a.shape() + a.ndim());
+  const auto* items = static_cast<PyObject* const*>(flat.data());
+  const NumberTypes types;
+  for (py::ssize_t i = 0; i < flat.shape(0); ++i) {
+    const py::handle v(items[i]);
+    const std::string at = a.ndim() == 0 ? "" : " at " + index_text(i, shape);
+    if (PyList_Check(v.ptr()) || PyTuple_Check(v.ptr()) || py::isinstance<py::array>(v)) {
+      throw setloc::InvalidInput(
+          name, "rows of different lengths (a " + type_name(v) + at + " where a number should be)");
+    }
+    const std::string why = why_not_a_number(v, types);
+    if (!why.empty()) {
+      throw setloc::InvalidInput(name, "expected numbers, got a " + type_name(v) + " (" +
+                                           short_repr(v) + ")" + at + ": " + why);
+    }
+  }
+  try {
+    return a.attr("astype")("float64");
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError) &&
+        !e.matches(PyExc_OverflowError))
+      throw;
+    throw setloc::InvalidInput(name,
+                               "not an array of numbers (" + std::string(py::str(e.value())) + ")");
+  }
 }
 
 py::array_t<double> triangulate(const py::object& beacons_in, const py::object& bearings_in,
                                 const py::object& method_in, const py::object& inconsistent_in) {
-  const py::array beacons_given = require_numbers(beacons_in, "beacons", false);
-  const py::array bearings_given = require_numbers(bearings_in, "bearings", true);
+  const py::array beacons_given = require_numbers(beacons_in, "beacons", kBeaconsExpected);
+  const py::array bearings_given = require_numbers(bearings_in, "bearings");
   // A flat sequence of 6 numbers or 3 rows of x, y; not [[X1, X2, X3], [Y1, Y2, Y3]].
   const auto beacons_array =
       py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(beacons_given);
@@ -267,10 +375,7 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
         got += (d ? ", " : "") + std::to_string(beacons_array.shape(d));
       got += beacons_array.ndim() == 1 ? ",)" : ")";
     }
-    throw setloc::InvalidInput("beacons",
-                               "expected 6 numbers X1,Y1,X2,Y2,X3,Y3 or a 3x2 array (3 rows of x, "
-                               "y), got " +
-                                   got);
+    throw setloc::InvalidInput("beacons", std::string(kBeaconsExpected) + got);
   }
   setloc::planar::Beacons beacons{};
   for (int k = 0; k < 3; ++k)
@@ -389,10 +494,13 @@ Returns an (n, 4) float64 array x, y, theta, status: theta in degrees in (-180, 
 status STATUS_OK (0), STATUS_SINGULAR (1) or STATUS_INVALID (2: a non-finite bearing, or
 with inconsistent="invalid" bearings that no pose gives), as the command marks its rows ok,
 singular, invalid; x, y, theta are NaN unless the status is STATUS_OK.
-Names are taken in any case. Raises ValueError for beacons of another shape, for values that
-are not numbers (booleans, complex numbers, strings), and for beacons the command's --beacons
-rejects (not finite, coincident or nearly, too close together or too far apart);
-TypeError for a name that is not a str.)");
+A None in bearings is a missing value (the row is STATUS_INVALID, as an empty field in the
+command's CSV). Names are taken in any case. Raises ValueError, its message starting with the
+argument, for beacons of another shape, for rows of different lengths, for any value that is
+not a real number (booleans, complex numbers, strings, bytes; numpy's integer and floating
+scalars are numbers), and for beacons the command's --beacons rejects (not finite, coincident
+or nearly, too close together or too far apart); TypeError for a masked array (its mask would
+be ignored: pass a.filled(numpy.nan)) or a name that is not a str.)");
   m.attr("STATUS_OK") = kStatusOk;
   m.attr("STATUS_SINGULAR") = kStatusSingular;
   m.attr("STATUS_INVALID") = kStatusInvalid;

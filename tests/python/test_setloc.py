@@ -391,13 +391,94 @@ class LocateOptionsAndInterrupts(unittest.TestCase):
         beacons = [0, 0, 30, 0, 15, 20]
         for bad in ([[True, False, True]], np.array([[1 + 2j, 3, 4]]), [["1", "2", "3"]]):
             with self.subTest(bearings=repr(bad)):
-                with self.assertRaisesRegex(ValueError, r"^bearings: expected numbers, got an array of "):
+                with self.assertRaisesRegex(ValueError, r"^bearings: expected numbers, got "):
                     setloc.triangulate(beacons, bad)
         with self.assertRaisesRegex(ValueError, r"^beacons: expected numbers"):
             setloc.triangulate([True] * 6, [[10.0, 100.0, 200.0]])
         # None is a missing value, as an empty field in the command's CSV: an invalid row.
         self.assertEqual(setloc.triangulate(beacons, [[10.0, 100.0, None]])[0][3],
                          setloc.STATUS_INVALID)
+
+
+class TriangulateTakesRealNumbersOnly(unittest.TestCase):
+    """A bool, a string or a complex number anywhere is refused, naming the argument.
+
+    Before, only homogeneous bool, str and complex arrays were: a list's True was read as 1 and
+    strings were cast to numbers.
+    """
+    BEACONS = [0, 0, 30, 0, 15, 20]
+    GOOD = [[198.66, 330.91, 37.995]]
+
+    def test_a_bool_among_numbers_is_refused(self):
+        for bad in ([[True, 330.91, 37.995]], np.array([[True, 330.91, 37.995]], dtype=object),
+                    [[np.bool_(True), 330.91, 37.995]]):
+            with self.subTest(bearings=repr(bad)):
+                with self.assertRaisesRegex(ValueError, r"^bearings: expected numbers, got a "
+                                            r"(bool|bool_) \(True\) at \[0, 0\]: booleans are "
+                                            r"not numbers here$"):
+                    setloc.triangulate(self.BEACONS, bad)
+        with self.assertRaisesRegex(ValueError, r"^beacons: expected numbers, got a bool \(True\) "
+                                    r"at \[0\]"):
+            setloc.triangulate([True, 0, 30, 0, 15, 20], self.GOOD)
+        with self.assertRaisesRegex(ValueError, r"^beacons: .* at \[2, 1\]"):
+            setloc.triangulate([[0, 0], [30, 0], [15, False]], self.GOOD)
+
+    def test_text_is_refused(self):
+        for bad in (np.array([["198.66", 330.91, 37.995]], dtype=object), [["198.66", 330.91, 37.995]],
+                    [[b"198.66", 330.91, 37.995]], np.array(self.GOOD).astype(str)):
+            with self.subTest(bearings=repr(bad)):
+                with self.assertRaisesRegex(ValueError, r"^bearings: expected numbers, got "):
+                    setloc.triangulate(self.BEACONS, bad)
+        for bad in (["0", 0, 30, 0, 15, 20], [str(v) for v in self.BEACONS],
+                    np.array(self.BEACONS).astype(str), [str(v).encode() for v in self.BEACONS],
+                    np.array(self.BEACONS).astype(bytes)):
+            with self.subTest(beacons=repr(bad)):
+                with self.assertRaisesRegex(ValueError, r"^beacons: expected "):
+                    setloc.triangulate(bad, self.GOOD)
+
+    def test_a_complex_number_is_named_as_not_a_real_number(self):
+        # Before: "cannot be copied as a C-contiguous float64 array (1 rows)", as if memory.
+        bad = np.array([[198.66 + 5j, 330.91, 37.995]], dtype=object)
+        with self.assertRaisesRegex(ValueError, r"^bearings: expected numbers, got a complex "
+                                    r"\(\(198.66\+5j\)\) at \[0, 0\]: not a real number$"):
+            setloc.triangulate(self.BEACONS, bad)
+        with self.assertRaisesRegex(ValueError, r"^beacons: .*not a real number"):
+            setloc.triangulate([0, 0, 30, 1j, 15, 20], self.GOOD)
+
+    def test_an_integer_beyond_a_double_is_named(self):
+        with self.assertRaisesRegex(ValueError, r"^bearings: .* at \[0, 1\]: integer out of the "
+                                    r"range of a double$"):
+            setloc.triangulate(self.BEACONS, [[1, 10**400, 2]])
+
+    def test_ragged_beacons_and_bearings_name_the_argument(self):
+        with self.assertRaisesRegex(ValueError, r"^beacons: rows of different lengths"):
+            setloc.triangulate([[0, 0], [30, 0], [15]], self.GOOD)
+        with self.assertRaisesRegex(ValueError, r"^bearings: rows of different lengths"):
+            setloc.triangulate(self.BEACONS, [[1.0, 2.0, 3.0], [1.0, 2.0]])
+
+    def test_a_masked_array_is_refused_not_read_without_its_mask(self):
+        masked = np.ma.array(self.GOOD, mask=[[1, 0, 0]])
+        with self.assertRaisesRegex(TypeError, r"^bearings: a masked array is not taken"):
+            setloc.triangulate(self.BEACONS, masked)
+        with self.assertRaisesRegex(TypeError, r"^beacons: a masked array is not taken"):
+            setloc.triangulate(np.ma.array(self.BEACONS), self.GOOD)
+        # What the message suggests: the masked value as missing, an invalid row.
+        self.assertEqual(setloc.triangulate(self.BEACONS, masked.filled(np.nan))[0][3],
+                         setloc.STATUS_INVALID)
+
+    def test_numbers_of_any_real_type_give_the_same_fixes(self):
+        import fractions
+        reference = setloc.triangulate(np.array(self.BEACONS, dtype=float), np.array(self.GOOD))
+        self.assertEqual(reference[0][3], setloc.STATUS_OK)
+        row = self.GOOD[0]
+        for beacons, bearings in [
+                ([np.int64(v) for v in self.BEACONS], [[np.float64(v) for v in row]]),
+                (tuple(self.BEACONS), (tuple(row),)),
+                (np.array(self.BEACONS, dtype=object), np.array(self.GOOD, dtype=object)),
+                ([fractions.Fraction(v) for v in self.BEACONS], [list(row)]),
+                (np.array(self.BEACONS, dtype=np.int32), [[np.longdouble(v) for v in row]])]:
+            with self.subTest(beacons=repr(beacons), bearings=repr(bearings)):
+                np.testing.assert_array_equal(setloc.triangulate(beacons, bearings), reference)
 
 
 class LocateOptionsAreCheckedByName(unittest.TestCase):
