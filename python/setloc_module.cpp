@@ -291,18 +291,35 @@ std::string why_not_a_number(const py::handle& v, const NumberTypes& t) {
   return "not a real number";  // complex numbers among others
 }
 
+// Whether nested lists and tuples hold only Python floats and ints (not bool) and numeric numpy
+// arrays that are not bool: what numpy's own conversion reads as given. Anything else (a bool,
+// which it would read as 0 or 1, or an object of another type) is for the element check.
+bool plain_numbers(PyObject* o, const py::handle& ndarray, int depth) {
+  if (PyFloat_CheckExact(o) || PyLong_CheckExact(o)) return true;
+  if (depth < 32 && (PyList_CheckExact(o) || PyTuple_CheckExact(o))) {
+    const Py_ssize_t n = PySequence_Fast_GET_SIZE(o);
+    PyObject** items = PySequence_Fast_ITEMS(o);
+    for (Py_ssize_t i = 0; i < n; ++i)
+      if (!plain_numbers(items[i], ndarray, depth + 1)) return false;
+    return true;
+  }
+  if (Py_TYPE(o) != reinterpret_cast<PyTypeObject*>(ndarray.ptr())) return false;  // not a subclass
+  const char kind = py::reinterpret_borrow<py::array>(o).dtype().kind();
+  return kind == 'i' || kind == 'u' || kind == 'f';
+}
+
 // The shape triangulate() takes as beacons, for its messages.
 constexpr const char* kBeaconsExpected =
     "expected 6 numbers X1,Y1,X2,Y2,X3,Y3 or a 3x2 array (3 rows of x, y), got ";
 
 // Numbers only, as float64: numpy's cast would take booleans, complex numbers (dropping the
 // imaginary part) and numeric strings silently, and read a list's True as 1. A list or tuple
-// is read as an object array so that each element is seen as given; an object array's
-// elements are checked one by one. Errors name the argument: ValueError for a value that is
-// not a real number or rows of different lengths, TypeError for a masked array (its mask would
-// be ignored). Text as a whole (a str, an array of str) gets `text_expected` + what it is when
-// given (the beacons' shape message). Returns the array converted once (a list of a million
-// rows is not read as Python objects twice).
+// that holds anything but plain numbers is read as an object array so that each element is
+// seen as given; an object array's elements are checked one by one. Errors name the argument:
+// ValueError for a value that is not a real number or rows of different lengths, TypeError for a
+// masked array (its mask would be ignored). Text as a whole (a str, an array of str) gets
+// `text_expected` + what it is when given (the beacons' shape message). Returns the array converted
+// once (a list of a million rows is not read as Python objects twice).
 py::array require_numbers(const py::object& in, const std::string& name,
                           const char* text_expected = nullptr) {
   const py::module_ np = py::module_::import("numpy");
@@ -311,14 +328,30 @@ py::array require_numbers(const py::object& in, const std::string& name,
                          ": a masked array is not taken (its mask would be ignored); pass a "
                          "plain array, e.g. a.filled(numpy.nan)");
   }
-  const bool sequence = py::isinstance<py::list>(in) || py::isinstance<py::tuple>(in);
+  const auto as_array = [&](bool objects) -> py::array {
+    try {
+      return objects ? np.attr("asarray")(in, "dtype"_a = "object") : np.attr("asarray")(in);
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError)) throw;
+      throw setloc::InvalidInput(
+          name, "not an array of numbers (" + std::string(py::str(e.value())) + ")");
+    }
+  };
   py::array a;
-  try {
-    a = sequence ? np.attr("asarray")(in, "dtype"_a = "object") : np.attr("asarray")(in);
-  } catch (py::error_already_set& e) {
-    if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError)) throw;
-    throw setloc::InvalidInput(name,
-                               "not an array of numbers (" + std::string(py::str(e.value())) + ")");
+  if (py::isinstance<py::list>(in) || py::isinstance<py::tuple>(in)) {
+    // numpy's own conversion where it is numeric and the lists hold plain numbers only (the
+    // fast path: a million rows as objects first cost a third more); otherwise as objects.
+    std::optional<py::array> plain;
+    try {
+      plain = np.attr("asarray")(in);
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_ValueError) && !e.matches(PyExc_TypeError)) throw;
+    }
+    const char k = plain ? plain->dtype().kind() : 'O';
+    const bool numeric = k == 'i' || k == 'u' || k == 'f';
+    a = numeric && plain_numbers(in.ptr(), np.attr("ndarray"), 0) ? *plain : as_array(true);
+  } else {
+    a = as_array(false);
   }
   const char kind = a.dtype().kind();
   const std::string got = "an array of " + std::string(py::str(a.dtype()));

@@ -417,6 +417,13 @@ class TriangulateTakesRealNumbersOnly(unittest.TestCase):
                                             r"(bool|bool_) \(True\) at \[0, 0\]: booleans are "
                                             r"not numbers here$"):
                     setloc.triangulate(self.BEACONS, bad)
+        # numpy reads these as floats (True as 1.0): a bool array or a bool among float rows.
+        for bad in ([np.array([True, False, True]), [1.0, 2.0, 3.0]],
+                    ([1.0, 2.0, 3.0], (4.0, 5.0, False))):
+            with self.subTest(bearings=repr(bad)):
+                with self.assertRaisesRegex(ValueError, r"^bearings: expected numbers, got a "
+                                            r"(bool|bool_) \((True|False)\) at \[[01], [02]\]"):
+                    setloc.triangulate(self.BEACONS, bad)
         with self.assertRaisesRegex(ValueError, r"^beacons: expected numbers, got a bool \(True\) "
                                     r"at \[0\]"):
             setloc.triangulate([True, 0, 30, 0, 15, 20], self.GOOD)
