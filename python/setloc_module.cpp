@@ -308,6 +308,17 @@ bool plain_numbers(PyObject* o, const py::handle& ndarray, int depth) {
   return kind == 'i' || kind == 'u' || kind == 'f';
 }
 
+// Whether nested lists and tuples hold a masked array (read as objects, its mask would be lost).
+bool holds_masked(PyObject* o, const py::handle& masked_array, int depth) {
+  if (depth < 32 && (PyList_Check(o) || PyTuple_Check(o))) {
+    const py::sequence seq = py::reinterpret_borrow<py::sequence>(o);
+    for (const auto& item : seq)
+      if (holds_masked(item.ptr(), masked_array, depth + 1)) return true;
+    return false;
+  }
+  return py::isinstance(o, masked_array);
+}
+
 // The shape triangulate() takes as beacons, for its messages.
 constexpr const char* kBeaconsExpected =
     "expected 6 numbers X1,Y1,X2,Y2,X3,Y3 or a 3x2 array (3 rows of x, y), got ";
@@ -323,11 +334,11 @@ constexpr const char* kBeaconsExpected =
 py::array require_numbers(const py::object& in, const std::string& name,
                           const char* text_expected = nullptr) {
   const py::module_ np = py::module_::import("numpy");
-  if (py::isinstance(in, np.attr("ma").attr("MaskedArray"))) {
-    throw py::type_error(name +
-                         ": a masked array is not taken (its mask would be ignored); pass a "
-                         "plain array, e.g. a.filled(numpy.nan)");
-  }
+  const py::object masked_array = np.attr("ma").attr("MaskedArray");
+  const std::string masked_why =
+      " is not taken (its mask would be ignored); pass a plain array, e.g. a.filled(numpy.nan)";
+  if (py::isinstance(in, masked_array))
+    throw py::type_error(name + ": a masked array" + masked_why);
   const auto as_array = [&](bool objects) -> py::array {
     try {
       return objects ? np.attr("asarray")(in, "dtype"_a = "object") : np.attr("asarray")(in);
@@ -349,7 +360,13 @@ py::array require_numbers(const py::object& in, const std::string& name,
     }
     const char k = plain ? plain->dtype().kind() : 'O';
     const bool numeric = k == 'i' || k == 'u' || k == 'f';
-    a = numeric && plain_numbers(in.ptr(), np.attr("ndarray"), 0) ? *plain : as_array(true);
+    if (!numeric || !plain_numbers(in.ptr(), np.attr("ndarray"), 0)) {
+      if (holds_masked(in.ptr(), masked_array, 0))
+        throw py::type_error(name + ": a masked array in a list" + masked_why);
+      a = as_array(true);
+    } else {
+      a = *plain;
+    }
   } else {
     a = as_array(false);
   }
@@ -369,6 +386,8 @@ py::array require_numbers(const py::object& in, const std::string& name,
   for (py::ssize_t i = 0; i < flat.shape(0); ++i) {
     const py::handle v(items[i]);
     const std::string at = a.ndim() == 0 ? "" : " at " + index_text(i, shape);
+    if (py::isinstance(v, masked_array))  // numpy.ma.masked
+      throw py::type_error(name + ": a masked value" + at + masked_why);
     if (PyList_Check(v.ptr()) || PyTuple_Check(v.ptr()) || py::isinstance<py::array>(v)) {
       throw setloc::InvalidInput(
           name, "rows of different lengths (a " + type_name(v) + at + " where a number should be)");

@@ -469,6 +469,11 @@ class TriangulateTakesRealNumbersOnly(unittest.TestCase):
             setloc.triangulate(self.BEACONS, masked)
         with self.assertRaisesRegex(TypeError, r"^beacons: a masked array is not taken"):
             setloc.triangulate(np.ma.array(self.BEACONS), self.GOOD)
+        # In a list, its mask was lost too; numpy.ma.masked itself was "rows of different lengths".
+        with self.assertRaisesRegex(TypeError, r"^bearings: a masked array in a list is not taken"):
+            setloc.triangulate(self.BEACONS, [masked[0]])
+        with self.assertRaisesRegex(TypeError, r"^bearings: a masked value at \[0, 0\] is not taken"):
+            setloc.triangulate(self.BEACONS, np.array([[np.ma.masked, 1.0, 2.0]], dtype=object))
         # What the message suggests: the masked value as missing, an invalid row.
         self.assertEqual(setloc.triangulate(self.BEACONS, masked.filled(np.nan))[0][3],
                          setloc.STATUS_INVALID)
