@@ -33,6 +33,17 @@ TEST(HelpTopics, EveryTopicPrintsItsTextPointingToTheDocuments) {
   EXPECT_TRUE(has(run_setloc("help exit-codes").out, "3  a resource limit"));
 }
 
+// Topics are enumerated names, taken in any case like --method and --format.
+TEST(HelpTopics, TopicsAreTakenInAnyCase) {
+  for (const char* t : {"LOCATE", "Scene", "Exit-Codes"}) {
+    const auto r = run_setloc(std::string("help ") + t);
+    EXPECT_EQ(r.exit_code, 0) << t << ": " << r.err;
+    EXPECT_FALSE(has(r.out, "where TOPIC is one of")) << t << ":\n" << r.out;
+  }
+  EXPECT_EQ(run_setloc("help LOCATE").out, run_setloc("help locate").out);
+  EXPECT_EQ(run_setloc("help Scene").out, run_setloc("help scene").out);
+}
+
 TEST(HelpTopics, AnUnknownTopicExitsTwoListingTheTopics) {
   const auto r = run_setloc("help nonsense");
   EXPECT_EQ(r.exit_code, 2);

@@ -145,15 +145,16 @@ CLI::App* add_help_command(CLI::App& app, HelpOptions* options) {
       "help",
       "Short help on a topic (setloc help lists them); the full description is docs/cli.md.");
   cmd->add_option("topic", options->topic, "The topic; none: list the topics")
-      ->check(choice_validator(topic_names()))
+      ->transform(choice_validator(topic_names()))
       ->type_name(choice_list(topic_names()));
   return cmd;
 }
 
 std::string help_text(const std::string& topic) {
-  for (const Topic& t : kTopics) {
-    if (topic == t.name) return t.text;
-  }
+  // Any case, as every enumerated name (the option's validator already gives the topic's name).
+  const std::vector<std::string> names = topic_names();
+  const std::size_t i = find_choice(names, topic);
+  if (i < names.size()) return kTopics[i].text;
   std::string out = "setloc help TOPIC, where TOPIC is one of:\n";
   for (const Topic& t : kTopics) {
     char line[160];

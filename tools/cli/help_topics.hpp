@@ -16,7 +16,7 @@ struct HelpOptions {
 
 CLI::App* add_help_command(CLI::App& app, HelpOptions* options);
 
-// The text of a topic; the list of topics for an empty one.
+// The text of a topic, named in any case; the list of topics for an empty one.
 std::string help_text(const std::string& topic);
 
 int run_help(const HelpOptions& options);
