@@ -384,7 +384,7 @@ TEST(HostileJson, EpsilonZeroOrNegativeIsRejectedFromTheSceneAndTheOption) {
 // alike on either side, and a message that states the requirement instead of CLI11's range.
 TEST(HostileArguments, NumbersInOptionsAreDecimalsWithReadableMessages) {
   const std::string scene = example().dump();
-  for (const char* bad : {"0", "-1", "inf", "nan", "1e400", "1e-400", "abc", "0x1p-1", ""}) {
+  for (const char* bad : {"0", "-1", "inf", "nan", "1e-400", "abc", "0x1p-1", ""}) {
     const auto r = run_setloc("locate --threads 1 --epsilon '" + std::string(bad) + "' -", scene);
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_EQ(r.err.rfind("--epsilon: must be a finite number > 0 (metres), not '", 0), 0u)
@@ -413,6 +413,34 @@ TEST(HostileArguments, NumbersInOptionsAreDecimalsWithReadableMessages) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err.rfind("--scenes: must be a whole number from 1 to 10000000, not '0'", 0), 0u)
       << r.err;
+}
+
+// A whole number above the largest allowed, or beyond 64 bits, and a decimal beyond the largest
+// double are out of range, not "not a whole number" or "not a decimal number".
+TEST(HostileArguments, NumbersTooLargeAreOutOfRange) {
+  const std::string scene = example().dump();
+  const std::string out = scratch_path("range");
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"locate --threads 1 --max-boxes 99999999999999999999999 -",
+       "--max-boxes: '99999999999999999999999' is out of range: the largest allowed is "
+       "18446744073709551615"},
+      {"simulate2d --out " + out + " --seed 18446744073709551616",
+       "--seed: '18446744073709551616' is out of range: the largest allowed is "
+       "18446744073709551615"},
+      {"simulate2d --out " + out + " --side 1e400",
+       "--side: '1e400' is out of range (beyond the largest double)"},
+      {"simulate2d --out " + out + " --step 1e400",
+       "--step: '1e400' is out of range (beyond the largest double)"},
+      {"locate --threads 1 --epsilon 1e400 -",
+       "--epsilon: '1e400' is out of range (beyond the largest double)"},
+  };
+  for (const auto& c : cases) {
+    const auto r = run_setloc(c.args, scene);
+    EXPECT_EQ(r.exit_code, 2) << c.args;
+    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << c.args << ": " << r.err;
+  }
 }
 
 TEST(HostileArguments, AnUnknownCommandAndAnEmptyFileNameAreNamed) {

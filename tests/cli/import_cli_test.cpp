@@ -563,10 +563,8 @@ TEST(Import, CountsAndSeedsAreWholeNumbersWithReadableMessages) {
     for (const char* n : {"1025", "5000000", "1073741824", "2147483647", "2147483648"}) {
       r = run_setloc(cmd + " --threads " + n, "{}");
       EXPECT_EQ(r.exit_code, 2) << cmd << " " << n;
-      EXPECT_TRUE(has(r.err,
-                      "--threads: must be a whole number from 0 to 1024 (0: all cores), "
-                      "not '" +
-                          std::string(n) + "'"))
+      EXPECT_TRUE(has(r.err, "--threads: '" + std::string(n) +
+                                 "' is out of range: the largest allowed is 1024"))
           << r.err;
     }
   }

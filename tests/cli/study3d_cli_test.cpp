@@ -49,7 +49,8 @@ TEST(Study3dCli, BadArgumentsExitTwo) {
   // A path longer than every beacon's range allows was drawn for ever (--stops 57 and up hung).
   const auto r = run_setloc("study3d --out " + scratch_path("long") + " --scenes 1 --stops 41");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--stops: must be a whole number from 1 to 40, not '41'"), std::string::npos)
+  EXPECT_NE(r.err.find("--stops: '41' is out of range: the largest allowed is 40"),
+            std::string::npos)
       << r.err;
 }
 

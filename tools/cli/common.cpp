@@ -69,6 +69,12 @@ CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::str
         const bool whole = !digits.empty() && digits.front() != '-' && ec == std::errc() &&
                            ptr == digits.data() + digits.size();
         if (whole && v >= min && v <= max) return {};
+        // Digits beyond the largest allowed (or than 64 bits hold) are a whole number, too large.
+        const bool digits_only =
+            !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
+        if (digits_only && (ec == std::errc::result_out_of_range || (whole && v > max))) {
+          return "'" + text + "' is out of range: the largest allowed is " + std::to_string(max);
+        }
         return requirement + ", not '" + text + "'";
       },
       min == 0   ? "NONNEGATIVE"
@@ -83,7 +89,10 @@ namespace {
 // converts it again with its own reader (hexadecimal, leading blanks), the number's shortest form.
 std::string check_decimal(std::string& text, double min, double max, bool min_open,
                           const std::string& requirement) {
-  const std::optional<double> v = parse_number(text);
+  NumberProblem problem = NumberProblem::kNone;
+  const std::optional<double> v = parse_number(text, &problem);
+  if (problem == NumberProblem::kOutOfRange)
+    return "'" + text + "' is out of range (beyond the largest double)";
   const bool in = v && !std::isnan(*v) && (min_open ? *v > min : *v >= min) && *v <= max;
   if (!in) return requirement + ", not '" + text + "'";
   char buf[32];

@@ -34,12 +34,15 @@ std::string display_name(const std::string& name);
 std::vector<double> parse_number_list(const std::string& text, const std::string& what);
 
 // Accepts a whole number from min to max written in decimal digits (a leading + allowed);
-// refuses anything else as "--name: <requirement>, not 'TEXT'" (exit 2).
+// refuses digits above max (or beyond 64 bits) as "--name: 'TEXT' is out of range: the largest
+// allowed is MAX", anything else as "--name: <requirement>, not 'TEXT'" (exit 2).
 CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::string& requirement);
 
 // Accepts a decimal number (as in files: parse_number, no hexadecimal, blanks around it
 // ignored) within [min, max], or (min, max] with min_open; refuses anything else, NaN included,
-// as "--name: <requirement>, not 'TEXT'" (exit 2). The defaults take any finite number.
+// as "--name: <requirement>, not 'TEXT'", and one beyond the largest double (1e400) as
+// "--name: 'TEXT' is out of range (beyond the largest double)" (exit 2). The defaults take any
+// finite number.
 CLI::Validator decimal(const std::string& requirement = "must be a decimal number",
                        double min = -std::numeric_limits<double>::max(),
                        double max = std::numeric_limits<double>::max(), bool min_open = false);
