@@ -78,7 +78,7 @@ TEST(Conventions, EverySubcommandShowsItsDefaults) {
                   {"locate", "--deadline FLOAT:POSITIVE=120"},
                   {"simulate2d", "--step FLOAT=0.1"},
                   {"study3d", "=200"},
-                  {"gdop", "--sigma-deg FLOAT=1"}});
+                  {"gdop", "--sigma-deg FLOAT:POSITIVE=1"}});
   for (const char* s : kSubcommands) {
     EXPECT_TRUE(has(run_setloc(std::string(s) + " --help").out, "--threads INT:NONNEGATIVE=0"))
         << s;

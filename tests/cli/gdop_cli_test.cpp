@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "cli/gdop_map.hpp"
 #include "figure_files.hpp"
 #include "run_command.hpp"
 
@@ -144,6 +145,47 @@ TEST(GdopCli, SizeResolutionQuantityAndSigmaAreHonoured) {
   EXPECT_EQ(row.at("width"), "30");
   EXPECT_EQ(row.at("height"), "20");
   EXPECT_EQ(row.at("quantity"), "gdop");
+}
+
+// One end of the scale given alone is kept, the other a decade away when the map's percentile is
+// not beyond it: --scale-max 0.01 alone, below the map's P1 (0.313), was replaced by
+// [P1, 10 P1] = [0.313, 3.13] while the note said the scale was set by --scale-max.
+TEST(GdopCli, OneEndOfTheScaleAloneIsKept) {
+  using cli::colour_scale_ends;
+  const double min = 0.309, p1 = 0.313, p99 = 22.4;  // the map below, 20 x 20
+  cli::GdopOptions o;
+  EXPECT_EQ(colour_scale_ends(o, min, p1, p99), std::make_pair(p1, p99));
+  o.scale_max = 0.01;
+  EXPECT_EQ(colour_scale_ends(o, min, p1, p99), std::make_pair(0.001, 0.01));
+  o.scale_max = 10.0;
+  EXPECT_EQ(colour_scale_ends(o, min, p1, p99), std::make_pair(p1, 10.0));
+  o.scale_max.reset();
+  o.scale_min = 1000.0;
+  EXPECT_EQ(colour_scale_ends(o, min, p1, p99), std::make_pair(1000.0, 10000.0));
+  o.scale_min = 1.0;
+  EXPECT_EQ(colour_scale_ends(o, min, p1, p99), std::make_pair(1.0, p99));
+  o.scale_max = 2.0;
+  EXPECT_EQ(colour_scale_ends(o, min, p1, p99), std::make_pair(1.0, 2.0));
+  const auto r = run_setloc(
+      "gdop --beacons 0,0,30,0,15,20 --model triangulation --size 20,20 --scale-max 0.01 --out " +
+      scratch_path("scale.png"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// A bearing deviation beyond half a turn is refused: 1e308 overflowed the covariances, and the
+// overflow was counted as singular pixels (214 of 400) where no point is singular.
+TEST(GdopCli, SigmaDegBeyondHalfATurnIsRefused) {
+  const std::string png = scratch_path("sigma.png");
+  const std::string args = "gdop --beacons 0,0,30,0,15,20 --model triangulation --size 20,20 ";
+  for (const char* bad : {"1e308", "180.5", "0", "-1"}) {
+    const auto r = run_setloc(args + "--sigma-deg " + bad + " --out " + png);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_EQ(r.err.rfind("--sigma-deg: must be a number of degrees > 0 and at most 180", 0), 0u)
+        << bad << ": " << r.err;
+  }
+  const auto row = gdop_summary(args.substr(5) + "--sigma-deg 180", png);
+  ASSERT_FALSE(row.empty());
+  EXPECT_EQ(row.at("singular_pixels"), "0");
 }
 
 TEST(GdopCli, UnusableArgumentsExitTwoNamingTheOption) {

@@ -22,6 +22,7 @@ namespace setloc::cli {
 namespace {
 
 constexpr int kMaxPixels = 8000;  // per side
+constexpr double kMaxSigmaDeg = 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A perceptual-style sequential scale from pale yellow (t = 0, small values,
@@ -160,8 +161,10 @@ void check_options(const GdopOptions& o) {
   if (q == GdopQuantity::kHeading && o.model != gdop::Model::kTriangulation) {
     throw InvalidInput("--quantity heading: only --model triangulation estimates the heading");
   }
-  if (!(o.sigma_deg > 0.0) || !std::isfinite(o.sigma_deg)) {
-    throw InvalidInput("--sigma-deg: must be a positive number of degrees");
+  // Beyond half a turn a bearing's deviation means nothing, and the covariances overflow.
+  if (!(o.sigma_deg > 0.0 && o.sigma_deg <= kMaxSigmaDeg)) {
+    throw InvalidInput("--sigma-deg: must be a number of degrees > 0 and at most 180, not " +
+                       format_number(o.sigma_deg));
   }
   if (!(o.sigma_range > 0.0) || !std::isfinite(o.sigma_range)) {
     throw InvalidInput("--sigma-range: must be a positive number");
@@ -294,16 +297,22 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
              "gdop: |det H^-1|; position, heading: standard deviations (default: gdop for range "
              "and bearing, position for triangulation)");
   cmd->add_option("--sigma-deg", options->sigma_deg,
-                  "Bearing standard deviation in degrees, for position and heading")
-      ->transform(decimal());
+                  "Bearing standard deviation in degrees, for position and heading: > 0, at "
+                  "most 180")
+      ->transform(
+          decimal("must be a number of degrees > 0 and at most 180", 0.0, kMaxSigmaDeg, true));
   cmd->add_option("--sigma-range", options->sigma_range,
                   "Range standard deviation, for --model range --quantity position")
       ->transform(decimal());
-  auto* smin = cmd->add_option("--scale-min", *scale_min,
-                               "Value at the pale end of the scale (default: 1st percentile)");
+  auto* smin = cmd->add_option(
+      "--scale-min", *scale_min,
+      "Value at the pale end of the scale (default: 1st percentile; alone: the dark "
+      "end is the 99th percentile when above it, else 10 times it)");
   smin->transform(decimal())->default_str("");
-  auto* smax = cmd->add_option("--scale-max", *scale_max,
-                               "Value at the dark end of the scale (default: 99th percentile)");
+  auto* smax = cmd->add_option(
+      "--scale-max", *scale_max,
+      "Value at the dark end of the scale (default: 99th percentile; alone: the pale "
+      "end is the 1st percentile when below it, else a tenth of it)");
   smax->transform(decimal())->default_str("");
   cmd->add_option("--compression", options->compression, "zlib level of the PNG")
       ->check(whole_number(0, 9, "must be a whole number from 0 to 9"));
@@ -342,6 +351,21 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
   return cmd;
 }
 
+std::pair<double, double> colour_scale_ends(const GdopOptions& o, double min, double p1,
+                                            double p99) {
+  double lo = o.scale_min.value_or(p1), hi = o.scale_max.value_or(p99);
+  if (o.scale_max && !o.scale_min) {
+    // --scale-max alone is kept, as --scale-min alone is: the pale end is P1 when below it,
+    // else a decade below it.
+    if (!(lo > 0.0) || !std::isfinite(lo) || !(lo < hi)) lo = hi / 10.0;
+    if (!(lo > 0.0)) lo = hi;  // below the smallest double: one colour
+  } else {
+    if (!(lo > 0.0) || !std::isfinite(lo)) lo = std::isfinite(min) ? std::max(min, 1e-300) : 1.0;
+    if (!(hi > lo) || !std::isfinite(hi)) hi = 10.0 * lo;
+  }
+  return {lo, hi};
+}
+
 int run_gdop(const GdopOptions& o) {
   check_options(o);
   const Grid r = grid_of(o);
@@ -366,11 +390,10 @@ int run_gdop(const GdopOptions& o) {
   });
 
   const MapStats st = map_stats(values);
-  double lo = o.scale_min.value_or(st.p1), hi = o.scale_max.value_or(st.p99);
-  if (!(lo > 0.0) || !std::isfinite(lo))
-    lo = std::isfinite(st.min) ? std::max(st.min, 1e-300) : 1.0;
-  if (!(hi > lo) || !std::isfinite(hi)) hi = 10.0 * lo;
-  const double log_lo = std::log10(lo), log_span = std::log10(hi) - log_lo;
+  const std::pair<double, double> ends = colour_scale_ends(o, st.min, st.p1, st.p99);
+  const double lo = ends.first, hi = ends.second;
+  const double log_lo = std::log10(lo);
+  const double log_span = hi > lo ? std::log10(hi) - log_lo : 1.0;
   const auto t_of = [&](double v) {
     if (!(v > 0.0)) return std::isnan(v) ? 1.0 : 0.0;
     return std::clamp((std::log10(v) - log_lo) / log_span, 0.0, 1.0);

@@ -6,6 +6,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "setloc/gdop.hpp"
@@ -39,6 +40,13 @@ struct GdopOptions {
 };
 
 CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options);
+
+// The values at the pale and dark ends of the colour scale, from the options and the map's
+// minimum and 1st and 99th percentiles of its finite values: --scale-min and --scale-max, or the
+// percentiles; one given alone is kept, and the other end is a decade away when the percentile
+// is not beyond it.
+std::pair<double, double> colour_scale_ends(const GdopOptions& o, double min, double p1,
+                                            double p99);
 
 // Writes the PNG and prints a one-row CSV summary on standard output.
 // Throws InvalidInput naming the option for unusable arguments.
