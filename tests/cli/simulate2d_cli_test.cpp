@@ -117,6 +117,24 @@ TEST(Simulate2dCli, TheDefaultStepCoversTheSquareWith1002001PointsAndSmallErrors
   }
 }
 
+// A zone without points has empty medians, not inf (inf is for points without a fix at the
+// median's rank): a square of side 1e-300 lies far from every singular set.
+TEST(Simulate2dCli, AZoneWithoutPointsHasEmptyMedians) {
+  const std::string dir = fresh_dir("empty-zone");
+  const auto r = run_setloc("simulate2d --out " + dir + " --side 1e-300 --step 1e-301");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Summary s = read_summary(r.out);
+  ASSERT_EQ(s.size(), 5u) << r.out;
+  for (const char* c : kConfigs) {
+    const auto& row = s.at(c);
+    EXPECT_EQ(row.at("near_points"), "0") << c;
+    EXPECT_EQ(row.at("median_position_error_near"), "") << c;
+    EXPECT_EQ(row.at("median_orientation_error_deg_near"), "") << c;
+    EXPECT_EQ(row.at("far_points"), "121") << c;
+    EXPECT_NE(row.at("median_position_error_far"), "") << c;
+  }
+}
+
 TEST(Simulate2dCli, TheSameSeedGivesIdenticalFilesForOneAndTwoThreads) {
   const std::string one = fresh_dir("one"), two = fresh_dir("two"), other = fresh_dir("other");
   ASSERT_EQ(run_setloc("simulate2d --out " + one + " --step 0.5 --seed 7 --threads 1").exit_code,

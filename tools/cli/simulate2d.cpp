@@ -138,13 +138,17 @@ std::string summary_row(const sim::StudyConfiguration& c, const Row& r,
   add(std::to_string(r.position.no_fix));
   add(format_error(r.position.clip));
   add(format_error(r.orientation.clip));
+  // A zone without points has no median: an empty field, as a missing value is elsewhere.
+  const auto add_median = [&add](const sim::ErrorStatistics& s) {
+    add(s.points == 0 ? std::string() : format_error(s.median));
+  };
   add(std::to_string(r.position_near.points));
   add(std::to_string(r.position_near.no_fix));
-  add(format_error(r.position_near.median));
-  add(format_error(r.orientation_near.median));
+  add_median(r.position_near);
+  add_median(r.orientation_near);
   add(std::to_string(r.position_far.points));
-  add(format_error(r.position_far.median));
-  add(format_error(r.orientation_far.median));
+  add_median(r.position_far);
+  add_median(r.orientation_far);
   for (const planar::Point2& p : c.beacons) {
     add(format_number(p.x));
     add(format_number(p.y));
@@ -205,7 +209,8 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
       "configuration, percentiles by nearest rank over all points with no-fix points ranked\n"
       "above every error, `singular` the number of points without a fix; the *_near and\n"
       "*_far medians are over the points within 0.02 side of the circle through the beacons\n"
-      "(the line of collinear beacons) and farther than 0.1 side from it.\n"
+      "(the line of collinear beacons) and farther than 0.1 side from it (empty when the\n"
+      "zone has no point).\n"
       "Configurations (NAME):" +
           configs);
   cmd->add_option("--out", options->out_dir, "Output directory (created if missing)")
