@@ -30,6 +30,16 @@ void expect_in_help(std::initializer_list<HelpPart> parts) {
   }
 }
 
+// The ranges docs/cli.md states are in --help too.
+TEST(Conventions, OptionHelpGivesTheRangesOfTheDocuments) {
+  expect_in_help({{"simulate2d", "zlib level of the PNGs, 0 to 9"},
+                  {"gdop", "zlib level of the PNG, 0 to 9"},
+                  {"gdop", "each from 2 to 8000"},
+                  {"study3d", "Number of scenes, 1 to 10000000"},
+                  {"study3d", "Stops per scene, 1 to 40"},
+                  {"study3d", "Bound on azimuth and elevation errors, 0 to 36000"}});
+}
+
 TEST(Conventions, EnumeratedOptionsShowTheirNamesAndTheirDefault) {
   expect_in_help({{"locate", "--method {contract,bisect,hc4}=contract"},
                   {"locate", "--prediction {boxes,hull}=boxes"},

@@ -282,8 +282,9 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
       "--region", *region_text, "X0,Y0,X1,Y1 (default: the beacons' bounding box enlarged by 50%)");
   auto* size = cmd->add_option(
       "--size", *size_text,
-      "W,H: the map's sample grid, W columns by H rows over the region (default: 800 on the "
-      "long side, in the region's aspect). The image draws each sample as a square of pixels "
+      "W,H: the map's sample grid, W columns by H rows over the region, each from 2 to 8000 "
+      "(default: 800 on the long side, in the region's aspect). The image draws each sample as a "
+      "square of pixels "
       "(enlarged to 480 or more on the long side) and adds title, axes, colour bar and notes; "
       "a W:H other than the region's stretches the map");
   cmd->add_option("--resolution", options->resolution,
@@ -314,7 +315,7 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
       "Value at the dark end of the scale (default: 99th percentile; alone: the pale "
       "end is the 1st percentile when below it, else a tenth of it)");
   smax->transform(decimal())->default_str("");
-  cmd->add_option("--compression", options->compression, "zlib level of the PNG")
+  cmd->add_option("--compression", options->compression, "zlib level of the PNG, 0 to 9")
       ->check(whole_number(0, 9, "must be a whole number from 0 to 9"));
   add_threads_option(cmd, &options->threads);
   cmd->final_callback([=] {

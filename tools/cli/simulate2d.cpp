@@ -232,7 +232,7 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
                   "Percentile of the errors (over points with a fix) where the grey scale "
                   "saturates")
       ->transform(decimal());
-  cmd->add_option("--compression", options->compression, "zlib level of the PNGs")
+  cmd->add_option("--compression", options->compression, "zlib level of the PNGs, 0 to 9")
       ->check(whole_number(0, 9, "must be a whole number from 0 to 9"));
   add_threads_option(cmd, &options->threads);
   return cmd;
