@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -46,6 +47,60 @@ BeaconSites beacon_sites() {
   return s;
 }
 
+// Quad precision, 113 significant bits (a GCC extension, in software): the line's cross
+// product below exactly.
+__extension__ typedef __float128 Quad;
+
+// The zone of a grid point: within `near` of the singular set, farther than `far`, or between.
+// The rounded distance decides, except within 1e-9 (relative) of a threshold. There, for a line,
+// the cross product c = u x (p - a) (a, a + u the beacons farthest apart) is formed in quad
+// precision, exactly when its bits number at most 113 (with the study's beacons, integers below
+// 128: every grid of a side from 2^-27 to 2^15, as its points are 0 or above side / 2000), and
+// c^2 is compared with near^2 |u|^2 (far^2 |u|^2), each rounded once at 2^-113: a point exactly
+// at the threshold is near (not far), as the documents say, and ties are not left to rounding.
+// A circle has no such ties in the study: its radius, sqrt(56610) / 6.6, is irrational, so no
+// grid point (rational) is at a rational distance `near` or `far` from it.
+class ZoneOf {
+ public:
+  ZoneOf(const planar::Beacons& b, double near, double far) : singular_(b), near_(near), far_(far) {
+    std::size_t i = 0, j = 1;
+    double longest = -1.0;
+    for (std::size_t p = 0; p < 3; ++p) {
+      for (std::size_t q = p + 1; q < 3; ++q) {
+        const double l = std::hypot(b[q].x - b[p].x, b[q].y - b[p].y);
+        if (l > longest) longest = l, i = p, j = q;
+      }
+    }
+    ax_ = b[i].x;
+    ay_ = b[i].y;
+    ux_ = b[j].x - b[i].x;
+    uy_ = b[j].y - b[i].y;
+    const Quad length2 = Quad(ux_) * Quad(ux_) + Quad(uy_) * Quad(uy_);
+    near2_ = Quad(near) * Quad(near) * length2;
+    far2_ = Quad(far) * Quad(far) * length2;
+    for (const planar::Point2& p : b) scale_ = std::max({scale_, std::fabs(p.x), std::fabs(p.y)});
+  }
+
+  Zone operator()(double x, double y) const {
+    const double d = singular_.distance(x, y);
+    const double tolerance = 1e-9 * (std::fabs(x) + std::fabs(y) + scale_ + far_);
+    if (singular_.is_line() &&
+        (std::fabs(d - near_) <= tolerance || std::fabs(d - far_) <= tolerance)) {
+      const Quad c = Quad(ux_) * (Quad(y) - Quad(ay_)) - Quad(uy_) * (Quad(x) - Quad(ax_));
+      const Quad c2 = c * c;
+      return c2 <= near2_ ? kNear : c2 > far2_ ? kFar : kBetween;
+    }
+    return d <= near_ ? kNear : d > far_ ? kFar : kBetween;
+  }
+
+ private:
+  SingularSet singular_;
+  double near_, far_;
+  double ax_ = 0, ay_ = 0, ux_ = 0, uy_ = 0;
+  double scale_ = 0;
+  Quad near2_ = 0, far2_ = 0;
+};
+
 }  // namespace
 
 int points_per_side(const Simulate2dOptions& o) {
@@ -62,17 +117,17 @@ std::array<ErrorMaps, kStudyConfigurationCount> simulate2d(const Simulate2dOptio
   std::array<ErrorMaps, kConfigs> maps;
   const int n_side = points_per_side(o);
   const std::size_t n = static_cast<std::size_t>(n_side);
-  std::vector<SingularSet> singular;
+  const double near = kNearFraction * o.side, far = kFarFraction * o.side;
+  std::vector<ZoneOf> zone_of;
   for (std::size_t c = 0; c < kConfigs; ++c) {
     ErrorMaps& m = maps[c];
     m.n = n_side;
     m.position.resize(n * n);
     m.orientation_deg.resize(n * n);
     m.zone.resize(n * n);
-    singular.emplace_back(kStudyConfigurations[c].beacons);
+    zone_of.emplace_back(kStudyConfigurations[c].beacons, near, far);
   }
   const BeaconSites sites = beacon_sites();
-  const double near = kNearFraction * o.side, far = kFarFraction * o.side;
   const bool ggt = o.method == planar::Method::kGgt;
   const Goniometer goniometer(o.resolution_deg);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2), [&](const auto& rows) {
@@ -89,8 +144,7 @@ std::array<ErrorMaps, kStudyConfigurationCount> simulate2d(const Simulate2dOptio
         }
         for (std::size_t c = 0; c < kConfigs; ++c) {
           ErrorMaps& m = maps[c];
-          const double to_singular = singular[c].distance(x, y);
-          m.zone[index] = to_singular <= near ? kNear : to_singular > far ? kFar : kBetween;
+          m.zone[index] = zone_of[c](x, y);
           const planar::Beacons& b = kStudyConfigurations[c].beacons;
           const planar::Bearings z = {measured[sites.index[c][0]], measured[sites.index[c][1]],
                                       measured[sites.index[c][2]]};

@@ -3,6 +3,7 @@
 // the singular set, reproducibility across thread counts, argument errors.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -132,6 +133,31 @@ TEST(Simulate2dCli, AZoneWithoutPointsHasEmptyMedians) {
     EXPECT_EQ(row.at("median_orientation_error_deg_near"), "") << c;
     EXPECT_EQ(row.at("far_points"), "121") << c;
     EXPECT_NE(row.at("median_position_error_far"), "") << c;
+  }
+}
+
+// The zones are decided exactly at the thresholds: with --step 1 the line of collinear beacons,
+// 3x - 4y + 50 = 0, has 52 grid points at distance exactly 2 (near) and 52 at exactly 10 (not
+// far). Counted exactly: 531 within 2, 7650 beyond 10 (the rounded distance gave 518 and 7668).
+TEST(Simulate2dCli, GridPointsExactlyAtAZoneThresholdAreClassifiedExactly) {
+  long long near = 0, far = 0;
+  for (int i = 0; i <= 100; ++i) {
+    for (int j = 0; j <= 100; ++j) {
+      const long long c = std::llabs(3LL * i - 4LL * j + 50);  // 5 times the distance
+      near += c <= 10;
+      far += c > 50;
+    }
+  }
+  ASSERT_EQ(near, 531);
+  ASSERT_EQ(far, 7650);
+  const std::string dir = fresh_dir("ties");
+  const auto r = run_setloc("simulate2d --out " + dir + " --step 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Summary s = read_summary(r.out);
+  for (const char* c : {"collinear-1-middle", "collinear-3-middle", "collinear-2-middle"}) {
+    ASSERT_TRUE(s.count(c)) << r.out;
+    EXPECT_EQ(s.at(c).at("near_points"), "531") << c;
+    EXPECT_EQ(s.at(c).at("far_points"), "7650") << c;
   }
 }
 

@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include "setloc/sim/singular_set.hpp"
@@ -46,9 +47,15 @@ TEST(Simulate2d, ZonesAreTheDistancesToTheSingularSet) {
     for (int j = 0; j < m.n; ++j) {
       for (int i = 0; i < m.n; ++i) {
         const double d = singular.distance(i * o.step, j * o.step);
-        const int expected = d <= kNearFraction * o.side ? kNear
-                             : d > kFarFraction * o.side ? kFar
-                                                         : kBetween;
+        int expected = d <= kNearFraction * o.side ? kNear
+                       : d > kFarFraction * o.side ? kFar
+                                                   : kBetween;
+        if (singular.is_line()) {
+          // The line 3x - 4y + 50 = 0 and the grid points (2i, 2j): 5 d = |3x - 4y + 50| exactly,
+          // the points at distance exactly 2 near, exactly 10 not far.
+          const long long five_d = std::llabs(3LL * i * 2 - 4LL * j * 2 + 50);
+          expected = five_d <= 10 ? kNear : five_d > 50 ? kFar : kBetween;
+        }
         ASSERT_EQ(m.zone[static_cast<std::size_t>(j * m.n + i)], expected)
             << c << " " << i << " " << j;
       }
