@@ -541,6 +541,10 @@ TEST(Import, CountsAndSeedsAreWholeNumbersWithReadableMessages) {
         has(r.err, "--per-stop: must be a positive whole number, not '" + std::string(bad) + "'"))
         << r.err;
   }
+  // An empty list was taken as no list.
+  r = run_setloc("import --odometry '' --site " + site + " " + gsi);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, "--odometry: empty: give the distances D1,D2,... (metres)")) << r.err;
   const std::string out = scratch_path("out");
   for (const char* cmd : {"simulate2d --step 50", "study3d --scenes 1"}) {
     r = run_setloc(std::string(cmd) + " --seed -1 --out " + out);

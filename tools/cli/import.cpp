@@ -59,7 +59,13 @@ void add_recording_options(CLI::App* cmd, RecordingOptions* o, bool site_require
       ->default_str("");
   cmd->add_option("--odometry", o->odometry,
                   "D1,D2,...: the distance travelled before stop 1, 2, ... (metres), when the "
-                  "recording does not give it");
+                  "recording does not give it")
+      // Given empty, it was taken as not given.
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            return text.empty() ? "empty: give the distances D1,D2,... (metres)" : "";
+          },
+          "", "non-empty list"));
 }
 
 nlohmann::json import_recording(const RecordingOptions& o, const std::string& input,
