@@ -154,6 +154,19 @@ TEST(HostileCsv, TheLineLimitIsTheSameWhereverTheLineLies) {
   }
 }
 
+// A message quotes a long field by its beginning and length: a 500 000-digit number gave a
+// 500 KB line of standard error.
+TEST(HostileCsv, AMessageQuotesALongFieldByItsBeginning) {
+  const std::string digits(500000, '7');
+  const auto r = run_setloc("triangulate --threads 1 " + kBeacons,
+                            "lambda1,lambda2,lambda3\n" + digits + "x,130,250\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err.substr(0, 200);
+  EXPECT_LT(r.err.size(), 200u) << r.err.substr(0, 200);
+  EXPECT_NE(r.err.find("lambda1 is not a number: '" + digits.substr(0, 48) + "... (500001 bytes)'"),
+            std::string::npos)
+      << r.err.substr(0, 200);
+}
+
 TEST(HostileCsv, NanInfAndHugeValuesAreHandledRowByRow) {
   const auto r = run_setloc(
       "triangulate " + kBeacons,

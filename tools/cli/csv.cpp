@@ -149,6 +149,14 @@ std::size_t csv_record_size(std::string_view text, bool text_is_complete, std::s
   }
 }
 
+std::string field_excerpt(std::string_view field) {
+  constexpr std::size_t kWhole = 64, kKept = 48;
+  if (field.size() <= kWhole) return std::string(field);
+  std::size_t kept = kKept;
+  while (kept > 0 && (static_cast<unsigned char>(field[kept]) & 0xC0) == 0x80) --kept;  // UTF-8
+  return std::string(field.substr(0, kept)) + "... (" + std::to_string(field.size()) + " bytes)";
+}
+
 std::string unquote(std::string_view field) {
   field = trim(field);
   if (field.size() >= 2 && field.front() == '"' && field.back() == '"') {

@@ -28,6 +28,10 @@ bool split_csv_line(std::string_view record, std::vector<std::string_view>* fiel
 // or (unless text_is_complete) the lookahead ran out before max_bytes.
 std::size_t csv_record_size(std::string_view text, bool text_is_complete, std::size_t max_bytes);
 
+// A field as a message quotes it: whole up to 64 bytes, else its first 48 and how long it is, so
+// that a megabyte-long field gives a line of message, not a megabyte.
+std::string field_excerpt(std::string_view field);
+
 // The text of a field with surrounding blanks and quotes removed, "" -> ".
 std::string unquote(std::string_view field);
 

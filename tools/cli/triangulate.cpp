@@ -260,13 +260,13 @@ class RowSolver {
                                                                   : " is not a number: '";
         stage_unsolved(s, *fields, line_no,
                        std::string(kBearingColumns[k]) + why +
-                           (problem == NumberProblem::kEmpty ? "" : std::string(field) + "'"));
+                           (problem == NumberProblem::kEmpty ? "" : field_excerpt(field) + "'"));
         return;
       }
       if (!std::isfinite(*v)) {
         stage_unsolved(
             s, *fields, line_no,
-            std::string(kBearingColumns[k]) + " is not finite: '" + std::string(field) + "'");
+            std::string(kBearingColumns[k]) + " is not finite: '" + field_excerpt(field) + "'");
         return;
       }
       degrees[k] = *v;
