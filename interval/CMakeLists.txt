@@ -15,7 +15,8 @@ target_link_libraries(setloc_interval PUBLIC Boost::headers Eigen3::Eigen)
 # bytes by default, 32 under -mavx or -march=native. A consumer built with other flags than the
 # library would read its structures at other offsets (a hunt's -mavx consumer: garbage counts, then
 # a crash). The alignment is therefore pinned for the library and everything linking it, and
-# setloc/interval_matrix.hpp refuses to compile without it.
+# setloc/eigen.hpp (which every public header with an Eigen type includes) refuses to compile
+# without it.
 target_compile_definitions(setloc_interval PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
 setloc_target_defaults(setloc_interval)
 

@@ -34,6 +34,9 @@ inline constexpr const char* kAngleReadingTooLarge =
     "magnitude above 1e15: no reading counts that many turns, and a double so large is known "
     "only to 1/8 of its unit or worse";
 
+// Throws InvalidInput(what, ...) unless x is finite and within kMaxAngleReading of 0.
+void require_angle_reading(double x, const std::string& what);
+
 // A reading (hz, v) in the scene's AngleConventions.
 struct Reading {
   double hz = 0.0;

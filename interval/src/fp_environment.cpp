@@ -35,8 +35,10 @@ GuaranteedFloatingPoint::GuaranteedFloatingPoint() : saved_(read_control()) {
   if (changed_) write_control(saved_ & ~kFlushBits);
 }
 
+// Only the flush bits go back: the exception flags raised in the scope, and anything else the
+// scope's code set, stay as they are.
 GuaranteedFloatingPoint::~GuaranteedFloatingPoint() {
-  if (changed_) write_control(saved_);
+  if (changed_) write_control(read_control() | (saved_ & kFlushBits));
 }
 
 bool subnormals_flushed() { return (read_control() & kFlushBits) != 0; }

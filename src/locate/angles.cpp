@@ -50,14 +50,8 @@ Interval dms_to_deg(double x, const char* what) {
   return x < 0.0 ? -deg : deg;
 }
 
-// Every angle read: finite, and within kMaxAngleReading of 0 (angles.hpp).
-void require_reading(double x, const char* what) {
-  if (!std::isfinite(x)) throw InvalidInput(what, "must be a finite number");
-  if (std::fabs(x) > kMaxAngleReading) throw InvalidInput(what, kAngleReadingTooLarge);
-}
-
 Interval in_unit(double x, AngleUnit unit, const char* what) {
-  require_reading(x, what);
+  require_angle_reading(x, what);
   return unit == AngleUnit::kDms ? dms_to_deg(x, what) : decimal(x);
 }
 
@@ -70,6 +64,11 @@ Interval wrap(const Interval& v, const UnitDomain& d, double lo) {
 
 }  // namespace
 
+void require_angle_reading(double x, const std::string& what) {
+  if (!std::isfinite(x)) throw InvalidInput(what, "must be a finite number");
+  if (std::fabs(x) > kMaxAngleReading) throw InvalidInput(what, kAngleReadingTooLarge);
+}
+
 Interval angle_to_rad(double x, AngleUnit unit) {
   return in_unit(x, unit, "angle") * domain(unit).to_rad;
 }
@@ -78,7 +77,7 @@ ReadingBox reading_box(const Reading& r, const AngleConventions& c) {
   const UnitDomain d = domain(c.unit);
   const Interval half = d.turn * Interval(0.5);
   const Interval quarter = d.turn * Interval(0.25);
-  require_reading(r.hz, "hz");
+  require_angle_reading(r.hz, "hz");
   Interval hz = d.exact_turn > 0.0 ? decimal_mod(r.hz, d.exact_turn)
                                    : wrap(in_unit(r.hz, c.unit, "hz"), d, 0.0);
   Interval v = in_unit(r.v, c.unit, "v");

@@ -249,9 +249,7 @@ void validate(const Scene& scene) {
                              std::string(e.what()).substr(e.where().size() + 2));
         }
       }
-      require_finite(stop.measurements[m].azimuth_deg, mw + ".azimuth_deg");
-      if (std::fabs(stop.measurements[m].azimuth_deg) > kMaxAngleReading)
-        throw InvalidInput(mw + ".azimuth_deg", kAngleReadingTooLarge);
+      require_angle_reading(stop.measurements[m].azimuth_deg, mw + ".azimuth_deg");
       require_finite(stop.measurements[m].elevation_deg, mw + ".elevation_deg");
       if (std::fabs(stop.measurements[m].elevation_deg) > 90.0) {
         throw InvalidInput(mw + ".elevation_deg", "must be within [-90, 90]");

@@ -47,9 +47,15 @@ BeaconSites beacon_sites() {
   return s;
 }
 
-// Quad precision, 113 significant bits (a GCC extension, in software): the line's cross
-// product below exactly.
+// Quad precision, 113 significant bits: the line's cross product below exactly. __float128 (a GCC
+// extension, in software) where the compiler has it; elsewhere long double, which is quad on
+// AArch64 Linux and 64 bits of significand on x86 (ties of coarser grids still exact), and only a
+// double where long double is one (there a tie may be left to rounding).
+#if defined(__SIZEOF_FLOAT128__)
 __extension__ typedef __float128 Quad;
+#else
+typedef long double Quad;
+#endif
 
 // The zone of a grid point: within `near` of the singular set, farther than `far`, or between.
 // The rounded distance decides, except within 1e-9 (relative) of a threshold. There, for a line,

@@ -240,7 +240,9 @@ TEST(Locate, ACallerThatFlushesSubnormalsGetsTheCleanResultAndItsSettingsBack) {
     const LocateResult flushed = locate(sim.scene, o);
     const unsigned after = _mm_getcsr();
     _mm_setcsr(before);
-    EXPECT_EQ(after, before | kFlush) << "the caller's settings were not put back";
+    constexpr unsigned kExceptionFlags = 0x3f;  // sticky, raised by the computation itself
+    EXPECT_EQ(after & ~kExceptionFlags, (before | kFlush) & ~kExceptionFlags)
+        << "the caller's settings were not put back";
     ASSERT_EQ(clean.stops.size(), flushed.stops.size());
     EXPECT_EQ(clean.stats.boxes_evaluated, flushed.stats.boxes_evaluated);
     for (std::size_t s = 0; s < clean.stops.size(); ++s) {

@@ -32,13 +32,19 @@ endif()
 # A consumer built for AVX (as navigation stacks often are, -march=native) sees the library's
 # structures as the library does: the targets pin Eigen's static alignment. Without it, a 6x6
 # covariance was 32-byte aligned in the consumer and 16 in the library, and the consumer read
-# garbage counts and crashed. Built always; run where the processor has AVX.
-run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${WORK_DIR}/build-avx -G ${GENERATOR}
-    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_FLAGS=-mavx)
-run(${CMAKE_COMMAND} --build ${WORK_DIR}/build-avx)
-file(READ /proc/cpuinfo cpuinfo)
-if(cpuinfo MATCHES " avx ")
-  run(${WORK_DIR}/build-avx/consumer)
-  run(${WORK_DIR}/build-avx/locate_example)
-  run(${WORK_DIR}/build-avx/handoff_example)
+# garbage counts and crashed. Built on x86-64; run where the processor has AVX.
+cmake_host_system_information(RESULT platform QUERY OS_PLATFORM)
+if(platform MATCHES "x86_64|AMD64|amd64")
+  run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${WORK_DIR}/build-avx -G ${GENERATOR}
+      -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_CXX_FLAGS=-mavx)
+  run(${CMAKE_COMMAND} --build ${WORK_DIR}/build-avx)
+  set(cpuinfo "")
+  if(EXISTS /proc/cpuinfo)
+    file(READ /proc/cpuinfo cpuinfo)
+  endif()
+  if(cpuinfo MATCHES " avx ")
+    run(${WORK_DIR}/build-avx/consumer)
+    run(${WORK_DIR}/build-avx/locate_example)
+    run(${WORK_DIR}/build-avx/handoff_example)
+  endif()
 endif()

@@ -3,8 +3,9 @@
 // the process may have set them for its thread: a library built with -ffast-math sets both when
 // it is loaded (crtfastmath), a Python extension among them. The library's guaranteed entry
 // points (locate(), the set observer, every paving task on every thread) therefore run inside a
-// GuaranteedFloatingPoint scope, which clears both for its lifetime and then puts the thread's
-// own settings back. Rounding modes need nothing: every outward step holds in each (A2).
+// GuaranteedFloatingPoint scope, which clears both for its lifetime and then sets again those the
+// thread had set (nothing else of the control register is touched). Rounding modes need nothing:
+// every outward step holds in each (A2).
 #pragma once
 
 #include <cstdint>
@@ -17,9 +18,6 @@ class GuaranteedFloatingPoint {
   ~GuaranteedFloatingPoint();
   GuaranteedFloatingPoint(const GuaranteedFloatingPoint&) = delete;
   GuaranteedFloatingPoint& operator=(const GuaranteedFloatingPoint&) = delete;
-
-  // Whether the scope found FTZ or DAZ set and cleared it.
-  bool changed() const { return changed_; }
 
  private:
   std::uint64_t saved_ = 0;
