@@ -69,9 +69,10 @@ struct PaverStats {
   bool incomplete() const { return termination != Termination::kComplete; }
 };
 
-// Memory ran out while paving (a std::bad_alloc from a box list or a worker's stack, under an
-// address-space limit): the paving is lost, but not what it cost, which the caller's statistics
-// keep (boxes_evaluated, bisections, threads, tasks, seconds).
+// Memory ran out while paving (a std::bad_alloc from a box list or a worker's stack, or a worker
+// thread that could not be started, under an address-space limit): the paving is lost, but not
+// what it cost (boxes_evaluated, bisections, threads, tasks, seconds; termination stays
+// kComplete, as no limit of the options was reached), for the caller's statistics.
 struct PavingOutOfMemory : std::bad_alloc {
   PaverStats stats;
   explicit PavingOutOfMemory(const PaverStats& s) : stats(s) {}

@@ -22,7 +22,9 @@
 #include <mutex>
 #include <new>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -124,6 +126,13 @@ class PaverRun {
       p.lattice = lattice_;
       assemble(&p);
     } catch (const std::bad_alloc&) {
+      PaverStats s;
+      count(&s);
+      throw PavingOutOfMemory(s);
+    } catch (const std::runtime_error& e) {
+      // TBB reports a worker thread it could not start (no room for its stack under an
+      // address-space limit) as std::runtime_error("pthread_create has failed: ..."): memory.
+      if (std::string_view(e.what()).find("pthread_create") == std::string_view::npos) throw;
       PaverStats s;
       count(&s);
       throw PavingOutOfMemory(s);
@@ -277,7 +286,14 @@ class PaverRun {
     record.worker = &w;
     const auto l = lists(w);
     for (int kind = 0; kind < 3; ++kind) record.begin[kind] = l[kind]->size();
-    drain(w, root, group, task);
+    try {
+      drain(w, root, group, task);
+    } catch (const std::bad_alloc&) {
+      // The other tasks see the stop at their next box instead of paving their whole subtrees
+      // (still allocating) before the group rethrows this.
+      stop_.store(true, std::memory_order_relaxed);
+      throw;
+    }
     for (int kind = 0; kind < 3; ++kind) record.end[kind] = l[kind]->size();
   }
 
