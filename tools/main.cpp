@@ -126,8 +126,8 @@ int report(const std::exception_ptr& e) {
     if ((sys != nullptr && sys->code() == std::errc::resource_unavailable_try_again) ||
         std::string_view(x.what()).find("pthread_create") != std::string_view::npos) {
       std::fprintf(stderr,
-                   "setloc: out of memory: cannot start a thread (%s); what was written before is "
-                   "cut short (raise the process's memory limit)\n",
+                   "setloc: out of memory: cannot start a thread (%s); what was written before may "
+                   "be cut short (raise the process's memory limit)\n",
                    x.what());
       return kExitIncomplete;
     }
@@ -142,7 +142,7 @@ int report(const std::exception_ptr& e) {
 // An exception that reaches no handler ends the process here: TBB's (above) is thrown inside
 // its scheduler, beyond run()'s handlers. What was written so far is flushed.
 [[noreturn]] void on_terminate() {
-  std::fflush(stdout);
+  std::fflush(nullptr);  // standard output and every open --output file
   const std::exception_ptr e = std::current_exception();
   if (!e) {
     std::fprintf(stderr, "setloc: internal error: terminated\n");
