@@ -105,6 +105,27 @@ TEST(HostileResources, NoRoomForAThreadOrTheFiguresModuleIsAResourceLimit) {
   EXPECT_GT(limited_runs, 0) << "no limit was tight enough to test anything";
 }
 
+// Standard input that cannot be read (a directory, a closed descriptor) is said, exit 2: with
+// --jsonl it was taken as the end of an empty batch (exit 0, no output, no message).
+TEST(HostileInput, StandardInputThatCannotBeReadIsSaid) {
+  const std::string err = scratch_path("unreadable.err");
+  const std::string dir = SETLOC_SOURCE_DIR;
+  const std::string commands[] = {"locate --threads 1 --jsonl -", "locate --threads 1 -",
+                                  "triangulate " + kBeacons};
+  const std::string redirects[] = {"<" + dir, "<&-"};
+  for (const std::string& args : commands) {
+    for (const std::string& redirect : redirects) {
+      const std::string cmd =
+          std::string(SETLOC_BINARY) + " " + args + " " + redirect + " >/dev/null 2>" + err;
+      const int status = std::system(cmd.c_str());
+      ASSERT_TRUE(WIFEXITED(status)) << cmd;
+      EXPECT_EQ(WEXITSTATUS(status), 2) << cmd << ": " << read_file(err);
+      EXPECT_NE(read_file(err).find("read error"), std::string::npos)
+          << cmd << ": " << read_file(err);
+    }
+  }
+}
+
 TEST(HostileCsv, AnEmptyFileIsUnusable) {
   const std::string path = scratch_path("empty.csv");
   write_file(path, "");
@@ -131,25 +152,30 @@ TEST(HostileCsv, AVeryLongLineIsAnInvalidRowAndTheRestIsKept) {
 TEST(HostileCsv, TheLineLimitIsTheSameWhereverTheLineLies) {
   constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;  // as docs/cli.md states it
   const std::string tail = ",10,130,250";
-  for (const std::size_t before : {std::size_t{0}, std::size_t{125}, std::size_t{5000}}) {
-    for (const std::size_t length : {kMaxLineBytes - 1, kMaxLineBytes, kMaxLineBytes + 1,
-                                     kMaxLineBytes + 1000, kMaxLineBytes + 60000}) {
-      std::string csv = "id,lambda1,lambda2,lambda3\n";
-      for (std::size_t i = 0; i < before; ++i) csv += "s,10,130,250\n";
-      csv += std::string(length - tail.size(), 'x') + tail + "\n";
-      csv += "after,10,130,250\n";
-      const auto r = run_setloc("triangulate --threads 1 " + kBeacons, csv);
-      ASSERT_EQ(r.exit_code, 0) << r.err;
-      const auto lines = lines_of(r.out);
-      ASSERT_EQ(lines.size(), before + 3) << before << " " << length;
-      const std::string& row = lines[before + 1];
-      const bool refused = length > kMaxLineBytes;
-      EXPECT_EQ(row.substr(row.size() - 7) == "invalid", refused) << before << " " << length;
-      EXPECT_EQ(r.err.find("line " + std::to_string(before + 2) + ": line longer than") !=
-                    std::string::npos,
-                refused)
-          << before << " " << length;
-      EXPECT_EQ(lines.back().substr(0, 6), "after,") << before << " " << length;
+  // The limit is on the line without its end, "\n" or "\r\n" (the \r was counted).
+  for (const std::string eol : {"\n", "\r\n"}) {
+    for (const std::size_t before : {std::size_t{0}, std::size_t{125}, std::size_t{5000}}) {
+      for (const std::size_t length : {kMaxLineBytes - 1, kMaxLineBytes, kMaxLineBytes + 1,
+                                       kMaxLineBytes + 1000, kMaxLineBytes + 60000}) {
+        const std::string what = std::to_string(eol.size()) + " " + std::to_string(before) + " " +
+                                 std::to_string(length);
+        std::string csv = "id,lambda1,lambda2,lambda3" + eol;
+        for (std::size_t i = 0; i < before; ++i) csv += "s,10,130,250" + eol;
+        csv += std::string(length - tail.size(), 'x') + tail + eol;
+        csv += "after,10,130,250" + eol;
+        const auto r = run_setloc("triangulate --threads 1 " + kBeacons, csv);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const auto lines = lines_of(r.out);
+        ASSERT_EQ(lines.size(), before + 3) << what;
+        const std::string& row = lines[before + 1];
+        const bool refused = length > kMaxLineBytes;
+        EXPECT_EQ(row.substr(row.size() - 7) == "invalid", refused) << what;
+        EXPECT_EQ(r.err.find("line " + std::to_string(before + 2) + ": line longer than") !=
+                      std::string::npos,
+                  refused)
+            << what;
+        EXPECT_EQ(lines.back().substr(0, 6), "after,") << what;
+      }
     }
   }
 }

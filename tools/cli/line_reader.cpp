@@ -1,6 +1,7 @@
 #include "cli/line_reader.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <string_view>
 
@@ -16,7 +17,9 @@ bool LineReader::fill() {
   constexpr std::size_t kBlock = std::size_t{1} << 16;
   const std::size_t old = buf_.size();
   buf_.resize(old + kBlock);
+  errno = 0;
   const std::size_t n = std::fread(buf_.data() + old, 1, kBlock, in_);
+  if (n < kBlock && std::ferror(in_) != 0) read_errno_ = errno;
   buf_.resize(old + n);
   if (n == 0) eof_ = true;
   return n > 0;
@@ -28,7 +31,8 @@ bool LineReader::read_header(std::string* line) {
   if (buf_.empty()) return false;
   std::size_t end = buf_.find('\n');
   if (end == std::string::npos) end = buf_.size();
-  if (end > kMaxLineBytes) throw InvalidInput("line 1: header longer than 1 MiB");
+  const std::size_t length = end > 0 && buf_[end - 1] == '\r' ? end - 1 : end;
+  if (length > kMaxLineBytes) throw InvalidInput("line 1: header longer than 1 MiB");
   *line = buf_.substr(0, end);
   buf_.erase(0, std::min(buf_.size(), end + 1));
   next_line_ = 2;
@@ -67,8 +71,10 @@ std::size_t LineReader::record_size(std::size_t pos) const {
 std::size_t LineReader::first_overlong(std::size_t end) const {
   for (std::size_t pos = 0; pos < end;) {
     const std::size_t size = record_size(pos);
-    // size counts the line end; a record spanning lines counts each of its line ends.
-    if (size - 1 > kMaxLineBytes) return pos;
+    // Without its line end, '\n' or "\r\n" (a record spanning lines keeps those inside it).
+    std::size_t length = size - 1;
+    if (length > 0 && buf_[pos + length - 1] == '\r') --length;
+    if (length > kMaxLineBytes) return pos;
     pos += size;
   }
   return std::string::npos;

@@ -32,20 +32,23 @@ class LineReader {
   bool next(LineChunk* chunk);
 
   bool error() const { return std::ferror(in_) != 0; }
+  int read_errno() const { return read_errno_; }  // errno of the read that failed
+  std::size_t lines_read() const { return next_line_ - 1; }
 
  private:
   bool fill();
   std::size_t records_end() const;  // of the last whole record in buf_, 0 if none
   // The size, line end included, of the whole record at pos of buf_.
   std::size_t record_size(std::size_t pos) const;
-  // Where the first record longer than kMaxLineBytes (its line end not counted) begins among the
-  // whole records before end; npos if none.
+  // Where the first record longer than kMaxLineBytes (its line end, \n or \r\n, not counted) begins
+  // among the whole records before end; npos if none.
   std::size_t first_overlong(std::size_t end) const;
   std::FILE* in_;
   Unit unit_;
   std::string buf_;  // bytes read but not yet handed out
   std::size_t next_line_ = 1;
   bool eof_ = false;
+  int read_errno_ = 0;
 };
 
 }  // namespace setloc::cli

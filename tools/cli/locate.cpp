@@ -310,6 +310,8 @@ int run_single(const LocateCommandOptions& options, std::FILE* in, const std::st
     if (text.size() > (std::size_t{64} << 20))
       throw InvalidInput(name + ": scene larger than 64 MiB");
   }
+  // A read that failed (a directory, a closed descriptor) is no empty scene.
+  if (std::ferror(in) != 0) throw InvalidInput(name + ": read error: " + std::strerror(errno));
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InvalidInput(name + ": empty input, expected a scene object");
   return run_text(options, text, name);
@@ -380,8 +382,6 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
           l->number = next++;
           rest.remove_prefix(nl + 1);
           if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
-          // A line that came whole in a chunk is held to the same limit as one cut from it.
-          if (l->text.size() > kMaxLineBytes) l->text = "\x01";
           if (held.empty() && !is_blank(l->text)) return l.release();
           held.push_back(std::move(l));  // passed on at the next line with text
         }
@@ -414,6 +414,13 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
   if (progress) std::fprintf(stderr, "\rsetloc locate: %zu scenes\n", done);
   std::fflush(out);
   sink.close();
+  // A read that failed (a directory, a closed descriptor) ends the batch: said, not taken as its
+  // end (it gave exit 0 and no output).
+  if (reader.error()) {
+    std::fprintf(stderr, "setloc: %s: read error after line %zu: %s\n", name.c_str(),
+                 reader.lines_read(), std::strerror(reader.read_errno()));
+    exit_code = worst(exit_code, kExitBadInput);
+  }
   return exit_code;
 }
 

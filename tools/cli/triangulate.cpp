@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <string>
 #include <string_view>
@@ -449,7 +450,8 @@ int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
             if (!owned->err.empty()) std::fwrite(owned->err.data(), 1, owned->err.size(), err);
             if (std::ferror(out) != 0) write_failed = true;  // no reader for the rest: stop
           }));
-  if (reader.error()) throw InvalidInput(input_name + ": read error");
+  if (reader.error())
+    throw InvalidInput(input_name + ": read error: " + std::strerror(reader.read_errno()));
   std::fflush(out);
   return kExitOk;
 }
