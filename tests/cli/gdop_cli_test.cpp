@@ -188,6 +188,29 @@ TEST(GdopCli, SigmaDegBeyondHalfATurnIsRefused) {
   EXPECT_EQ(row.at("singular_pixels"), "0");
 }
 
+// --scale-min 2e307 alone made the other end 10 times it, inf, and the ticks' loop never ended
+// (a hunt killed it after 10 minutes); --sigma-range 1e308 overflowed into singular pixels.
+TEST(GdopCli, ScaleEndsAndRangeSigmasBeyondTheirBoundsAreRefused) {
+  const std::string png = scratch_path("bounds.png");
+  const std::string args = "gdop --beacons 0,0,30,0,15,20 --size 20,20 --out " + png + " ";
+  for (const char* option : {"--scale-min", "--scale-max"}) {
+    for (const char* bad : {"2e307", "1e-301"}) {
+      const auto r = run_setloc(args + "--model triangulation " + option + " " + bad);
+      EXPECT_EQ(r.exit_code, 2) << option << " " << bad;
+      EXPECT_EQ(r.err.rfind("setloc: " + std::string(option) + ": must be from 1e-300 to 1e300", 0),
+                0u)
+          << option << " " << bad << ": " << r.err;
+    }
+    EXPECT_EQ(run_setloc(args + "--model triangulation " + option + " 1e300").exit_code, 0)
+        << option;
+  }
+  const auto r = run_setloc(args + "--model range --quantity position --sigma-range 1e308");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(
+      r.err.rfind("setloc: --sigma-range: must be a positive number of metres, at most 1e9", 0), 0u)
+      << r.err;
+}
+
 TEST(GdopCli, UnusableArgumentsExitTwoNamingTheOption) {
   const std::string png = scratch_path("x.png");
   struct Case {

@@ -166,14 +166,20 @@ void check_options(const GdopOptions& o) {
     throw InvalidInput("--sigma-deg: must be a number of degrees > 0 and at most 180, not " +
                        format_number(o.sigma_deg));
   }
-  if (!(o.sigma_range > 0.0) || !std::isfinite(o.sigma_range)) {
-    throw InvalidInput("--sigma-range: must be a positive number");
+  // A range sigma is a length, held to the scenes' bound on lengths: 1e308 overflowed into
+  // pixels counted singular.
+  if (!(o.sigma_range > 0.0 && o.sigma_range <= 1e9)) {
+    throw InvalidInput("--sigma-range: must be a positive number of metres, at most 1e9");
   }
-  if (o.scale_min && !(*o.scale_min > 0.0 && std::isfinite(*o.scale_min))) {
-    throw InvalidInput("--scale-min: must be positive (the colour scale is logarithmic)");
+  // The scale's ends within [1e-300, 1e300]: a decade beyond either stays a finite double (with
+  // --scale-min 2e307 alone the other end, 10 times it, was inf and the ticks' loop never ended).
+  if (o.scale_min && !(*o.scale_min >= 1e-300 && *o.scale_min <= 1e300)) {
+    throw InvalidInput(
+        "--scale-min: must be from 1e-300 to 1e300 (the colour scale is logarithmic)");
   }
-  if (o.scale_max && !(*o.scale_max > 0.0 && std::isfinite(*o.scale_max))) {
-    throw InvalidInput("--scale-max: must be positive (the colour scale is logarithmic)");
+  if (o.scale_max && !(*o.scale_max >= 1e-300 && *o.scale_max <= 1e300)) {
+    throw InvalidInput(
+        "--scale-max: must be from 1e-300 to 1e300 (the colour scale is logarithmic)");
   }
   if (o.scale_min && o.scale_max && !(*o.scale_max > *o.scale_min)) {
     throw InvalidInput("--scale-max: must be larger than --scale-min");
@@ -352,6 +358,8 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
   return cmd;
 }
 
+constexpr double kLargestDouble = std::numeric_limits<double>::max();
+
 std::pair<double, double> colour_scale_ends(const GdopOptions& o, double min, double p1,
                                             double p99) {
   double lo = o.scale_min.value_or(p1), hi = o.scale_max.value_or(p99);
@@ -362,7 +370,7 @@ std::pair<double, double> colour_scale_ends(const GdopOptions& o, double min, do
     if (!(lo > 0.0)) lo = hi;  // below the smallest double: one colour
   } else {
     if (!(lo > 0.0) || !std::isfinite(lo)) lo = std::isfinite(min) ? std::max(min, 1e-300) : 1.0;
-    if (!(hi > lo) || !std::isfinite(hi)) hi = 10.0 * lo;
+    if (!(hi > lo) || !std::isfinite(hi)) hi = std::min(10.0 * lo, kLargestDouble);
   }
   return {lo, hi};
 }
