@@ -232,6 +232,20 @@ TEST(Import, UnusedWordsOfAMeasurementAreReportedOncePerWord) {
   for (const char* w : {":3:49: word 81", ":3:65: word 82", ":3:81: word 83"})
     EXPECT_TRUE(has(r.err, gsi + w)) << w << ": " << r.err;
   EXPECT_EQ(json::parse(r.out)["stops"][0]["measurements"].size(), 3u);
+  // In a code block and in a station block too (a hunt's 43 and 87 after 41/42, 87 and 25 in a
+  // station block went without a word).
+  const std::string m3 =
+      "110001+00000001 21.102+33184202 22.102+10085188\n"
+      "110002+00000002 21.102+29681645 22.102+10364692\n"
+      "110003+00000003 21.102+37984612 22.102+09854122\n";
+  write_file(gsi,
+             "110100+0000STN1 84..10+00001000 85..10-00002000 86..10+00000100 "
+             "87..10+00001000\n" +
+                 m3 + "410000+00000001 42....+0001.000 43....+00000007\n" + m3);
+  const auto r2 = run_setloc("import --site " + site + " " + gsi);
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_TRUE(has(r2.err, gsi + ":1:65: word 87 in a station block: not used")) << r2.err;
+  EXPECT_TRUE(has(r2.err, gsi + ":5:33: word 43 in a code block: not used")) << r2.err;
 }
 
 TEST(Import, StopsAreCodeBlocksStationBlocksOrAFixedCount) {

@@ -1,10 +1,14 @@
 #include "cli/gsi.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <map>
 #include <set>
+#include <string>
+#include <utility>
 
 #include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
@@ -254,6 +258,7 @@ class Reader {
       }
     }
     if (first == 41) {  // a code block: a new stop, its odometry in word 42
+      report_unused(words, "a code block", {41, 42});
       begin_stop(col0, "code block (41)");
       if (has(42)) {
         const double d = number_text(words.at(42));
@@ -264,6 +269,7 @@ class Reader {
       return;
     }
     if (station && !hz) {
+      report_unused(words, "a station block", {11, 84, 85, 86});
       begin_stop(col0, "station block (84-86)");
       std::optional<std::array<double, 3>>& slot =
           options_.per_stop > 0 ? pending_station_ : current_.station;
@@ -278,21 +284,7 @@ class Reader {
           where(col0) + ": block without Hz and V (words 21, 22): not a measurement, not used");
       return;
     }
-    // A measurement's other words are checked but carry nothing the scene takes (target
-    // coordinates 81-83: the beacons come from the site; station words beside Hz and V; a
-    // reflector height 87, a ppm 51, ...): said once per word index, so that nothing is dropped
-    // silently.
-    for (const auto& [index, word] : words) {
-      if (index == 11 || index == 21 || index == 22 || index == 31) continue;
-      if (!unused_reported_.insert(index).second) continue;
-      recording_.warnings.push_back(
-          where(word.column) + ": word " + std::to_string(index) +
-          " in a measurement block: not used (" +
-          (index >= 81 && index <= 83   ? "target coordinates: the beacons come from the site"
-           : index >= 84 && index <= 86 ? "station coordinates beside Hz and V"
-                                        : "not a word the scene takes") +
-          "; said once per word)");
-    }
+    report_unused(words, "a measurement block", {11, 21, 22, 31});
     RecordedReading r;
     r.hz = *hz;
     r.v = *v;
@@ -306,6 +298,25 @@ class Reader {
       r.point = nz == std::string::npos ? "0" : p.substr(nz);
     }
     add(r);
+  }
+
+  // A block's words that carry nothing the scene takes (in a measurement: target coordinates
+  // 81-83, the beacons come from the site; station words beside Hz and V; a reflector height
+  // 87, a ppm 51, ...) are checked and said, once per word index and kind of block, so that
+  // nothing is dropped silently.
+  void report_unused(const std::map<int, Word>& words, const char* block,
+                     std::initializer_list<int> used) {
+    for (const auto& [index, word] : words) {
+      if (std::find(used.begin(), used.end(), index) != used.end()) continue;
+      if (!unused_reported_.insert({block, index}).second) continue;
+      const char* why = index >= 81 && index <= 83   ? "target coordinates: the beacons come from "
+                                                       "the site"
+                        : index >= 84 && index <= 86 ? "station coordinates beside Hz and V"
+                                                     : "not a word the scene takes";
+      recording_.warnings.push_back(where(word.column) + ": word " + std::to_string(index) +
+                                    " in " + block + ": not used (" + why +
+                                    "; said once per word)");
+    }
   }
 
   void begin_stop(std::size_t col, const char* block) {
@@ -355,7 +366,7 @@ class Reader {
   std::size_t line_ = 0;
   bool any_word_ = false;
   std::optional<AngleUnit> unit_;
-  std::set<int> unused_reported_;  // word indices of measurement blocks said not used
+  std::set<std::pair<std::string, int>> unused_reported_;  // (kind of block, word) said unused
   Recording recording_;
   RecordedStop current_;
   // With --per-stop, what a code or station block gives the stop that the next K measurements
