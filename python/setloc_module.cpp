@@ -99,8 +99,14 @@ json to_json(const py::handle& v, const std::string& path, int depth = 0) {
 // (pybind11's own names no argument and repeats the scene), a ValueError for one out of range.
 std::string type_name(const py::handle& v) { return py::str(v.get_type().attr("__name__")); }
 
+// Python's bool or numpy's: no number here (numpy's bool was read as 1 where Python's was refused).
+bool is_bool(const py::handle& v) {
+  return py::isinstance<py::bool_>(v) ||
+         py::isinstance(v, py::module_::import("numpy").attr("bool_"));
+}
+
 double number_option(const py::handle& v, const std::string& name) {
-  if (py::isinstance<py::bool_>(v) || py::isinstance<py::str>(v) || !py::hasattr(v, "__float__"))
+  if (is_bool(v) || py::isinstance<py::str>(v) || !py::hasattr(v, "__float__"))
     throw py::type_error(name + ": expected a number, got a Python " + type_name(v));
   // Not v.cast<double>(): an int beyond a double (10**400) made pybind11's "Unable to cast".
   const double d = PyFloat_AsDouble(v.ptr());
@@ -119,8 +125,7 @@ double number_option(const py::handle& v, const std::string& name) {
 // A bool option: Python's bool or numpy's, nothing else (None, 0.5 and 2 were taken as truth
 // values).
 bool bool_option(const py::handle& v, const std::string& name) {
-  if (!PyBool_Check(v.ptr()) && !py::isinstance(v, py::module_::import("numpy").attr("bool_")))
-    throw py::type_error(name + ": expected a bool, got a Python " + type_name(v));
+  if (!is_bool(v)) throw py::type_error(name + ": expected a bool, got a Python " + type_name(v));
   return PyObject_IsTrue(v.ptr()) == 1;
 }
 
@@ -135,7 +140,7 @@ std::string name_option(const py::handle& v, const std::string& name) {
 
 long long whole_option(const py::handle& v, const std::string& name, long long lo, long long hi) {
   // int, or what has __index__ (numpy's integers); not bool, not float.
-  if (py::isinstance<py::bool_>(v) || PyIndex_Check(v.ptr()) == 0)
+  if (is_bool(v) || PyIndex_Check(v.ptr()) == 0)
     throw py::type_error(name + ": expected a whole number, got a Python " + type_name(v));
   const py::object index = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
   if (!index) throw py::error_already_set();

@@ -503,6 +503,17 @@ class LocateOptionsAreCheckedByName(unittest.TestCase):
                 with self.assertRaisesRegex(ValueError, "^" + name + ": out of the range of a double$"):
                     setloc.locate(self.SCENE, **{name: 10**400})
 
+    def test_a_bool_is_no_number_option(self):
+        # numpy's bool was taken as 1.0 where Python's is refused.
+        for bad in (True, np.bool_(True)):
+            with self.subTest(epsilon=repr(bad)):
+                with self.assertRaisesRegex(TypeError, r"^epsilon: expected a number, got a Python "):
+                    setloc.locate(self.SCENE, epsilon=bad)
+            for name in ("threads", "max_boxes"):
+                with self.subTest(option=name, value=repr(bad)):
+                    with self.assertRaisesRegex(TypeError, "^" + name + ": expected a whole number"):
+                        setloc.locate(self.SCENE, **{name: bad})
+
     def test_all_stops_takes_a_bool_only(self):
         # Before: None was taken as False, 0.5 and 2 as True.
         for bad in (None, 0.5, 2, 0, "yes"):
