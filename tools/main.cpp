@@ -31,6 +31,7 @@
 #include "cli/triangulate.hpp"
 #include "setloc/interval.hpp"
 #include "setloc/version.hpp"
+#include "sivia/paving.hpp"
 
 namespace {
 
@@ -104,10 +105,9 @@ void hold_closed_standard_descriptors() {
   }
 }
 
-// The exit code and message for an exception that ended a command. TBB throws
-// std::runtime_error("pthread_create has failed: ...") when it cannot start a worker thread (its
-// stack does not fit under an address-space limit), even with --threads 1: a resource limit (exit
-// 3) like memory that runs out, not an internal error.
+// The exit code and message for an exception that ended a command. A thread TBB cannot start
+// (sivia::thread_start_failed; even with --threads 1, from the command's own pipelines) is a
+// resource limit (exit 3) like memory that runs out, not an internal error.
 int report(const std::exception_ptr& e) {
   using namespace setloc::cli;
   try {
@@ -124,7 +124,7 @@ int report(const std::exception_ptr& e) {
   } catch (const std::exception& x) {
     const auto* sys = dynamic_cast<const std::system_error*>(&x);
     if ((sys != nullptr && sys->code() == std::errc::resource_unavailable_try_again) ||
-        std::string_view(x.what()).find("pthread_create") != std::string_view::npos) {
+        setloc::sivia::thread_start_failed(x)) {
       std::fprintf(stderr,
                    "setloc: out of memory: cannot start a thread (%s); what was written before may "
                    "be cut short (raise the process's memory limit)\n",

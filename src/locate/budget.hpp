@@ -30,6 +30,14 @@ inline std::string candidate_limit(std::size_t n, std::size_t reported) {
   return "the limit of " + std::to_string(kMaxCandidates) + " candidates in the result was reached";
 }
 
+class Budget;
+
+// What a paving cost, in the run's statistics: boxes evaluated and bisections.
+inline void add_paving_cost(LocateStats* stats, const sivia::PaverStats& s) {
+  stats->boxes_evaluated += s.boxes_evaluated;
+  stats->bisections += s.bisections;
+}
+
 class Budget {
  public:
   using Clock = std::chrono::steady_clock;
@@ -90,5 +98,20 @@ class Budget {
   bool adaptive_;
   bool parallel_ = false;
 };
+
+// pave(), its cost added to *stats and spent from *budget; when memory runs out in it
+// (sivia::PavingOutOfMemory), the cost so far is added before the exception goes on.
+template <class Pave>
+sivia::Paving<3> counted_paving(Pave&& pave, Budget* budget, LocateStats* stats) {
+  try {
+    sivia::Paving<3> paving = pave();
+    add_paving_cost(stats, paving.stats);
+    budget->spend(paving.stats.boxes_evaluated);
+    return paving;
+  } catch (const sivia::PavingOutOfMemory& e) {
+    add_paving_cost(stats, e.stats);
+    throw;
+  }
+}
 
 }  // namespace setloc::locate_detail

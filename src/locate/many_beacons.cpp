@@ -438,34 +438,26 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
             }
             const WitnessTest witness(d, base, *frames, directions);
             const sivia::PaverOptions po = budget->paver_options(options, method);
-            sivia::Paving<3> paving;
-            try {
-              if (scene.target_error != 0.0) {
-                const TargetDistanceSet target(a, d2, scene.target_error);
-                if (method == PavingMethod::kBisect) {
-                  paving = pave_base(sivia::test_only<3>(TargetNaturalTest(target)), d, witness,
+            const sivia::Paving<3> paving = counted_paving(
+                [&]() -> sivia::Paving<3> {
+                  if (scene.target_error != 0.0) {
+                    const TargetDistanceSet target(a, d2, scene.target_error);
+                    if (method == PavingMethod::kBisect)
+                      return pave_base(sivia::test_only<3>(TargetNaturalTest(target)), d, witness,
+                                       start, po);
+                    return pave_base(target, d, witness, start, po);
+                  }
+                  if (method == PavingMethod::kBisect)
+                    return pave_base(sivia::test_only<3>(NaturalDistanceTest(set)), d, witness,
                                      start, po);
-                } else {
-                  paving = pave_base(target, d, witness, start, po);
-                }
-              } else if (method == PavingMethod::kBisect) {
-                paving =
-                    pave_base(sivia::test_only<3>(NaturalDistanceTest(set)), d, witness, start, po);
-              } else if (method == PavingMethod::kHc4) {
-                const sivia::Hc4<3> hc4 = distance_hc4(set);
-                paving = pave_base(sivia::separator<3>(hc4, hc4), d, witness, start, po);
-              } else {
-                paving = pave_base(set, d, witness, start, po);
-              }
-            } catch (const sivia::PavingOutOfMemory& e) {
-              stats->boxes_evaluated += e.stats.boxes_evaluated;  // what it cost is kept
-              stats->bisections += e.stats.bisections;
-              throw;
-            }
+                  if (method == PavingMethod::kHc4) {
+                    const sivia::Hc4<3> hc4 = distance_hc4(set);
+                    return pave_base(sivia::separator<3>(hc4, hc4), d, witness, start, po);
+                  }
+                  return pave_base(set, d, witness, start, po);
+                },
+                budget, stats);
             ++stats->bases_paved;
-            stats->boxes_evaluated += paving.stats.boxes_evaluated;
-            stats->bisections += paving.stats.bisections;
-            budget->spend(paving.stats.boxes_evaluated);
             if (paving.stats.incomplete()) {
               out.incomplete = true;
               out.why = sivia::why_incomplete(paving.stats.termination);

@@ -89,42 +89,32 @@ PavedSet pave_association(const StopContext& ctx, const Association& m, const Di
                           Budget* budget, LocateStats* stats) {
   const DistanceSet set(ctx.intervals.for_association(m), ctx.d2);
   const sivia::PaverOptions po = budget->paver_options(options, options.method);
-  sivia::Paving<3> paving;
-  try {
-    if (ctx.scene->target_error != 0.0) {
-      // Each box against [a] widened for its own distances (target_error.hpp); hc4 has no
-      // per-box form and takes the contract method's separator.
-      const TargetDistanceSet target(ctx.intervals.for_association(m), ctx.d2,
-                                     ctx.scene->target_error);
-      if (options.method == PavingMethod::kBisect) {
-        paving = pave_set(sivia::test_only<3>(TargetNaturalTest(target)), x0, predicted, false, po);
-      } else {
-        paving = pave_set(target, x0, predicted, true, po);
-      }
-    } else {
-      switch (options.method) {
-        case PavingMethod::kContract:
-          paving = pave_set(set, x0, predicted, true, po);
-          break;
-        case PavingMethod::kBisect:
-          paving =
-              pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false, po);
-          break;
-        case PavingMethod::kHc4: {
-          const sivia::Hc4<3> hc4 = distance_hc4(set);
-          paving = pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
-          break;
+  sivia::Paving<3> paving = counted_paving(
+      [&]() -> sivia::Paving<3> {
+        if (ctx.scene->target_error != 0.0) {
+          // Each box against [a] widened for its own distances (target_error.hpp); hc4 has no
+          // per-box form and takes the contract method's separator.
+          const TargetDistanceSet target(ctx.intervals.for_association(m), ctx.d2,
+                                         ctx.scene->target_error);
+          if (options.method == PavingMethod::kBisect)
+            return pave_set(sivia::test_only<3>(TargetNaturalTest(target)), x0, predicted, false,
+                            po);
+          return pave_set(target, x0, predicted, true, po);
         }
-      }
-    }
-  } catch (const sivia::PavingOutOfMemory& e) {
-    stats->boxes_evaluated += e.stats.boxes_evaluated;  // what it cost is kept
-    stats->bisections += e.stats.bisections;
-    throw;
-  }
-  stats->boxes_evaluated += paving.stats.boxes_evaluated;
-  stats->bisections += paving.stats.bisections;
-  budget->spend(paving.stats.boxes_evaluated);
+        switch (options.method) {
+          case PavingMethod::kBisect:
+            return pave_set(sivia::test_only<3>(NaturalDistanceTest(set)), x0, predicted, false,
+                            po);
+          case PavingMethod::kHc4: {
+            const sivia::Hc4<3> hc4 = distance_hc4(set);
+            return pave_set(sivia::separator<3>(hc4, hc4), x0, predicted, true, po);
+          }
+          case PavingMethod::kContract:
+            break;
+        }
+        return pave_set(set, x0, predicted, true, po);
+      },
+      budget, stats);
   PavedSet out;
   if (paving.stats.incomplete()) {
     out.incomplete = true;

@@ -5,8 +5,10 @@
 #pragma once
 
 #include <cstdint>
+#include <exception>
 #include <new>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -78,6 +80,13 @@ struct PavingOutOfMemory : std::bad_alloc {
   explicit PavingOutOfMemory(const PaverStats& s) : stats(s) {}
   const char* what() const noexcept override { return "out of memory while paving"; }
 };
+
+// Whether e is TBB's report of a worker thread it could not start (no room for its stack under an
+// address-space limit): std::runtime_error("pthread_create has failed: ..."), which its scheduler
+// throws where a std::bad_alloc would be expected. Memory running out, like one.
+inline bool thread_start_failed(const std::exception& e) {
+  return std::string_view(e.what()).find("pthread_create") != std::string_view::npos;
+}
 
 template <int N>
 struct Paving {

@@ -24,7 +24,6 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -130,9 +129,7 @@ class PaverRun {
       count(&s);
       throw PavingOutOfMemory(s);
     } catch (const std::runtime_error& e) {
-      // TBB reports a worker thread it could not start (no room for its stack under an
-      // address-space limit) as std::runtime_error("pthread_create has failed: ..."): memory.
-      if (std::string_view(e.what()).find("pthread_create") == std::string_view::npos) throw;
+      if (!thread_start_failed(e)) throw;
       PaverStats s;
       count(&s);
       throw PavingOutOfMemory(s);
