@@ -12,15 +12,50 @@ target_include_directories(setloc_interval PUBLIC
 target_link_libraries(setloc_interval PUBLIC Boost::headers Eigen3::Eigen)
 # The layout of every public type that holds a fixed-size Eigen matrix (a pose covariance, a
 # candidate, a result) depends on Eigen's static alignment, which follows the compiler's flags: 16
-# bytes by default, 32 under -mavx or -march=native. A consumer built with other flags than the
-# library would read its structures at other offsets (a hunt's -mavx consumer: garbage counts, then
-# a crash). The alignment is therefore pinned for the library and everything linking it, and
-# setloc/eigen.hpp (which every public header with an Eigen type includes) refuses to compile
-# without it.
-target_compile_definitions(setloc_interval PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=16)
+# bytes by default, 32 under -mavx or -march=native, 64 under AVX-512. A consumer built with other
+# flags than the library would read its structures at other offsets (a hunt's -mavx consumer:
+# garbage counts, then a crash). The alignment the library is built with is therefore pinned for
+# the library and everything linking it, and recorded in setloc/eigen_alignment.hpp, against which
+# setloc/eigen.hpp (included by every public header with an Eigen type) checks each translation
+# unit. By default it is the alignment the compiler flags of this build give, so a library built
+# with the flags of the other Eigen libraries it is linked with (PCL, GTSAM, Ceres: -march=native
+# or not) agrees with them too; SETLOC_EIGEN_STATIC_ALIGN_BYTES sets it.
+set(SETLOC_EIGEN_STATIC_ALIGN_BYTES "" CACHE STRING
+    "Eigen's static alignment for setloc and its consumers (0, 16, 32 or 64); empty: what CMAKE_CXX_FLAGS give")
+set(eigen_align "${SETLOC_EIGEN_STATIC_ALIGN_BYTES}")
+if(eigen_align STREQUAL "")
+  include(CheckCXXSourceCompiles)
+  string(MD5 flags_hash "${CMAKE_CXX_COMPILER};${CMAKE_CXX_FLAGS}")
+  set(CMAKE_REQUIRED_LIBRARIES Eigen3::Eigen)
+  set(CMAKE_REQUIRED_QUIET ON)
+  foreach(n 64 32 16 0)
+    check_cxx_source_compiles(
+      "#include <Eigen/Core>\nstatic_assert(EIGEN_MAX_STATIC_ALIGN_BYTES == ${n}, \"\");\nint main() { return 0; }"
+      SETLOC_EIGEN_ALIGN_${n}_${flags_hash})
+    if(SETLOC_EIGEN_ALIGN_${n}_${flags_hash})
+      set(eigen_align ${n})
+      break()
+    endif()
+  endforeach()
+  unset(CMAKE_REQUIRED_LIBRARIES)
+  unset(CMAKE_REQUIRED_QUIET)
+  if(eigen_align STREQUAL "")
+    message(FATAL_ERROR "could not find Eigen's static alignment under these flags: set SETLOC_EIGEN_STATIC_ALIGN_BYTES")
+  endif()
+elseif(NOT eigen_align MATCHES "^(0|16|32|64)$")
+  message(FATAL_ERROR "SETLOC_EIGEN_STATIC_ALIGN_BYTES must be 0, 16, 32 or 64, not '${eigen_align}'")
+endif()
+message(STATUS "setloc: Eigen's static alignment ${eigen_align} bytes, for the library and its consumers")
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/eigen_alignment.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/setloc/eigen_alignment.hpp @ONLY)
+target_include_directories(setloc_interval PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+target_compile_definitions(setloc_interval PUBLIC EIGEN_MAX_STATIC_ALIGN_BYTES=${eigen_align})
 setloc_target_defaults(setloc_interval)
 
 if(SETLOC_INSTALL)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/setloc/eigen_alignment.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/setloc)
   install(TARGETS setloc_interval EXPORT setlocTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -48,3 +48,25 @@ if(platform MATCHES "x86_64|AMD64|amd64")
     run(${WORK_DIR}/build-avx/handoff_example)
   endif()
 endif()
+# The installed headers record the alignment the library was built with, and a translation unit
+# that sees another one does not compile: the message says what to do.
+if(NOT EXISTS ${prefix}/include/setloc/eigen_alignment.hpp)
+  message(FATAL_ERROR "setloc/eigen_alignment.hpp is not installed")
+endif()
+file(STRINGS ${prefix}/include/setloc/eigen_alignment.hpp built_align
+     REGEX "^#define SETLOC_EIGEN_STATIC_ALIGN_BYTES [0-9]+$")
+string(REGEX REPLACE ".* " "" built_align "${built_align}")
+if(built_align STREQUAL "32")
+  set(other_align 16)
+else()
+  set(other_align 32)
+endif()
+run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${WORK_DIR}/build-misaligned
+    -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_CXX_FLAGS=-DEIGEN_MAX_STATIC_ALIGN_BYTES=${other_align})
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build-misaligned --target handoff_example
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES "setloc was built with the EIGEN_MAX_STATIC_ALIGN_BYTES")
+  message(FATAL_ERROR "a consumer with EIGEN_MAX_STATIC_ALIGN_BYTES=${other_align} against a "
+                      "library built with ${built_align} was not refused (${rc}):\n${out}\n${err}")
+endif()
