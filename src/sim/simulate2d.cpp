@@ -1,8 +1,5 @@
 #include "setloc/sim/simulate2d.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,6 +9,7 @@
 #include "setloc/planar/total.hpp"
 #include "setloc/sim/goniometer.hpp"
 #include "setloc/sim/singular_set.hpp"
+#include "sivia/parallel.hpp"
 
 namespace setloc::sim {
 namespace {
@@ -136,9 +134,9 @@ std::array<ErrorMaps, kStudyConfigurationCount> simulate2d(const Simulate2dOptio
   const BeaconSites sites = beacon_sites();
   const bool ggt = o.method == planar::Method::kGgt;
   const Goniometer goniometer(o.resolution_deg);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 2), [&](const auto& rows) {
+  sivia::for_chunks(n, 2, [&](std::size_t first_row, std::size_t end_row) {
     std::vector<double> measured(sites.sites.size());
-    for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
+    for (std::size_t j = first_row; j != end_row; ++j) {
       const double y = static_cast<double>(j) * o.step;
       for (std::size_t i = 0; i < n; ++i) {
         const double x = static_cast<double>(i) * o.step;

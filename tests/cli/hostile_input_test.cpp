@@ -67,8 +67,16 @@ TEST(HostileOutput, AClosedStandardOutputIsNotTheFirstFileOpened) {
   EXPECT_EQ(rows.size(), 6u) << "the header and one row per configuration, once";
 }
 
+// Runs setloc with args under an address-space limit of kb kilobytes, standard output and error
+// to the files out and err; the wait status.
+int run_limited(const std::string& args, int kb, const std::string& out, const std::string& err) {
+  const std::string cmd = "bash -c 'ulimit -v " + std::to_string(kb) + "; exec " +
+                          std::string(SETLOC_BINARY) + " " + args + "' >" + out + " 2>" + err;
+  return std::system(cmd.c_str());
+}
+
 // Under an address-space limit a command may find no room for a thread's stack (TBB then throws
-// from inside its scheduler, even with --threads 1) or for the figures module: a resource limit,
+// from inside its scheduler) or for the figures module: a resource limit,
 // exit 3 with its reason, never an abort (exit 134) or an internal error (exit 1).
 TEST(HostileResources, NoRoomForAThreadOrTheFiguresModuleIsAResourceLimit) {
 #if defined(__SANITIZE_ADDRESS__)
@@ -88,9 +96,7 @@ TEST(HostileResources, NoRoomForAThreadOrTheFiguresModuleIsAResourceLimit) {
   int limited_runs = 0;
   for (const std::string& c : commands) {
     for (int kb = 10000; kb <= 40000; kb += 2500) {
-      const std::string cmd = "bash -c 'ulimit -v " + std::to_string(kb) + "; exec " +
-                              std::string(SETLOC_BINARY) + " " + c + "' >" + out + " 2>" + err;
-      const int status = std::system(cmd.c_str());
+      const int status = run_limited(c, kb, out, err);
       ASSERT_TRUE(WIFEXITED(status)) << c << " at " << kb << " kB: killed by a signal";
       const int code = WEXITSTATUS(status);
       EXPECT_TRUE(code == 0 || code == 3)
@@ -103,6 +109,40 @@ TEST(HostileResources, NoRoomForAThreadOrTheFiguresModuleIsAResourceLimit) {
     }
   }
   EXPECT_GT(limited_runs, 0) << "no limit was tight enough to test anything";
+}
+
+// With --threads 1 no command starts a thread of TBB's: it started one even then for a pipeline
+// or a parallel loop, and under 14-18 MB of address space triangulate and locate --jsonl wrote
+// every result and then exited 3 ("cannot start a thread").
+TEST(HostileResources, OneThreadStartsNoThread) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
+#endif
+  const std::string source = SETLOC_SOURCE_DIR;
+  const std::string scenes = scratch_path("scenes.jsonl");
+  write_file(scenes,
+             json::parse(read_file(source + "/examples/paper001_scene.json")).dump() + "\n");
+  const std::string out = scratch_path("one.out"), err = scratch_path("one.err");
+  const std::string commands[] = {
+      "triangulate --threads 1 " + kBeacons + " " + source + "/examples/triangulate.csv",
+      "locate --threads 1 --jsonl " + scenes,
+      "locate --threads 1 " + source + "/examples/paper001_scene.json",
+      "gdop --threads 1 --beacons 0,0,10,0,5,8 --model range --size 20,20 --out " +
+          scratch_path("one.png"),
+      "simulate2d --threads 1 --step 50 --out " + scratch_path("one_sim"),
+      "study3d --threads 1 --scenes 2 --out " + scratch_path("one_study"),
+  };
+  int complete_runs = 0;
+  for (const std::string& c : commands) {
+    for (int kb = 10000; kb <= 40000; kb += 2000) {
+      const int status = run_limited(c, kb, out, err);
+      ASSERT_TRUE(WIFEXITED(status)) << c << " at " << kb << " kB: killed by a signal";
+      EXPECT_EQ(read_file(err).find("cannot start a thread"), std::string::npos)
+          << c << " at " << kb << " kB: " << read_file(err);
+      if (WEXITSTATUS(status) == 0) ++complete_runs;
+    }
+  }
+  EXPECT_GT(complete_runs, 0) << "no limit was loose enough to run anything";
 }
 
 // Standard input that cannot be read (a directory, a closed descriptor) is said, exit 2: with

@@ -1,8 +1,5 @@
 #include "cli/gdop_map.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -17,6 +14,7 @@
 #include "cli/common.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/map_figure.hpp"
+#include "sivia/parallel.hpp"
 
 namespace setloc::cli {
 namespace {
@@ -388,8 +386,8 @@ int run_gdop(const GdopOptions& o) {
   const double dy = (r.region[3] - r.region[1]) / r.height;
   const std::size_t w = static_cast<std::size_t>(r.width), h = static_cast<std::size_t>(r.height);
   std::vector<double> values(w * h);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, h, 8), [&](const auto& rows) {
-    for (std::size_t j = rows.begin(); j != rows.end(); ++j) {
+  sivia::for_chunks(h, 8, [&](std::size_t first_row, std::size_t end_row) {
+    for (std::size_t j = first_row; j != end_row; ++j) {
       const double y = r.region[3] - (static_cast<double>(j) + 0.5) * dy;
       for (std::size_t i = 0; i < w; ++i) {
         const double x = r.region[0] + (static_cast<double>(i) + 0.5) * dx;

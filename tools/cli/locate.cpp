@@ -1,6 +1,5 @@
 #include "cli/locate.hpp"
 
-#include <tbb/parallel_pipeline.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,6 +24,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/line_reader.hpp"
 #include "cli/locate_summary.hpp"
+#include "cli/ordered_pipeline.hpp"
 #include "cli/picture.hpp"
 #include "cli/scene_json.hpp"
 #include "setloc/error.hpp"
@@ -344,73 +344,72 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
   const auto is_blank = [](const std::string& text) {
     return text.find_first_not_of(" \t") == std::string::npos;
   };
-  tbb::parallel_pipeline(
-      16,
-      tbb::make_filter<
-          void, Line*>(tbb::filter_mode::serial_in_order, [&](tbb::flow_control& fc) -> Line* {
-        for (;;) {
-          if (write_failed) {  // no reader for the rest of the results: stop reading
-            fc.stop();
-            return nullptr;
-          }
-          if (!held.empty() && !is_blank(held.back()->text)) {
-            Line* l = held.front().release();
-            held.pop_front();
-            return l;
-          }
-          if (!have_chunk || rest.empty()) {
-            if (!reader.next(&chunk)) {
-              fc.stop();  // what is held is blank lines at the end
-              return nullptr;
-            }
-            have_chunk = true;
-            next = chunk.first_line;
-            rest = chunk.text;
-            if (chunk.overlong) {
-              auto l = std::make_unique<Line>();
-              l->number = next;
-              l->text = "\x01";  // marks an overlong line
-              rest = {};
-              if (held.empty()) return l.release();
-              held.push_back(std::move(l));
-              continue;
-            }
-          }
-          const std::size_t nl = rest.find('\n');
-          auto l = std::make_unique<Line>();
-          l->text = std::string(rest.substr(0, nl));
-          l->number = next++;
-          rest.remove_prefix(nl + 1);
-          if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
-          if (held.empty() && !is_blank(l->text)) return l.release();
-          held.push_back(std::move(l));  // passed on at the next line with text
-        }
-      }) & tbb::make_filter<Line*, Line*>(tbb::filter_mode::parallel, [&](Line* l) {
-        const std::string where = name + ": line " + std::to_string(l->number) + ": ";
-        if (l->text == "\x01") {
-          l->outcome.exit_code = kExitBadInput;
-          l->outcome.messages.push_back(where + "line longer than 1 MiB");
-          l->outcome.result = {{"status", "invalid"}, {"error", where + "line longer than 1 MiB"}};
-        } else if (is_blank(l->text)) {
-          l->outcome.exit_code = kExitBadInput;
-          l->outcome.messages.push_back(where + "empty line, expected a scene object");
-          l->outcome.result = {{"status", "invalid"}, {"error", where + "empty line"}};
-        } else {
-          l->outcome = solve_text(l->text, inner, where);
-        }
+  // The three stages: read a line (nullptr at the end), solve it, write its result in order.
+  const auto read = [&]() -> Line* {
+    for (;;) {
+      if (write_failed) {  // no reader for the rest of the results: stop reading
+        return nullptr;
+      }
+      if (!held.empty() && !is_blank(held.back()->text)) {
+        Line* l = held.front().release();
+        held.pop_front();
         return l;
-      }) & tbb::make_filter<Line*, void>(tbb::filter_mode::serial_in_order, [&](Line* l) {
-        std::unique_ptr<Line> owned(l);
-        print_messages(owned->outcome);
-        write_text(dump_json(owned->outcome.result, -1) + "\n", out);
-        if (std::ferror(out) != 0) write_failed = true;
-        exit_code = worst(exit_code, owned->outcome.exit_code);
-        ++done;
-        if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
-          last = std::chrono::steady_clock::now();
-          std::fprintf(stderr, "\rsetloc locate: %zu scenes", done);
+      }
+      if (!have_chunk || rest.empty()) {
+        if (!reader.next(&chunk)) {
+          return nullptr;  // what is held is blank lines at the end
         }
-      }));
+        have_chunk = true;
+        next = chunk.first_line;
+        rest = chunk.text;
+        if (chunk.overlong) {
+          auto l = std::make_unique<Line>();
+          l->number = next;
+          l->text = "\x01";  // marks an overlong line
+          rest = {};
+          if (held.empty()) return l.release();
+          held.push_back(std::move(l));
+          continue;
+        }
+      }
+      const std::size_t nl = rest.find('\n');
+      auto l = std::make_unique<Line>();
+      l->text = std::string(rest.substr(0, nl));
+      l->number = next++;
+      rest.remove_prefix(nl + 1);
+      if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
+      if (held.empty() && !is_blank(l->text)) return l.release();
+      held.push_back(std::move(l));  // passed on at the next line with text
+    }
+  };
+  const auto solve = [&](Line* l) {
+    const std::string where = name + ": line " + std::to_string(l->number) + ": ";
+    if (l->text == "\x01") {
+      l->outcome.exit_code = kExitBadInput;
+      l->outcome.messages.push_back(where + "line longer than 1 MiB");
+      l->outcome.result = {{"status", "invalid"}, {"error", where + "line longer than 1 MiB"}};
+    } else if (is_blank(l->text)) {
+      l->outcome.exit_code = kExitBadInput;
+      l->outcome.messages.push_back(where + "empty line, expected a scene object");
+      l->outcome.result = {{"status", "invalid"}, {"error", where + "empty line"}};
+    } else {
+      l->outcome = solve_text(l->text, inner, where);
+    }
+    return l;
+  };
+  const auto write = [&](Line* l) {
+    std::unique_ptr<Line> owned(l);
+    print_messages(owned->outcome);
+    write_text(dump_json(owned->outcome.result, -1) + "\n", out);
+    if (std::ferror(out) != 0) write_failed = true;
+    exit_code = worst(exit_code, owned->outcome.exit_code);
+    ++done;
+    if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
+      last = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "\rsetloc locate: %zu scenes", done);
+    }
+  };
+  ordered_pipeline<Line>(options.engine.threads, 16, read, solve, write);
   if (progress) std::fprintf(stderr, "\rsetloc locate: %zu scenes\n", done);
   std::fflush(out);
   sink.close();

@@ -2,7 +2,6 @@
 // statistics come from the library (setloc/sim/).
 #include "cli/simulate2d.hpp"
 
-#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <array>
@@ -22,6 +21,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/map_figure.hpp"
 #include "setloc/sim/zone_statistics.hpp"
+#include "sivia/parallel.hpp"
 
 namespace setloc::cli {
 namespace {
@@ -262,7 +262,7 @@ int run_simulate2d(const Simulate2dOptions& o) {
   if (progress) std::fprintf(stderr, " maps...");
   // Ten independent jobs: statistics, figure and PNG of each map.
   std::array<Row, kConfigs> rows;
-  tbb::parallel_for(std::size_t{0}, 2 * kConfigs, [&](std::size_t job) {
+  sivia::for_each_index(2 * kConfigs, [&](std::size_t job) {
     const std::size_t c = job / 2;
     const bool position = job % 2 == 0;
     const sim::StudyConfiguration& config = sim::kStudyConfigurations[c];

@@ -1,6 +1,5 @@
 #include "cli/study3d.hpp"
 
-#include <tbb/parallel_for.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +25,7 @@
 #include "cli/exit_codes.hpp"
 #include "setloc/locate/locate.hpp"
 #include "setloc/simulation.hpp"
+#include "sivia/parallel.hpp"
 
 namespace setloc::cli {
 namespace {
@@ -130,8 +130,8 @@ int run_study3d(const Study3dOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::atomic<int> done{0};
   std::atomic<std::int64_t> last_print_ms{0};
-  tbb::parallel_for(0, o.scenes, [&](int i) {
-    rows[static_cast<std::size_t>(i)] = run_scene(o, i);
+  sivia::for_each_index(static_cast<std::size_t>(o.scenes), [&](std::size_t i) {
+    rows[i] = run_scene(o, static_cast<int>(i));
     const int n = done.fetch_add(1, std::memory_order_relaxed) + 1;
     if (!progress) return;
     const std::int64_t now = std::chrono::duration_cast<std::chrono::milliseconds>(

@@ -1,7 +1,6 @@
 #include "cli/triangulate.hpp"
 
 #include <tbb/info.h>
-#include <tbb/parallel_pipeline.h>
 
 #include <algorithm>
 #include <array>
@@ -23,6 +22,7 @@
 #include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
 #include "cli/line_reader.hpp"
+#include "cli/ordered_pipeline.hpp"
 #include "setloc/planar/bearings_check.hpp"
 #include "setloc/planar/ggt.hpp"
 #include "setloc/planar/total.hpp"
@@ -427,29 +427,26 @@ int triangulate_stream(const TriangulateOptions& options, std::FILE* in,
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
   bool done = false;                      // the reader's own
   std::atomic<bool> write_failed{false};  // set by the writer, which runs beside the reader
-  tbb::parallel_pipeline(
-      static_cast<std::size_t>(2 * threads + 2),
-      tbb::make_filter<void, Work*>(tbb::filter_mode::serial_in_order,
-                                    [&](tbb::flow_control& fc) -> Work* {
-                                      auto w = std::make_unique<Work>();
-                                      if (done || write_failed.load() || !reader.next(&w->in)) {
-                                        done = true;
-                                        fc.stop();
-                                        return nullptr;
-                                      }
-                                      return w.release();
-                                    }) &
-          tbb::make_filter<Work*, Work*>(tbb::filter_mode::parallel,
-                                         [&](Work* w) {
-                                           solver.solve_chunk(w);
-                                           return w;
-                                         }) &
-          tbb::make_filter<Work*, void>(tbb::filter_mode::serial_in_order, [&](Work* w) {
-            std::unique_ptr<Work> owned(w);
-            std::fwrite(owned->out.data(), 1, owned->out.size(), out);
-            if (!owned->err.empty()) std::fwrite(owned->err.data(), 1, owned->err.size(), err);
-            if (std::ferror(out) != 0) write_failed = true;  // no reader for the rest: stop
-          }));
+  // The three stages: read a chunk of rows (nullptr at the end), solve it, write it in order.
+  const auto read = [&]() -> Work* {
+    auto w = std::make_unique<Work>();
+    if (done || write_failed.load() || !reader.next(&w->in)) {
+      done = true;
+      return nullptr;
+    }
+    return w.release();
+  };
+  const auto solve = [&](Work* w) {
+    solver.solve_chunk(w);
+    return w;
+  };
+  const auto write = [&](Work* w) {
+    std::unique_ptr<Work> owned(w);
+    std::fwrite(owned->out.data(), 1, owned->out.size(), out);
+    if (!owned->err.empty()) std::fwrite(owned->err.data(), 1, owned->err.size(), err);
+    if (std::ferror(out) != 0) write_failed = true;  // no reader for the rest: stop
+  };
+  ordered_pipeline<Work>(threads, static_cast<std::size_t>(2 * threads + 2), read, solve, write);
   if (reader.error())
     throw InvalidInput(input_name + ": read error: " + std::strerror(reader.read_errno()));
   std::fflush(out);
