@@ -32,6 +32,11 @@ inline std::string candidate_limit(std::size_t n, std::size_t reported) {
 
 class Budget;
 
+// Milliseconds of the steady clock since t0, for the run's statistics.
+inline double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // What a paving cost, in the run's statistics: boxes evaluated and bisections.
 inline void add_paving_cost(LocateStats* stats, const sivia::PaverStats& s) {
   stats->boxes_evaluated += s.boxes_evaluated;

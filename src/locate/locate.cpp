@@ -77,10 +77,6 @@ std::string LocateOptions::invalid_reason() const {
 
 namespace {
 
-double ms_since(SetObserver::Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(SetObserver::Clock::now() - t0).count();
-}
-
 // The uniqueness certificate of each candidate of a stop: Krawczyk on the
 // hull, and if that fails on the hull inflated by half its width, provided
 // the inflated box stays inside the searched domain and meets no other
@@ -144,7 +140,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   }
   if (!scene.is_three_beacon()) {
     LocateResult many = locate_detail::locate_many(scene, options, start);
-    many.stats.total_ms = ms_since(start);
+    many.stats.total_ms = locate_detail::ms_since(start);
     return many;
   }
   LocateResult result;
@@ -242,7 +238,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
             &result.stops[last_stop].candidates);
   }
   locate_detail::decide_status(&result, incomplete, why, "the stated error bounds");
-  result.stats.total_ms = ms_since(start);
+  result.stats.total_ms = locate_detail::ms_since(start);
   return result;
 }
 

@@ -29,10 +29,6 @@ std::vector<std::array<int, 3>> greedy_base_triples(int m, int q);
 
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
 // One stop's measurements and the beacons as intervals, shared by every base.
 struct StopData {
   const Scene* scene = nullptr;

@@ -26,10 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
 // Everything one stop's candidates are built from.
 struct StopContext {
   const Scene* scene;
@@ -257,7 +253,7 @@ auto timed(double* ms, F&& f) {
   struct Add {
     double* ms;
     Clock::time_point t;
-    ~Add() { *ms += ms_since(t); }
+    ~Add() { *ms += locate_detail::ms_since(t); }
   } add{ms, Clock::now()};
   return f();
 }
