@@ -186,6 +186,10 @@ int run(int argc, char** argv) {
                  static_cast<int>(first.size()), first.data(), names.c_str());
     return kExitBadInput;
   }
+  if (first == "--version" && argc > 2) {  // the flag acts as it is read: the rest would be lost
+    std::fprintf(stderr, "setloc: --version takes no other argument (got '%s')\n", argv[2]);
+    return kExitBadInput;
+  }
   auto parsed = [](const CLI::App* cmd) { return cmd != nullptr && cmd->parsed(); };
 
   TriangulateOptions triangulate;

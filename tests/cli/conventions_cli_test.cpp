@@ -102,5 +102,14 @@ TEST(Conventions, VersionPrintsTheVersionAndTheRoundingSelfCheck) {
   EXPECT_TRUE(has(r.out, "rounding self-check: passed")) << r.out;
 }
 
+TEST(Conventions, VersionTakesNoOtherArgument) {
+  for (const char* extra : {"extra", "locate", "--help", "--version"}) {
+    const auto r = run_setloc(std::string("--version ") + extra);
+    EXPECT_EQ(r.exit_code, 2) << extra;
+    EXPECT_TRUE(has(r.err, "--version takes no other argument")) << r.err;
+    EXPECT_EQ(r.out, "") << extra;
+  }
+}
+
 }  // namespace
 }  // namespace setloc::testing
