@@ -177,15 +177,20 @@ TEST(GdopCli, OneEndOfTheScaleAloneIsKept) {
 TEST(GdopCli, SigmaDegBeyondHalfATurnIsRefused) {
   const std::string png = scratch_path("sigma.png");
   const std::string args = "gdop --beacons 0,0,30,0,15,20 --model triangulation --size 20,20 ";
-  for (const char* bad : {"1e308", "180.5", "0", "-1"}) {
+  for (const char* bad : {"1e308", "180.5", "0", "-1", "4.9e-324", "9e-101"}) {
     const auto r = run_setloc(args + "--sigma-deg " + bad + " --out " + png);
     EXPECT_EQ(r.exit_code, 2) << bad;
-    EXPECT_EQ(r.err.rfind("--sigma-deg: must be a number of degrees > 0 and at most 180", 0), 0u)
+    EXPECT_EQ(r.err.rfind("--sigma-deg: must be a number of degrees from 1e-100 to 180", 0), 0u)
         << bad << ": " << r.err;
   }
   const auto row = gdop_summary(args.substr(5) + "--sigma-deg 180", png);
   ASSERT_FALSE(row.empty());
   EXPECT_EQ(row.at("singular_pixels"), "0");
+  // The smallest deviation still maps: no pixel underflows to 0 (4.9e-324 gave a map of zeros).
+  const auto tiny = gdop_summary(args.substr(5) + "--quantity position --sigma-deg 1e-100", png);
+  ASSERT_FALSE(tiny.empty());
+  EXPECT_EQ(tiny.at("singular_pixels"), "0");
+  EXPECT_GT(std::stod(tiny.at("min")), 0.0);
 }
 
 // --scale-min 2e307 alone made the other end 10 times it, inf, and the ticks' loop never ended
@@ -204,11 +209,13 @@ TEST(GdopCli, ScaleEndsAndRangeSigmasBeyondTheirBoundsAreRefused) {
     EXPECT_EQ(run_setloc(args + "--model triangulation " + option + " 1e300").exit_code, 0)
         << option;
   }
-  const auto r = run_setloc(args + "--model range --quantity position --sigma-range 1e308");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(
-      r.err.rfind("setloc: --sigma-range: must be a positive number of metres, at most 1e9", 0), 0u)
-      << r.err;
+  for (const char* bad : {"1e308", "0", "4.9e-324"}) {
+    const auto r = run_setloc(args + "--model range --quantity position --sigma-range " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_EQ(
+        r.err.rfind("setloc: --sigma-range: must be a number of metres from 1e-100 to 1e9", 0), 0u)
+        << r.err;
+  }
 }
 
 TEST(GdopCli, UnusableArgumentsExitTwoNamingTheOption) {

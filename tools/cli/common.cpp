@@ -106,7 +106,7 @@ std::string check_decimal(std::string& text, double min, double max, bool min_op
 CLI::Validator decimal(const std::string& requirement, double min, double max, bool min_open) {
   return CLI::Validator(
       [=](std::string& text) { return check_decimal(text, min, max, min_open, requirement); },
-      min == 0.0 && min_open ? "POSITIVE" : "", "decimal");
+      min > 0.0 || (min == 0.0 && min_open) ? "POSITIVE" : "", "decimal");
 }
 
 CLI::Validator non_empty_name() {

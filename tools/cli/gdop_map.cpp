@@ -21,6 +21,9 @@ namespace {
 
 constexpr int kMaxPixels = 8000;  // per side
 constexpr double kMaxSigmaDeg = 180.0;
+// The smallest deviation (degrees or metres): the precisions are the deviation times the geometry's
+// factor, and 4.9e-324 degrees underflowed into a map of zeros.
+constexpr double kMinSigma = 1e-100;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A perceptual-style sequential scale from pale yellow (t = 0, small values,
@@ -160,14 +163,14 @@ void check_options(const GdopOptions& o) {
     throw InvalidInput("--quantity heading: only --model triangulation estimates the heading");
   }
   // Beyond half a turn a bearing's deviation means nothing, and the covariances overflow.
-  if (!(o.sigma_deg > 0.0 && o.sigma_deg <= kMaxSigmaDeg)) {
-    throw InvalidInput("--sigma-deg: must be a number of degrees > 0 and at most 180, not " +
+  if (!(o.sigma_deg >= kMinSigma && o.sigma_deg <= kMaxSigmaDeg)) {
+    throw InvalidInput("--sigma-deg: must be a number of degrees from 1e-100 to 180, not " +
                        format_number(o.sigma_deg));
   }
   // A range sigma is a length, held to the scenes' bound on lengths: 1e308 overflowed into
   // pixels counted singular.
-  if (!(o.sigma_range > 0.0 && o.sigma_range <= 1e9)) {
-    throw InvalidInput("--sigma-range: must be a positive number of metres, at most 1e9");
+  if (!(o.sigma_range >= kMinSigma && o.sigma_range <= 1e9)) {
+    throw InvalidInput("--sigma-range: must be a number of metres from 1e-100 to 1e9");
   }
   // The scale's ends within [1e-300, 1e300]: a decade beyond either stays a finite double (with
   // --scale-min 2e307 alone the other end, 10 times it, was inf and the ticks' loop never ended).
@@ -302,12 +305,13 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
              "gdop: |det H^-1|; position, heading: standard deviations (default: gdop for range "
              "and bearing, position for triangulation)");
   cmd->add_option("--sigma-deg", options->sigma_deg,
-                  "Bearing standard deviation in degrees, for position and heading: > 0, at "
-                  "most 180")
+                  "Bearing standard deviation in degrees, for position and heading: from "
+                  "1e-100 to 180")
       ->transform(
-          decimal("must be a number of degrees > 0 and at most 180", 0.0, kMaxSigmaDeg, true));
+          decimal("must be a number of degrees from 1e-100 to 180", kMinSigma, kMaxSigmaDeg));
   cmd->add_option("--sigma-range", options->sigma_range,
-                  "Range standard deviation, for --model range --quantity position")
+                  "Range standard deviation in metres, for --model range --quantity position: "
+                  "from 1e-100 to 1e9")
       ->transform(decimal());
   auto* smin = cmd->add_option(
       "--scale-min", *scale_min,
