@@ -494,6 +494,26 @@ TEST(HostileArguments, NumbersInOptionsAreDecimalsWithReadableMessages) {
       << r.err;
 }
 
+// Blanks around a whole number are ignored, as around a decimal (they were refused).
+TEST(HostileArguments, BlanksAroundAWholeNumberAreIgnoredAsAroundADecimal) {
+  const std::string scene = example().dump();
+  const auto plain = run_setloc("locate --threads 1 --max-boxes 100000 --epsilon 0.5 -", scene);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const auto blanks =
+      run_setloc("locate --threads ' 1' --max-boxes '\t100000 ' --epsilon ' 0.5 ' -", scene);
+  EXPECT_EQ(blanks.exit_code, 0) << blanks.err;
+  EXPECT_EQ(json::parse(blanks.out)["stops"], json::parse(plain.out)["stops"]);
+  const auto r = run_setloc("study3d --scenes ' 0 ' --out " + scratch_path("blank"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("--scenes: must be a whole number from 1 to 10000000, not ' 0 '", 0), 0u)
+      << r.err;
+  for (const char* bad : {"' '", "'1 2'", "'+ 1'"}) {
+    const auto b = run_setloc(std::string("locate --threads ") + bad + " -", scene);
+    EXPECT_EQ(b.exit_code, 2) << bad;
+    EXPECT_EQ(b.err.rfind("--threads: must be a whole number", 0), 0u) << bad << ": " << b.err;
+  }
+}
+
 // A whole number above the largest allowed, or beyond 64 bits, and a decimal beyond the largest
 // double are out of range, not "not a whole number" or "not a decimal number".
 TEST(HostileArguments, NumbersTooLargeAreOutOfRange) {

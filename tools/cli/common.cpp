@@ -62,13 +62,21 @@ CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::str
   // Described in --help as CLI11's own checks are: INT:POSITIVE, INT:NONNEGATIVE.
   return CLI::Validator(
       [min, max, requirement](std::string& text) -> std::string {
+        // Blanks around the number are ignored, as around a decimal (parse_number).
         std::string_view digits(text);
+        const std::size_t first = digits.find_first_not_of(" \t");
+        digits = first == std::string_view::npos
+                     ? std::string_view()
+                     : digits.substr(first, digits.find_last_not_of(" \t") - first + 1);
         if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
         std::uint64_t v = 0;
         const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
         const bool whole = !digits.empty() && digits.front() != '-' && ec == std::errc() &&
                            ptr == digits.data() + digits.size();
-        if (whole && v >= min && v <= max) return {};
+        if (whole && v >= min && v <= max) {
+          text = std::to_string(v);  // what CLI11 converts again, without the blanks
+          return {};
+        }
         // Digits beyond the largest allowed (or than 64 bits hold) are a whole number, too large.
         const bool digits_only =
             !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
@@ -131,9 +139,9 @@ CLI::Option* add_threads_option(CLI::App* cmd, int* threads) {
       ->add_option(
           "--threads", *threads,
           "Worker threads (0: all cores; at most " + std::to_string(sivia::kMaxThreads) + ")")
-      ->check(whole_number(0, sivia::kMaxThreads,
-                           "must be a whole number from 0 to " +
-                               std::to_string(sivia::kMaxThreads) + " (0: all cores)"));
+      ->transform(whole_number(0, sivia::kMaxThreads,
+                               "must be a whole number from 0 to " +
+                                   std::to_string(sivia::kMaxThreads) + " (0: all cores)"));
 }
 
 struct ThreadLimit::Impl {

@@ -33,7 +33,8 @@ std::string display_name(const std::string& name);
 // "1,2.5,-3" -> numbers; throws InvalidInput "<what>: ..." on anything else.
 std::vector<double> parse_number_list(const std::string& text, const std::string& what);
 
-// Accepts a whole number from min to max written in decimal digits (a leading + allowed);
+// Accepts a whole number from min to max written in decimal digits (a leading + allowed, blanks
+// around it ignored, as around a decimal);
 // refuses digits above max (or beyond 64 bits) as "--name: 'TEXT' is out of range: the largest
 // allowed is MAX", anything else as "--name: <requirement>, not 'TEXT'" (exit 2).
 CLI::Validator whole_number(std::uint64_t min, std::uint64_t max, const std::string& requirement);

@@ -324,7 +324,7 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
       "end is the 1st percentile when below it, else a tenth of it)");
   smax->transform(decimal())->default_str("");
   cmd->add_option("--compression", options->compression, "zlib level of the PNG, 0 to 9")
-      ->check(whole_number(0, 9, "must be a whole number from 0 to 9"));
+      ->transform(whole_number(0, 9, "must be a whole number from 0 to 9"));
   add_threads_option(cmd, &options->threads);
   cmd->final_callback([=] {
     const std::vector<double> b = parse_number_list(*beacons_text, "--beacons");

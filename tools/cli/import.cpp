@@ -55,7 +55,7 @@ void add_recording_options(CLI::App* cmd, RecordingOptions* o, bool site_require
   cmd->add_option("--per-stop", o->per_stop,
                   "GSI: this many measurements make a stop (default: a stop begins at each code "
                   "block 41 and each station block 84-86)")
-      ->check(whole_number(1, INT_MAX, "must be a positive whole number"))
+      ->transform(whole_number(1, INT_MAX, "must be a positive whole number"))
       ->default_str("");
   cmd->add_option("--odometry", o->odometry,
                   "D1,D2,...: the distance travelled before stop 1, 2, ... (metres), when the "

@@ -532,7 +532,7 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
   add_threads_option(cmd, &o->engine.threads);
   cmd->add_option("--max-boxes", o->engine.max_boxes,
                   "Stop with status incomplete (exit 3) after evaluating this many boxes")
-      ->check(whole_number(1, SIZE_MAX, "must be a whole number >= 1"));
+      ->transform(whole_number(1, SIZE_MAX, "must be a whole number >= 1"));
   cmd->add_option("--deadline", o->engine.deadline_seconds,
                   "Stop with status incomplete (exit 3) after this many seconds per scene "
                   "(1e9 or more, or inf: no deadline)")

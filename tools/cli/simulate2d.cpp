@@ -223,7 +223,7 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
                   "multiple of it (0: exact bearings)")
       ->transform(decimal());
   cmd->add_option("--seed", options->model.seed, "Seed of the random headings")
-      ->check(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
+      ->transform(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
   add_choice(cmd, "--method", &options->model.method,
              {{"ggt", planar::Method::kGgt}, {"total", planar::Method::kTotal}},
              "ggt: improved Generalized Geometric Triangulation; total: ToTal");
@@ -233,7 +233,7 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
                   "saturates")
       ->transform(decimal());
   cmd->add_option("--compression", options->compression, "zlib level of the PNGs, 0 to 9")
-      ->check(whole_number(0, 9, "must be a whole number from 0 to 9"));
+      ->transform(whole_number(0, 9, "must be a whole number from 0 to 9"));
   add_threads_option(cmd, &options->threads);
   return cmd;
 }

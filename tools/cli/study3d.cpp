@@ -103,11 +103,11 @@ CLI::App* add_study3d_command(CLI::App& app, Study3dOptions* o) {
       ->required()
       ->check(non_empty_name());
   cmd->add_option("--scenes", o->scenes, "Number of scenes, 1 to 10000000")
-      ->check(whole_number(1, 10000000, "must be a whole number from 1 to 10000000"));
+      ->transform(whole_number(1, 10000000, "must be a whole number from 1 to 10000000"));
   cmd->add_option("--stops", o->stops, "Stops per scene, 1 to 40 (one-metre moves between them)")
-      ->check(whole_number(1, 40, "must be a whole number from 1 to 40"));
+      ->transform(whole_number(1, 40, "must be a whole number from 1 to 40"));
   cmd->add_option("--seed", o->seed, "Seed of the first scene (scene i uses seed * 1000003 + i)")
-      ->check(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
+      ->transform(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
   cmd->add_option("--angle-error-arcsec", o->angle_error_arcsec,
                   "Bound on azimuth and elevation errors, 0 to 36000")
       ->transform(decimal("must be a number from 0 to 36000", 0.0, 36000.0));
