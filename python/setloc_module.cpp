@@ -154,6 +154,20 @@ long long whole_option(const py::handle& v, const std::string& name, long long l
   return n;
 }
 
+// The value a name option (any case) stands for in names: "expected contract, bisect or hc4, got
+// 'x'" otherwise.
+template <class T, std::size_t N>
+T named_option(const std::pair<const char*, T> (&names)[N], const py::object& value,
+               const char* arg) {
+  const std::string name = name_option(value, arg);
+  std::string expected;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (name == names[i].first) return names[i].second;
+    expected += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(names[i].first);
+  }
+  throw setloc::InvalidInput(arg, "expected " + expected + ", got '" + name + "'");
+}
+
 py::object locate(const py::object& scene, const py::object& epsilon_in,
                   const py::object& method_in, const py::object& prediction_in,
                   const py::object& all_stops_in, const py::object& max_boxes_in,
@@ -163,24 +177,8 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
   const std::optional<double> epsilon =
       epsilon_in.is_none() ? std::nullopt
                            : std::optional<double>(number_option(epsilon_in, "epsilon"));
-  const std::string method = name_option(method_in, "method");
-  if (method == "contract") {
-    options.method = setloc::PavingMethod::kContract;
-  } else if (method == "bisect") {
-    options.method = setloc::PavingMethod::kBisect;
-  } else if (method == "hc4") {
-    options.method = setloc::PavingMethod::kHc4;
-  } else {
-    throw setloc::InvalidInput("method", "expected contract, bisect or hc4, got '" + method + "'");
-  }
-  const std::string prediction = name_option(prediction_in, "prediction");
-  if (prediction == "boxes") {
-    options.prediction = setloc::Prediction::kBoxes;
-  } else if (prediction == "hull") {
-    options.prediction = setloc::Prediction::kHull;
-  } else {
-    throw setloc::InvalidInput("prediction", "expected boxes or hull, got '" + prediction + "'");
-  }
+  options.method = named_option(setloc::kPavingMethodNames, method_in, "method");
+  options.prediction = named_option(setloc::kPredictionNames, prediction_in, "prediction");
   options.all_stops = bool_option(all_stops_in, "all_stops");
   options.max_boxes = static_cast<std::size_t>(
       whole_option(max_boxes_in, "max_boxes", 1, std::numeric_limits<long long>::max()));
@@ -451,18 +449,10 @@ py::array_t<double> triangulate(const py::object& beacons_in, const py::object& 
                                "expected an (n, 3) array of lambda1, lambda2, "
                                "lambda3 in degrees");
   }
-  const std::string method = name_option(method_in, "method"),
-                    inconsistent = name_option(inconsistent_in, "inconsistent");
-  setloc::cli::PlanarMethod m = setloc::cli::PlanarMethod::kGgt;
-  if (method == "total") {
-    m = setloc::cli::PlanarMethod::kTotal;
-  } else if (method != "ggt") {
-    throw setloc::InvalidInput("method", "expected ggt or total, got '" + method + "'");
-  }
-  if (inconsistent != "ok" && inconsistent != "invalid")
-    throw setloc::InvalidInput("inconsistent",
-                               "expected ok or invalid, got '" + inconsistent + "'");
-  const bool inconsistent_invalid = inconsistent == "invalid";
+  const setloc::cli::PlanarMethod m =
+      named_option(setloc::planar::kMethodNames, method_in, "method");
+  const bool inconsistent_invalid =
+      named_option(setloc::cli::kInconsistentNames, inconsistent_in, "inconsistent");
   const auto n = static_cast<std::size_t>(bearings.shape(0));
   py::array_t<double> out({static_cast<py::ssize_t>(n), py::ssize_t{4}});
   const double* in = bearings.data();

@@ -504,14 +504,12 @@ CLI::App* add_locate_command(CLI::App& app, LocateCommandOptions* o) {
       ->transform(decimal("must be a finite number > 0 (metres)", 0.0,
                           std::numeric_limits<double>::max(), true));
   add_choice(cmd, "--method", &o->engine.method,
-             {{"contract", PavingMethod::kContract},
-              {"bisect", PavingMethod::kBisect},
-              {"hc4", PavingMethod::kHc4}},
+             {std::begin(kPavingMethodNames), std::end(kPavingMethodNames)},
              "contract: the distance set's separator before bisection; bisect: plain SIVIA, as in "
              "Bouvet & Garcia (2001); hc4: HC4Revise contraction, an independent cross-check");
   add_choice(
       cmd, "--prediction", &o->engine.prediction,
-      {{"boxes", Prediction::kBoxes}, {"hull", Prediction::kHull}},
+      {std::begin(kPredictionNames), std::end(kPredictionNames)},
       "boxes: predict every box; hull: one hull per candidate, as in Bouvet & Garcia (2001)");
   auto* jsonl = cmd->add_flag(
       "--jsonl", o->jsonl, "One scene per input line, one JSON result per output line, in order");

@@ -385,11 +385,11 @@ CLI::App* add_triangulate_command(CLI::App& app, TriangulateOptions* options) {
   cmd->add_option("--beacons", *beacons_text, "Beacon positions X1,Y1,X2,Y2,X3,Y3 (metres)")
       ->required();
   add_choice(cmd, "--method", &options->method,
-             {{"ggt", PlanarMethod::kGgt}, {"total", PlanarMethod::kTotal}},
+             {std::begin(planar::kMethodNames), std::end(planar::kMethodNames)},
              "ggt: improved Generalized Geometric Triangulation (Esteves, Carvalho & Couto "
              "2006); total: ToTal (Pierlot & Van Droogenbroeck 2014)");
   add_choice(cmd, "--inconsistent", &options->inconsistent_invalid,
-             {{"ok", false}, {"invalid", true}},
+             {std::begin(kInconsistentNames), std::end(kInconsistentNames)},
              "rows whose bearings no pose gives (the fix sees a beacon half a turn off: noise next "
              "to a beacon or the circle, a swapped beacon): ok, the fix with a warning on standard "
              "error 'line N: warning: ...', or invalid, no fix");

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "setloc/planar/fix.hpp"
 
@@ -27,6 +28,11 @@ struct TriangulateOptions {
   // warning on standard error (false, the default), or `invalid` without a fix (true).
   bool inconsistent_invalid = false;
 };
+
+// The names of --inconsistent's choices (inconsistent_invalid), for the command and the Python
+// module.
+inline constexpr std::pair<const char*, bool> kInconsistentNames[] = {{"ok", false},
+                                                                      {"invalid", true}};
 
 // The command's conventions for one row: bearings in degrees (any finite value, taken modulo
 // 360) to radians, and a fix's heading back to degrees in (-180, 180].

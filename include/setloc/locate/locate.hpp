@@ -11,6 +11,7 @@
 #include <optional>
 #include <stop_token>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "setloc/interval.hpp"
@@ -35,6 +36,14 @@ enum class Prediction {
   kBoxes,  // keep every predicted box (less inflation)
   kHull,   // one hull per candidate, as in Bouvet & Garcia 2001, §4.1
 };
+
+// The names the command (--method, --prediction) and the Python module give them.
+inline constexpr std::pair<const char*, PavingMethod> kPavingMethodNames[] = {
+    {"contract", PavingMethod::kContract},
+    {"bisect", PavingMethod::kBisect},
+    {"hc4", PavingMethod::kHc4}};
+inline constexpr std::pair<const char*, Prediction> kPredictionNames[] = {
+    {"boxes", Prediction::kBoxes}, {"hull", Prediction::kHull}};
 
 struct LocateOptions {
   PavingMethod method = PavingMethod::kContract;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace setloc::planar {
 
@@ -31,6 +32,10 @@ const char* to_string(FixStatus s);  // "ok", "singular", "invalid"
 
 // Which planar solver: the improved GGT (ggt.hpp) or ToTal (total.hpp).
 enum class Method { kGgt, kTotal };
+
+// The names the command (--method) and the Python module give them.
+inline constexpr std::pair<const char*, Method> kMethodNames[] = {{"ggt", Method::kGgt},
+                                                                  {"total", Method::kTotal}};
 
 struct Fix {
   FixStatus status = FixStatus::kInvalid;
