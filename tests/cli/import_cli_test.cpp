@@ -279,6 +279,14 @@ TEST(Import, StopsAreCodeBlocksStationBlocksOrAFixedCount) {
   scene = json::parse(r.out);
   ASSERT_EQ(scene["stops"].size(), 3u);
   EXPECT_EQ(scene["stops"][2]["odometry"], 2.0);
+  // as many distances as stops: the message says how many the recording takes
+  r = run_setloc("import --per-stop 3 --odometry 1,2,3 --site " + site + " " + gsi);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind("--odometry: 3 distances for 3 stops: expected 2 (one per stop "
+                        "after the first)",
+                        0),
+            0u)
+      << r.err;
   // a count that does not divide the recording
   r = run_setloc("import --per-stop 2 --odometry 1,2,3,4 --site " + site + " " + gsi);
   EXPECT_EQ(r.exit_code, 2);
@@ -444,6 +452,14 @@ TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
       {"410000+00000001 42...0-000-1.25\n" + good, "1:27", "data: expected a number"},
       {"410000+00000001 42...0+0000+1.5\n" + good, "1:28", "data: expected a number"},
       {"410000+00000001 42...0+01.2.500\n" + good, "1:28", "data: expected a number"},
+      // a tab or a control character is named where it stands (it was counted into a word of 31
+      // or 16 characters)
+      {good + "110002+00000002\t21.102+29681645 22.102+10364692\n", "2:16",
+       "a tab: the words of a block are separated by blanks"},
+      {good + "110002+00000002 21.102+2968" + std::string(1, '\0') + "645 22.102+10364692\n",
+       "2:28", "a control character (0x00): a block holds printable characters and blanks"},
+      {good + "110002+00000002 21.102+2968\x7f" + "645 22.102+10364692\n", "2:28",
+       "a control character (0x7F)"},
       // CR alone as the line end would read the file as one line
       {good.substr(0, good.size() - 1) + "\r" + good, "1:48", "a carriage return inside a line"},
       // a code block's words after a measurement's: the stop's beginning and its odometry were

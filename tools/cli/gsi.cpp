@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <initializer_list>
 #include <map>
@@ -72,6 +73,18 @@ class Reader {
 
   void block(std::string_view line, std::size_t n) {
     line_ = n;
+    // Words hold printable characters and blanks separate them: a tab or a control character is
+    // named where it stands (it had been counted into a word of the wrong length).
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const auto c = static_cast<unsigned char>(line[i]);
+      if (c == '\t') fail(i, "a tab: the words of a block are separated by blanks");
+      if (c < 0x20 || c == 0x7f) {
+        char code[8];
+        std::snprintf(code, sizeof code, "0x%02X", c);
+        fail(i, std::string("a control character (") + code +
+                    "): a block holds printable characters and blanks");
+      }
+    }
     std::size_t pos = 0;
     const bool gsi16 = !line.empty() && line[0] == '*';
     if (gsi16) pos = 1;

@@ -174,8 +174,9 @@ json scene_of_recording(const json& site, const Recording& recording, const std:
   if (recording.stops.empty()) throw InvalidInput(file + ": no measurements");
   if (odometry && odometry->size() + 1 != recording.stops.size()) {
     throw InvalidInput("--odometry: " + std::to_string(odometry->size()) + " distances for " +
-                       std::to_string(recording.stops.size()) +
-                       " stops (one per stop after the first)");
+                       std::to_string(recording.stops.size()) + " stops: expected " +
+                       std::to_string(recording.stops.size() - 1) +
+                       " (one per stop after the first)");
   }
   const StopCount count = stop_count(scene);
   json stops = json::array();
