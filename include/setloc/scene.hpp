@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -74,6 +75,28 @@ struct Scene {
   }
   // Three beacons, three measurements per stop, no outliers: the three-beacon engine's scene.
   bool is_three_beacon() const;
+};
+
+// Which beacon triples lie on a line (docs/locate.md, "Many beacons"): those with
+// |(b_j - b_i) x (b_k - b_i)| <= 1e-9 s^2, s the largest distance between two beacons. Such a
+// triple spans no frame, and the many-beacon engine takes none as a base. The beacons must be
+// finite and pairwise distinct (validate() checks this first).
+class BeaconLines {
+ public:
+  explicit BeaconLines(const std::vector<Eigen::Vector3d>& beacons);
+  bool collinear(int i, int j, int k) const {
+    return collinear_[(static_cast<std::size_t>(i) * n_ + j) * n_ + k] != 0;
+  }
+  // At least as many beacons as any line holds: every set of more beacons than this holds a
+  // triple that is not collinear (2 when no three are collinear, N when all are).
+  int longest() const { return static_cast<int>(longest_line_.size()); }
+  // The beacons of a line with longest() of them: those collinear with its first two.
+  const std::vector<int>& longest_line() const { return longest_line_; }
+
+ private:
+  std::size_t n_;
+  std::vector<char> collinear_;  // [i][j][k]
+  std::vector<int> longest_line_;
 };
 
 // The beacons k[0], k[1], k[2] of the scene.

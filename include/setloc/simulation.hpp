@@ -97,6 +97,9 @@ struct SiteOptions {
   // The scene's target_error: each beacon's direction is of a point this far from it (on every
   // other measurement; uniform in the ball of that radius on the others).
   double target_error = 0.0;
+  // When >= 3: the first line_beacons beacons stand on one straight line at one height, 8-20 m
+  // apart (prisms along a road); the others as above, none on that line.
+  int line_beacons = 0;
 };
 
 struct SimulatedSite {

@@ -331,13 +331,16 @@ sivia::Paving<3> pave_base(const Sep& set, const StopData& d, const WitnessTest&
 StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions& options,
                       PavingMethod method, Budget* budget, LocateStats* stats) {
   StopParts out;
-  const auto triples = base_triples(d.m, scene.outliers);
+  // Beacons on one line are no base: no frame, and poses seen from them alone are not isolated.
+  const BeaconLines lines(scene.beacons);
+  const auto triples = base_triples(d.m, scene.outliers, lines.longest());
   std::vector<std::vector<int>> extensions;
   std::size_t stored = 0;  // boxes kept, once per matching
   PairTable pairs(d, d.m);
   for (int k0 = 0; k0 < d.n && !out.incomplete; ++k0) {
     for (int k1 = k0 + 1; k1 < d.n && !out.incomplete; ++k1) {
       for (int k2 = k1 + 1; k2 < d.n && !out.incomplete; ++k2) {
+        if (lines.collinear(k0, k1, k2)) continue;
         const std::array<int, 3> k = {k0, k1, k2};
         std::optional<EnclosureFrames> frames;  // of the beacon triple, built when first needed
         DistanceBox x0;
@@ -643,7 +646,15 @@ Candidate make_candidate(const Scene& scene, const StopData& d, const std::vecto
 
 }  // namespace
 
-std::vector<std::array<int, 3>> base_triples(int m, int q) {
+std::vector<std::array<int, 3>> base_triples(int m, int q, int line) {
+  if (line >= 3) {
+    const int first = std::min(m, q + line + 1);
+    std::vector<std::array<int, 3>> all;
+    for (int i = 0; i < first; ++i)
+      for (int j = i + 1; j < first; ++j)
+        for (int k = j + 1; k < first; ++k) all.push_back({i, j, k});
+    return all;
+  }
   // Computed once per (M, q) and process: the greedy cover below takes up to a few hundred ms for
   // M = 16.
   static std::mutex mutex;

@@ -19,7 +19,13 @@ namespace setloc::locate_detail {
 // Measurement triples such that every set of at least M - q of the M measurements holds one (no q
 // measurements meet every triple), few of them: a greedy cover, at most the C(q + 3, 3) triples of
 // the first q + 3 measurements (a set missing at most q of those keeps three).
-std::vector<std::array<int, 3>> base_triples(int m, int q);
+//
+// When up to `line` >= 3 beacons lie on one line (BeaconLines::longest()), which no base takes, a
+// base must be a triple of matched measurements whose beacons are not all on a line: then every
+// triple of the first q + line + 1 measurements (M >= q + line + 1, as validate() requires). A set
+// missing at most q of those keeps line + 1 of them, matched to distinct beacons, more than any
+// line holds: three of them are not collinear, and they are one of the triples.
+std::vector<std::array<int, 3>> base_triples(int m, int q, int line = 2);
 
 // The scene of one base: beacons k[0], k[1], k[2] and, at stop `stop` only, measurements
 // t[0], t[1], t[2] (as measurements 0, 1, 2), every error and convention of `scene`.

@@ -44,6 +44,34 @@ void require_non_negative(double v, const std::string& where,
 
 }  // namespace
 
+BeaconLines::BeaconLines(const std::vector<Eigen::Vector3d>& beacons) : n_(beacons.size()) {
+  double scale = 0.0;
+  for (std::size_t i = 0; i < n_; ++i)
+    for (std::size_t j = i + 1; j < n_; ++j)
+      scale = std::fmax(scale, (beacons[i] - beacons[j]).norm());
+  collinear_.assign(n_ * n_ * n_, 0);
+  for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t j = i + 1; j < n_; ++j) {
+      // The line of beacons i and j: they and every beacon collinear with both. A set of beacons
+      // whose every triple is collinear lies within the line of any two of them, so no line
+      // holds more than the longest of these.
+      std::vector<int> line = {static_cast<int>(i), static_cast<int>(j)};
+      for (std::size_t k = 0; k < n_; ++k) {
+        if (k == i || k == j) continue;
+        const double area = (beacons[j] - beacons[i]).cross(beacons[k] - beacons[i]).norm();
+        if (!(area <= 1e-9 * scale * scale)) continue;
+        line.push_back(static_cast<int>(k));
+        const std::size_t t[3] = {i, j, k};
+        for (const auto& [a, b, c] :
+             {std::array{0, 1, 2}, std::array{0, 2, 1}, std::array{1, 0, 2}, std::array{1, 2, 0},
+              std::array{2, 0, 1}, std::array{2, 1, 0}})
+          collinear_[(t[a] * n_ + t[b]) * n_ + t[c]] = 1;
+      }
+      if (line.size() > longest_line_.size()) longest_line_ = std::move(line);
+    }
+  }
+}
+
 Direction measured_direction(const Reading& reading, const AngleConventions& conventions) {
   const ReadingBox box = reading_box(reading, conventions);
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
@@ -108,20 +136,16 @@ void validate(const Scene& scene) {
       }
     }
   }
-  // Every three beacons span a plane: the beacon frame of each triple (enclosure.hpp) needs it.
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      for (int k = j + 1; k < n; ++k) {
-        const Eigen::Vector3d nk =
-            (scene.beacons[j] - scene.beacons[i]).cross(scene.beacons[k] - scene.beacons[i]);
-        if (nk.norm() <= 1e-9 * scale * scale) {
-          throw InvalidInput("beacons", "beacons " + std::to_string(i) + ", " + std::to_string(j) +
-                                            " and " + std::to_string(k) +
-                                            " are collinear; every three beacons must span a "
-                                            "plane (the beacon frame of each triple)");
-        }
-      }
-    }
+  // Some three beacons span a plane: the beacon frame of a base (enclosure.hpp) needs it. With
+  // three beacons, or all on one line, no pose is isolated.
+  const BeaconLines lines(scene.beacons);
+  if (lines.longest() == n) {
+    const std::vector<int>& l = lines.longest_line();
+    throw InvalidInput("beacons", "beacons " + std::to_string(l[0]) + ", " + std::to_string(l[1]) +
+                                      " and " + std::to_string(l[2]) +
+                                      " are collinear, as are all " + std::to_string(n) +
+                                      " beacons: three must span a plane (the beacon frame of a "
+                                      "base)");
   }
   if (scene.outliers < 0) {
     throw InvalidInput("outliers",
@@ -238,6 +262,23 @@ void validate(const Scene& scene) {
                                          " has " + std::to_string(m_count) +
                                          " measurements: q must be at most M - 3 (three "
                                          "directions of beacons are needed at every stop)");
+    }
+    // Beacons on one line are no base (BeaconLines): a stop's measurements must leave more of
+    // them matched than any line holds, else they may all be of the line's beacons, whose poses
+    // form a circle about it and are not enclosed (docs/locate.md, "Many beacons").
+    if (const int line = lines.longest(); line >= 3 && m_count < scene.outliers + line + 1) {
+      std::string names;
+      const std::vector<int>& l = lines.longest_line();
+      for (std::size_t i = 0; i < l.size(); ++i)
+        names += (i == 0 ? "" : i + 1 == l.size() ? " and " : ", ") + std::to_string(l[i]);
+      throw InvalidInput(
+          where + ".measurements",
+          std::to_string(m_count) + " measurements, of which up to q = " +
+              std::to_string(scene.outliers) + " spurious, may all be of beacons " + names +
+              ", which lie on one line: their poses are a circle about it, not a point; a stop "
+              "of this site needs at least q + " +
+              std::to_string(line) + " + 1 = " + std::to_string(scene.outliers + line + 1) +
+              " measurements");
     }
     for (int m = 0; m < m_count; ++m) {
       const std::string mw = where + ".measurements[" + std::to_string(m) + "]";

@@ -226,7 +226,18 @@ SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
     count_draw(&draws, "a site where the sensor sees enough beacons at every stop");
     SimulatedSite sim;
     Scene& s = sim.scene;
-    // Beacons at least 2 m apart, every triangle of them at least 1 m^2.
+    // A line of beacons first, then beacons at least 2 m apart, every triangle with a beacon
+    // drawn here at least 1 m^2.
+    if (o.line_beacons >= 3) {
+      const double heading = 2 * std::numbers::pi * u(*rng);
+      const Eigen::Vector3d along(std::cos(heading), std::sin(heading), 0.0);
+      Eigen::Vector3d b(o.site_size * u(*rng), o.site_size * u(*rng),
+                        o.beacon_max_height * u(*rng));
+      for (int k = 0; k < o.line_beacons && k < o.beacons; ++k) {
+        s.beacons.push_back(b);
+        b += (8.0 + 12.0 * u(*rng)) * along;
+      }
+    }
     for (int beacon_draws = 0; static_cast<int>(s.beacons.size()) < o.beacons;) {
       count_draw(&beacon_draws, "beacons 2 m apart on the site");
       const Eigen::Vector3d b(o.site_size * u(*rng), o.site_size * u(*rng),

@@ -190,6 +190,7 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
        "outliers: expected a whole number"},
       {"outliers above M - 3", [](json& j) { j["outliers"] = 1; },
        "outliers: q = 1 but stops[0] has 3 measurements: q must be at most M - 3"},
+      // a line of three beacons is no base: more measurements than it holds beacons are needed
       {"a fourth beacon on the line of two",
        [](json& j) {
          j["beacons"].push_back(json::array(
@@ -197,7 +198,8 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
               2 * j["beacons"][1][1].get<double>() - j["beacons"][0][1].get<double>(),
               2 * j["beacons"][1][2].get<double>() - j["beacons"][0][2].get<double>()}));
        },
-       "beacons: beacons 0, 1 and 3 are collinear"},
+       "stops[0].measurements: 3 measurements, of which up to q = 0 spurious, may all be of "
+       "beacons 0, 1 and 3, which lie on one line"},
       {"a fourth beacon on the first", [](json& j) { j["beacons"].push_back(j["beacons"][0]); },
        "beacons[3]: beacons 0 and 3 coincide"},
       {"missing azimuth", [](json& j) { j["stops"][2]["measurements"][1].erase("azimuth_deg"); },

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <numbers>
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "locate_testing.hpp"
@@ -50,6 +52,34 @@ TEST(ManyBeacons, BaseTriplesCoverEverySetOfMMinusQMeasurements) {
   EXPECT_EQ(locate_detail::base_triples(3, 0).size(), 1u);
   EXPECT_EQ(locate_detail::base_triples(5, 1).size(), 3u);
   EXPECT_EQ(locate_detail::base_triples(8, 2).size(), 4u);
+}
+
+// With up to `line` beacons on one line, which no base takes, every set of M - q measurements
+// keeps line + 1 of the first q + line + 1, every triple of which is a base: among line + 1
+// distinct beacons three are not collinear.
+TEST(ManyBeacons, BaseTriplesWithBeaconsOnALineHoldANonCollinearTripleOfEverySet) {
+  for (int m = 4; m <= 12; ++m) {
+    for (int q = 0; q <= m - 4; ++q) {
+      for (int line = 3; q + line + 1 <= m; ++line) {
+        const auto triples = locate_detail::base_triples(m, q, line);
+        const int first = q + line + 1;
+        EXPECT_EQ(triples.size(), static_cast<std::size_t>(first * (first - 1) * (first - 2) / 6));
+        for (unsigned mask = 0; mask < (1u << m); ++mask) {
+          if (__builtin_popcount(mask) != m - q) continue;
+          const unsigned kept = mask & ((1u << first) - 1u);
+          ASSERT_GE(__builtin_popcount(kept), line + 1) << m << " " << q << " " << line;
+          for (int i = 0; i < first; ++i)
+            for (int j = i + 1; j < first; ++j)
+              for (int k = j + 1; k < first; ++k) {
+                if (((kept >> i) & (kept >> j) & (kept >> k) & 1u) == 0) continue;
+                const std::array<int, 3> t = {i, j, k};
+                ASSERT_NE(std::find(triples.begin(), triples.end(), t), triples.end());
+              }
+        }
+      }
+    }
+  }
+  EXPECT_EQ(locate_detail::base_triples(8, 2, 2), locate_detail::base_triples(8, 2));
 }
 
 // The pair pruning never refutes a pair some point realises: 10^5 sampled configurations, with
@@ -147,6 +177,22 @@ bool covers(const Candidate& c, const SimulatedSite& sim, int stop, int* undecid
     if (std::find(c.spurious.begin(), c.spurious.end(), j) == c.spurious.end()) ++extra;
   if (undecided) *undecided += extra;
   return true;
+}
+
+// Whether a candidate of stop `stop` of r covers the truth.
+bool covers_stop(const LocateResult& r, const SimulatedSite& sim, int stop) {
+  if (static_cast<int>(r.stops.size()) <= stop) return false;
+  for (const Candidate& c : r.stops[stop].candidates)
+    if (covers(c, sim, stop)) return true;
+  return false;
+}
+
+// The scene located with bisect (the natural inclusion function); max_boxes 0: the default limit.
+LocateResult locate_bisect(const Scene& scene, std::size_t max_boxes = 0) {
+  LocateOptions lo;
+  lo.method = PavingMethod::kBisect;
+  if (max_boxes > 0) lo.max_boxes = max_boxes;
+  return locate(scene, lo);
 }
 
 struct SiteRun {
@@ -303,6 +349,86 @@ TEST(ManyBeacons, SitesSightedOffTheirBeaconsCoverTheTruthAtEveryStop) {
   }
 }
 
+// A site of `beacons`, the first `line` of them on one line, `measured` of them measured at each
+// stop and no spurious direction.
+SiteOptions line_site(int beacons, int line, int measured) {
+  SiteOptions o;
+  o.beacons = beacons;
+  o.line_beacons = line;
+  o.measured = measured;
+  o.spurious = 0;
+  return o;
+}
+
+// Prisms along a road: three to five beacons on one line (no base), the others off it, and more
+// measurements than the line holds beacons. The truth at every stop, as on any site, and bisect
+// (the natural inclusion function) finds it too at stop 0.
+TEST(ManyBeacons, SitesWithBeaconsOnALineCoverTheTruthAtEveryStop) {
+  std::mt19937_64 rng(31);
+  SiteRun all;
+  for (int trial = 0; trial < scaled(6); ++trial) {
+    SiteOptions o;
+    o.stops = 3;
+    o.line_beacons = 3 + static_cast<int>(rng() % 3);
+    o.beacons = o.line_beacons + 2 + static_cast<int>(rng() % 3);
+    o.measured = o.line_beacons + 1;
+    o.spurious = static_cast<int>(rng() % 2);
+    o.tracked = rng() & 1;
+    const SiteRun r = run_sites(o, 5, rng(), false);
+    EXPECT_EQ(r.covered, r.stops) << "trial " << trial;
+    EXPECT_EQ(r.wrong_unique, 0) << "trial " << trial;
+    EXPECT_EQ(r.unbounded, 0) << "trial " << trial;
+    all.stops += r.stops;
+    all.unique += r.unique;
+  }
+  EXPECT_GE(all.stops, scaled(6) * 5 * 2);
+  EXPECT_GT(all.unique, 0);
+  const SiteOptions o = line_site(5, 3, 4);
+  for (int trial = 0; trial < scaled(6); ++trial) {
+    const SimulatedSite sim = simulate_site(o, &rng);
+    const LocateResult r = locate_bisect(sim.scene, 4'000'000);
+    ASSERT_FALSE(r.stops.empty()) << r.message;
+    EXPECT_TRUE(covers_stop(r, sim, 0)) << trial;
+    for (const Candidate& c : r.stops[0].candidates) {
+      EXPECT_FALSE(BeaconLines(sim.scene.beacons)
+                       .collinear(c.base_beacons[0], c.base_beacons[1], c.base_beacons[2]));
+    }
+  }
+}
+
+// A stop whose measurements may all be of the beacons of one line is refused, naming the stop;
+// so is a site whose beacons all lie on one line.
+TEST(ManyBeacons, AStopThatMayBeAllOfALinesBeaconsIsRefused) {
+  std::mt19937_64 rng(32);
+  SimulatedSite sim = simulate_site(line_site(7, 4, 5), &rng);
+  EXPECT_NO_THROW(validate(sim.scene));
+  Scene s = sim.scene;
+  s.stops[0].measurements.pop_back();  // 4 measurements may be the line's 4 beacons
+  try {
+    validate(s);
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(e.where(), "stops[0].measurements");
+    EXPECT_NE(std::string(e.what()).find("4 measurements, of which up to q = 0 spurious, may all "
+                                         "be of beacons 0, 1, 2 and 3, which lie on one line"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("at least q + 4 + 1 = 5 measurements"), std::string::npos);
+  }
+  s = sim.scene;
+  s.outliers = 1;  // five measurements, one of them perhaps spurious: four left
+  EXPECT_THROW(validate(s), InvalidInput);
+  s.beacons.resize(4);  // the line alone
+  try {
+    validate(s);
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_EQ(e.where(), "beacons");
+    EXPECT_NE(std::string(e.what()).find("are collinear, as are all 4 beacons"), std::string::npos)
+        << e.what();
+  }
+}
+
 // A box limit that cuts a stop short never leaves a listed stop without the truth: stop 0 cut
 // short is not listed (its base triples not yet paved may hold the pose), nor is a later one.
 TEST(ManyBeacons, EveryStopListedUnderABoxLimitCoversTheTruth) {
@@ -331,12 +457,7 @@ TEST(ManyBeacons, BisectAgreesAndAContradictionIsCheckedBeforeEmpty) {
   o.spurious = 1;
   for (int trial = 0; trial < scaled(10); ++trial) {
     const SimulatedSite sim = simulate_site(o, &rng);
-    LocateOptions lo;
-    lo.method = PavingMethod::kBisect;
-    const LocateResult r = locate(sim.scene, lo);
-    bool in = false;
-    for (const Candidate& c : r.stops[0].candidates) in = in || covers(c, sim, 0);
-    EXPECT_TRUE(in) << trial;
+    EXPECT_TRUE(covers_stop(locate_bisect(sim.scene), sim, 0)) << trial;
   }
   // Five directions within a hundredth of a degree and q = 0: no five beacons line up so, and
   // the empty answer is paved again with bisect before it is reported.
@@ -430,7 +551,11 @@ TEST(ManyBeacons, BadScenesNameTheirPath) {
   EXPECT_EQ(where(s), "beacons[3]");
   s = sim.scene;
   s.beacons[2] = 0.5 * (s.beacons[0] + s.beacons[1]);
-  EXPECT_EQ(where(s), "beacons");
+  // Three beacons on a line are no base: five measurements with q = 1 leave four, more than the
+  // line holds; with q = 2 three, which may all be the line's.
+  EXPECT_EQ(where(s), "(valid)");
+  s.outliers = 2;
+  EXPECT_EQ(where(s), "stops[0].measurements");
   s = sim.scene;
   s.stops[0].measurements.resize(kMaxMeasurements + 1, s.stops[0].measurements[0]);
   EXPECT_EQ(where(s), "stops[0].measurements");

@@ -42,7 +42,8 @@ More: setloc help scene, setloc help output, setloc locate --help, docs/cli.md.
      R"(A scene is one JSON object (with --jsonl: one per line):
 
   beacons             [[x,y,z], [x,y,z], [x,y,z], ...]  metres, world frame F0:
-                      three or more (up to 64), no three on a line
+                      three or more (up to 64), not all on one line; with L >= 3
+                      on a line, every stop needs q + L + 1 measurements or more
   range               [min, max]  metres: every sensor-beacon distance is inside
   angle_error_arcsec  {"azimuth": a, "elevation": e}  bound on |error|, arc seconds
   odometry_error      metres: bound on |error| of each travelled distance
