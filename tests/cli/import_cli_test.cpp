@@ -394,6 +394,24 @@ TEST(Import, ManyBeaconSitesTakeTheirStopsCountsAndLocateAsTheScene) {
       << r.err;
 }
 
+// A site with four beacons on a line takes stops of at least q + 4 + 1 measurements: fewer are
+// named in the recording, with the site's numbers.
+TEST(Import, ASiteWithBeaconsOnALineCountsThemInTheStopsSize) {
+  const std::string site = scratch_path("line_site.json");
+  write_file(site, R"({"beacons": [[0,0,1],[10,0,1],[25,0,1],[37,0,1],[5,30,2],[30,40,3],[60,20,1]],
+                      "range": [1, 200], "angle_error_arcsec": {"azimuth": 20, "elevation": 20},
+                      "odometry_error": 0.01, "tracked": false})");
+  const std::string csv = scratch_path("line.csv");
+  write_file(csv, "stop,hz,v,odometry\n0,10,1,\n0,40,1,\n0,80,2,\n0,120,1,\n");
+  const auto r = run_setloc("import --site " + site + " " + csv);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(has(r.err, csv + ":2:1: stop 0 has 4 measurements; a stop needs 5 to 7 (7 beacons, "
+                               "4 of them on one line, at most 0 of no beacon)"))
+      << r.err;
+  write_file(csv, "stop,hz,v,odometry\n0,10,1,\n0,40,1,\n0,80,2,\n0,120,1,\n0,200,1,\n");
+  EXPECT_EQ(run_setloc("import --site " + site + " " + csv).exit_code, 0);
+}
+
 struct BadCase {
   std::string text;
   std::string where;  // LINE:COLUMN

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <optional>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -133,13 +134,33 @@ StopCount stop_count(const json& site) {
   if (q > kMaxMeasurements - 3) return c;  // the scene's checks name "outliers"
   c.min = 3 + q;
   const bool known = beacons && beacons->is_array() && beacons->size() >= 3;
+  // With L >= 3 beacons on one line, q + L + 1 (docs/cli.md, "Many beacons"); beacons the scene's
+  // checks refuse (not numbers, coincident, all on one line) leave the count to them.
+  std::size_t line = 2;
+  if (known && beacons->size() <= static_cast<std::size_t>(kMaxBeacons)) {
+    std::vector<Eigen::Vector3d> points;
+    for (const json& b : *beacons) {
+      if (!b.is_array() || b.size() != 3 || !b[0].is_number() || !b[1].is_number() ||
+          !b[2].is_number())
+        break;
+      points.emplace_back(b[0].get<double>(), b[1].get<double>(), b[2].get<double>());
+      if (!points.back().allFinite()) break;
+    }
+    if (points.size() == beacons->size()) {
+      const BeaconLines lines(points);
+      if (lines.longest() >= 3 && lines.longest() < static_cast<int>(points.size()))
+        line = static_cast<std::size_t>(lines.longest());
+    }
+  }
+  if (line >= 3) c.min = std::max(c.min, q + line + 1);
   if (known) c.max = std::max(c.min, std::min(c.max, beacons->size() + q));
   if (c.min == 3 && c.max == 3) {
     c.text = "3 (one per beacon)";
   } else {
     c.text = (c.min == c.max ? std::to_string(c.min)
                              : std::to_string(c.min) + " to " + std::to_string(c.max)) +
-             " (" + (known ? std::to_string(beacons->size()) + " beacons, " : "") + "at most " +
+             " (" + (known ? std::to_string(beacons->size()) + " beacons, " : "") +
+             (line >= 3 ? std::to_string(line) + " of them on one line, " : "") + "at most " +
              std::to_string(q) + " of no beacon)";
   }
   return c;
