@@ -4,9 +4,10 @@
 //   N 8, M 5 of which 1 spurious, q 1;  N 20, M 8 of which 2 spurious, q 2;
 //   N 3, M 3, q 0 through locate() (the three-beacon engine) beside the many-beacon path;
 //   and, for N 8, the box evaluations of enumerating every assignment of three measurements to
-//   three beacons with the three-beacon engine, on the same sites.
+//   three beacons with the three-beacon engine, on the same sites;
+//   N 8 of which 4 on a line (prisms along a road), M 5, q 0, and M 6 of which 1 spurious, q 1.
 //
-//   build/bench/bench_sites [--sites N] [--seed S] [--only 8|20|3]
+//   build/bench/bench_sites [--sites N] [--seed S] [--only 8|20|3|line]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -46,11 +47,13 @@ bool covers(const LocateResult& r, const SimulatedSite& sim) {
   return false;
 }
 
+// line: the first `line` beacons on one line (SiteOptions::line_beacons), 0 for none.
 std::vector<SimulatedSite> sites(int n_beacons, int measured, int spurious, int count,
-                                 std::uint64_t seed) {
+                                 std::uint64_t seed, int line = 0) {
   std::mt19937_64 rng(seed);
   SiteOptions o;
   o.beacons = n_beacons;
+  o.line_beacons = line;
   o.measured = measured;
   o.spurious = spurious;
   o.outliers = spurious;
@@ -147,7 +150,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) {
       only = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: bench_sites [--sites N] [--seed S] [--only 8|20|3]\n");
+      std::fprintf(stderr, "usage: bench_sites [--sites N] [--seed S] [--only 8|20|3|line]\n");
       return 2;
     }
   }
@@ -177,6 +180,11 @@ int main(int argc, char** argv) {
   }
   if (only.empty() || only == "20") {
     print("N 20, M 8 (2 spurious), q 2", run(sites(20, 6, 2, count, seed + 1), lo));
+  }
+  if (only.empty() || only == "line") {
+    // A line of beacons is no base: every triple of the first q + 4 + 1 measurements is one.
+    print("N 8 (4 on a line), M 5, q 0", run(sites(8, 5, 0, count, seed + 3, 4), lo));
+    print("N 8 (4 on a line), M 6 (1 spurious), q 1", run(sites(8, 5, 1, count, seed + 4, 4), lo));
   }
   if (only.empty() || only == "3") {
     // The same three-beacon sites through locate() and through the many-beacon path, which
