@@ -21,13 +21,24 @@ target_link_libraries(setloc_interval PUBLIC Boost::headers Eigen3::Eigen)
 # with the flags of the other Eigen libraries it is linked with (PCL, GTSAM, Ceres: -march=native
 # or not) agrees with them too; SETLOC_EIGEN_STATIC_ALIGN_BYTES sets it.
 set(SETLOC_EIGEN_STATIC_ALIGN_BYTES "" CACHE STRING
-    "Eigen's static alignment for setloc and its consumers (0, 16, 32 or 64); empty: what CMAKE_CXX_FLAGS give")
+    "Eigen's static alignment for setloc and its consumers (0, 16, 32 or 64); empty: what the build's flags give")
 set(eigen_align "${SETLOC_EIGEN_STATIC_ALIGN_BYTES}")
 if(eigen_align STREQUAL "")
+  # The flags the library's sources are compiled with, as far as a try-compile can see them:
+  # CMAKE_CXX_FLAGS, the build type's, and the compile options a parent project set for this
+  # directory (generator expressions left out). A target's own options are not seen: a build that
+  # sets -m flags there gives SETLOC_EIGEN_STATIC_ALIGN_BYTES.
   include(CheckCXXSourceCompiles)
-  string(MD5 flags_hash "${CMAKE_CXX_COMPILER};${CMAKE_CXX_FLAGS}")
+  include(CMakePushCheckState)
+  cmake_push_check_state(RESET)
+  string(TOUPPER "${CMAKE_BUILD_TYPE}" config)
+  get_directory_property(dir_options COMPILE_OPTIONS)
+  list(FILTER dir_options EXCLUDE REGEX "\\$<")
+  string(JOIN " " extra_flags ${CMAKE_CXX_FLAGS_${config}} ${dir_options})
+  set(CMAKE_REQUIRED_FLAGS "${extra_flags}")
   set(CMAKE_REQUIRED_LIBRARIES Eigen3::Eigen)
   set(CMAKE_REQUIRED_QUIET ON)
+  string(MD5 flags_hash "${CMAKE_CXX_COMPILER};${CMAKE_CXX_FLAGS};${extra_flags};${Eigen3_DIR}")
   foreach(n 64 32 16 0)
     check_cxx_source_compiles(
       "#include <Eigen/Core>\nstatic_assert(EIGEN_MAX_STATIC_ALIGN_BYTES == ${n}, \"\");\nint main() { return 0; }"
@@ -37,8 +48,7 @@ if(eigen_align STREQUAL "")
       break()
     endif()
   endforeach()
-  unset(CMAKE_REQUIRED_LIBRARIES)
-  unset(CMAKE_REQUIRED_QUIET)
+  cmake_pop_check_state()
   if(eigen_align STREQUAL "")
     message(FATAL_ERROR "could not find Eigen's static alignment under these flags: set SETLOC_EIGEN_STATIC_ALIGN_BYTES")
   endif()

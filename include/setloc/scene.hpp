@@ -109,8 +109,10 @@ Direction measured_direction(const Reading& reading, const AngleConventions& con
 
 // Throws InvalidInput naming the offending field ("range", "stops[1].odometry",
 // "beacons") for anything a computation cannot start from: non-finite numbers,
-// a non-positive or reversed range, negative bounds, no stops, coincident or
-// collinear beacons, an odometry on the first stop or a missing one later.
+// a non-positive or reversed range, negative bounds, no stops, coincident beacons
+// or all on one line, a stop of fewer than q + L + 1 measurements when L >= 3
+// beacons lie on a line (BeaconLines), an odometry on the first stop or a
+// missing one later.
 void validate(const Scene& scene);
 
 }  // namespace setloc

@@ -32,6 +32,7 @@ using Clock = std::chrono::steady_clock;
 // One stop's measurements and the beacons as intervals, shared by every base.
 struct StopData {
   const Scene* scene = nullptr;
+  const BeaconLines* lines = nullptr;  // of the scene's beacons: collinear triples are no base
   int stop = 0;
   int m = 0;  // measurements
   int n = 0;  // beacons
@@ -46,10 +47,11 @@ struct StopData {
   int need = 0;  // measurements beyond the base that must be of beacons
 };
 
-StopData stop_data(const Scene& scene, int stop,
+StopData stop_data(const Scene& scene, const BeaconLines& lines, int stop,
                    const std::vector<std::vector<Interval>>* predicted) {
   StopData d;
   d.scene = &scene;
+  d.lines = &lines;
   d.stop = stop;
   const Stop& st = scene.stops[stop];
   d.m = static_cast<int>(st.measurements.size());
@@ -332,15 +334,14 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                       PavingMethod method, Budget* budget, LocateStats* stats) {
   StopParts out;
   // Beacons on one line are no base: no frame, and poses seen from them alone are not isolated.
-  const BeaconLines lines(scene.beacons);
-  const auto triples = base_triples(d.m, scene.outliers, lines.longest());
+  const auto triples = base_triples(d.m, scene.outliers, d.lines->longest());
   std::vector<std::vector<int>> extensions;
   std::size_t stored = 0;  // boxes kept, once per matching
   PairTable pairs(d, d.m);
   for (int k0 = 0; k0 < d.n && !out.incomplete; ++k0) {
     for (int k1 = k0 + 1; k1 < d.n && !out.incomplete; ++k1) {
       for (int k2 = k1 + 1; k2 < d.n && !out.incomplete; ++k2) {
-        if (lines.collinear(k0, k1, k2)) continue;
+        if (d.lines->collinear(k0, k1, k2)) continue;
         const std::array<int, 3> k = {k0, k1, k2};
         std::optional<EnclosureFrames> frames;  // of the beacon triple, built when first needed
         DistanceBox x0;
@@ -788,6 +789,7 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
   std::string why;
   std::size_t reported = 0;  // candidates in the stops kept so far
   std::vector<Prediction> predictions;
+  const BeaconLines lines(scene.beacons);
   for (int stop = 0; stop < static_cast<int>(scene.stops.size()); ++stop) {
     if (stop > 0) {
       const StopResult& prev = result.stops.back();
@@ -801,7 +803,7 @@ LocateResult locate_many(const Scene& scene, const LocateOptions& options,
     }
     std::vector<std::vector<Interval>> predicted;
     for (const Prediction& p : predictions) predicted.push_back(p.reach);
-    const StopData d = stop_data(scene, stop, stop > 0 ? &predicted : nullptr);
+    const StopData d = stop_data(scene, lines, stop, stop > 0 ? &predicted : nullptr);
     const auto t0 = Clock::now();
     // The stop's parts, each box kept only where some prediction of the previous stop reaches
     // its sensor position.

@@ -1,5 +1,6 @@
 #include "setloc/scene.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <string>
@@ -49,25 +50,38 @@ BeaconLines::BeaconLines(const std::vector<Eigen::Vector3d>& beacons) : n_(beaco
   for (std::size_t i = 0; i < n_; ++i)
     for (std::size_t j = i + 1; j < n_; ++j)
       scale = std::fmax(scale, (beacons[i] - beacons[j]).norm());
+  // Each unordered triple is decided once, from its lowest index, and the table holds that one
+  // answer in all six orders: computed from another corner the area rounds otherwise, and two
+  // answers for one triple broke the bound below (a thin parallelogram of four beacons whose
+  // every triple the table called collinear, with no line of four).
   collinear_.assign(n_ * n_ * n_, 0);
   for (std::size_t i = 0; i < n_; ++i) {
     for (std::size_t j = i + 1; j < n_; ++j) {
-      // The line of beacons i and j: they and every beacon collinear with both. A set of beacons
-      // whose every triple is collinear lies within the line of any two of them, so no line
-      // holds more than the longest of these.
-      std::vector<int> line = {static_cast<int>(i), static_cast<int>(j)};
-      for (std::size_t k = 0; k < n_; ++k) {
-        if (k == i || k == j) continue;
+      for (std::size_t k = j + 1; k < n_; ++k) {
         const double area = (beacons[j] - beacons[i]).cross(beacons[k] - beacons[i]).norm();
         if (!(area <= 1e-9 * scale * scale)) continue;
-        line.push_back(static_cast<int>(k));
         const std::size_t t[3] = {i, j, k};
         for (const auto& [a, b, c] :
              {std::array{0, 1, 2}, std::array{0, 2, 1}, std::array{1, 0, 2}, std::array{1, 2, 0},
               std::array{2, 0, 1}, std::array{2, 1, 0}})
           collinear_[(t[a] * n_ + t[b]) * n_ + t[c]] = 1;
       }
-      if (line.size() > longest_line_.size()) longest_line_ = std::move(line);
+    }
+  }
+  // The line of beacons i and j: they and every beacon the table puts on a line with both. A set
+  // whose every triple the table calls collinear lies within the line of any two of its members,
+  // so no such set holds more beacons than the longest of these lines.
+  for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t j = i + 1; j < n_; ++j) {
+      std::vector<int> line = {static_cast<int>(i), static_cast<int>(j)};
+      for (std::size_t k = 0; k < n_; ++k)
+        if (k != i && k != j &&
+            collinear(static_cast<int>(i), static_cast<int>(j), static_cast<int>(k)))
+          line.push_back(static_cast<int>(k));
+      if (line.size() > longest_line_.size()) {
+        std::sort(line.begin(), line.end());
+        longest_line_ = std::move(line);
+      }
     }
   }
 }
@@ -139,8 +153,11 @@ void validate(const Scene& scene) {
   // Some three beacons span a plane: the beacon frame of a base (enclosure.hpp) needs it. With
   // three beacons, or all on one line, no pose is isolated.
   const BeaconLines lines(scene.beacons);
+  const std::vector<int>& l = lines.longest_line();
+  std::string line_names;  // "0, 1, 2 and 3"
+  for (std::size_t i = 0; i < l.size(); ++i)
+    line_names += (i == 0 ? "" : i + 1 == l.size() ? " and " : ", ") + std::to_string(l[i]);
   if (lines.longest() == n) {
-    const std::vector<int>& l = lines.longest_line();
     throw InvalidInput("beacons", "beacons " + std::to_string(l[0]) + ", " + std::to_string(l[1]) +
                                       " and " + std::to_string(l[2]) +
                                       " are collinear, as are all " + std::to_string(n) +
@@ -152,6 +169,14 @@ void validate(const Scene& scene) {
                        "must be >= 0 (at most q measurements of a stop are "
                        "spurious), got " +
                            std::to_string(scene.outliers));
+  }
+  if (const int line = lines.longest(); line >= 3 && scene.outliers + line + 1 > kMaxMeasurements) {
+    throw InvalidInput("beacons", "beacons " + line_names +
+                                      " lie on one line: a stop would need q + " +
+                                      std::to_string(line) +
+                                      " + 1 = " + std::to_string(scene.outliers + line + 1) +
+                                      " measurements at every stop, more than the " +
+                                      std::to_string(kMaxMeasurements) + " supported");
   }
   require_length(scene.range_min, "range[0]");
   require_length(scene.range_max, "range[1]");
@@ -267,14 +292,10 @@ void validate(const Scene& scene) {
     // them matched than any line holds, else they may all be of the line's beacons, whose poses
     // form a circle about it and are not enclosed (docs/locate.md, "Many beacons").
     if (const int line = lines.longest(); line >= 3 && m_count < scene.outliers + line + 1) {
-      std::string names;
-      const std::vector<int>& l = lines.longest_line();
-      for (std::size_t i = 0; i < l.size(); ++i)
-        names += (i == 0 ? "" : i + 1 == l.size() ? " and " : ", ") + std::to_string(l[i]);
       throw InvalidInput(
           where + ".measurements",
           std::to_string(m_count) + " measurements, of which up to q = " +
-              std::to_string(scene.outliers) + " spurious, may all be of beacons " + names +
+              std::to_string(scene.outliers) + " spurious, may all be of beacons " + line_names +
               ", which lie on one line: their poses are a circle about it, not a point; a stop "
               "of this site needs at least q + " +
               std::to_string(line) + " + 1 = " + std::to_string(scene.outliers + line + 1) +

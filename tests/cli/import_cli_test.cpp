@@ -475,7 +475,9 @@ TEST(Import, MalformedGsiWordsAreNamedByFileLineAndColumn) {
       {good + "110002+00000002\t21.102+29681645 22.102+10364692\n", "2:16",
        "a tab: the words of a block are separated by blanks"},
       {good + "110002+00000002 21.102+2968" + std::string(1, '\0') + "645 22.102+10364692\n",
-       "2:28", "a control character (0x00): a block holds printable characters and blanks"},
+       "2:28", "a control character (0x00): a block holds printable ASCII characters and blanks"},
+      {good + "110002+00000002 21.102+2968\xc3\xa9" + "45 22.102+10364692\n", "2:28",
+       "a byte beyond ASCII (0xC3)"},
       {good + "110002+00000002 21.102+2968\x7f" + "645 22.102+10364692\n", "2:28",
        "a control character (0x7F)"},
       // CR alone as the line end would read the file as one line

@@ -42,6 +42,13 @@ TEST(Study3dCli, TheSameSeedGivesTheSameScenes) {
   EXPECT_EQ(strip(read_file(a + "/scenes.csv")), strip(read_file(b + "/scenes.csv")));
 }
 
+// A whole number with a leading zero is decimal: CLI11 read --scenes 010 as octal, 8 scenes.
+TEST(Study3dCli, ALeadingZeroIsNoOctal) {
+  const std::string out = scratch_path("octal");
+  ASSERT_EQ(run_setloc("study3d --out " + out + " --scenes 010 --threads 1").exit_code, 0);
+  EXPECT_EQ(lines_of(read_file(out + "/scenes.csv")).size(), 11u);  // the header and 10 scenes
+}
+
 TEST(Study3dCli, BadArgumentsExitTwo) {
   EXPECT_EQ(run_setloc("study3d --scenes 5").exit_code, 2);  // no --out
   EXPECT_EQ(run_setloc("study3d --out /tmp/x --scenes 0").exit_code, 2);

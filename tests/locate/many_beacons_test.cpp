@@ -67,7 +67,6 @@ TEST(ManyBeacons, BaseTriplesWithBeaconsOnALineHoldANonCollinearTripleOfEverySet
         for (unsigned mask = 0; mask < (1u << m); ++mask) {
           if (__builtin_popcount(mask) != m - q) continue;
           const unsigned kept = mask & ((1u << first) - 1u);
-          ASSERT_GE(__builtin_popcount(kept), line + 1) << m << " " << q << " " << line;
           for (int i = 0; i < first; ++i)
             for (int j = i + 1; j < first; ++j)
               for (int k = j + 1; k < first; ++k) {
@@ -79,7 +78,69 @@ TEST(ManyBeacons, BaseTriplesWithBeaconsOnALineHoldANonCollinearTripleOfEverySet
       }
     }
   }
-  EXPECT_EQ(locate_detail::base_triples(8, 2, 2), locate_detail::base_triples(8, 2));
+}
+
+// Every set of more beacons than BeaconLines::longest() holds a triple the table calls not
+// collinear, on sites near its threshold too. The table had decided a triple from each of its
+// corners, whose areas round differently: on the thin parallelogram below every triple was
+// "collinear" with no line of four, validate() took it and every stop was a wrong "empty".
+TEST(ManyBeacons, NoSetOfMoreBeaconsThanTheLongestLineIsAllCollinear) {
+  const auto check = [](const std::vector<Eigen::Vector3d>& b) {
+    const BeaconLines lines(b);
+    const int n = static_cast<int>(b.size()), l = lines.longest();
+    for (unsigned mask = 0; mask < (1u << n); ++mask) {
+      if (__builtin_popcount(mask) != l + 1) continue;
+      bool free = false;
+      for (int i = 0; i < n && !free; ++i)
+        for (int j = i + 1; j < n && !free; ++j)
+          for (int k = j + 1; k < n && !free; ++k)
+            free = ((mask >> i) & (mask >> j) & (mask >> k) & 1u) && !lines.collinear(i, j, k);
+      if (!free) return false;
+    }
+    return true;
+  };
+  const std::vector<Eigen::Vector3d> parallelogram = {
+      {-34.706913822335451, 3.6637210087880678, -0.6661305682094143},
+      {0.63806498068237261, 6.8390331540261347, 0.19184725385945756},
+      {4.7398224790679695, 7.2075256853585614, 0.29141496100947867},
+      {-30.605156323949856, 4.0322135401204946, -0.56656286105939324}};
+  EXPECT_TRUE(check(parallelogram));
+  std::mt19937_64 rng(33);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < scaled(2000); ++trial) {
+    // Up to eight beacons near a line, each off it by about the threshold's height.
+    const int n = 4 + static_cast<int>(rng() % 5);
+    const Eigen::Vector3d a(50 * u(rng), 50 * u(rng), 5 * u(rng));
+    const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), 0.1 * u(rng)).normalized();
+    const Eigen::Vector3d off = dir.cross(Eigen::Vector3d(u(rng), u(rng), u(rng))).normalized();
+    std::vector<Eigen::Vector3d> b;
+    for (int k = 0; k < n; ++k)
+      b.push_back(a + 40.0 * u(rng) * dir +
+                  std::ldexp(u(rng), -20 - static_cast<int>(rng() % 12)) * off);
+    ASSERT_TRUE(check(b)) << "trial " << trial;
+  }
+  // The parallelogram seen exactly from a sensor: refused, or the truth in a candidate.
+  Scene s;
+  s.beacons = parallelogram;
+  s.azimuth_error_arcsec = s.elevation_error_arcsec = 1.0;
+  const Eigen::Vector3d sensor(-10.0, -25.0, 1.5);
+  Stop st;
+  for (const auto& beacon : parallelogram) st.measurements.push_back(direction_of(beacon - sensor));
+  s.stops = {st};
+  bool refused = false;
+  try {
+    validate(s);
+  } catch (const InvalidInput&) {
+    refused = true;
+  }
+  if (!refused) {
+    const LocateResult r = locate(s);
+    EXPECT_NE(r.status, LocateStatus::kEmpty) << r.message;
+    bool in = false;
+    for (const Candidate& c : r.stops.at(0).candidates)
+      in = in || contains(c.enclosure.sensor_position, sensor);
+    EXPECT_TRUE(in);
+  }
 }
 
 // The pair pruning never refutes a pair some point realises: 10^5 sampled configurations, with
@@ -396,37 +457,95 @@ TEST(ManyBeacons, SitesWithBeaconsOnALineCoverTheTruthAtEveryStop) {
   }
 }
 
+// The measurements of a site in a new order at every stop: those of the line's beacons first, then
+// the spurious ones, then the others (the same order at every stop of a tracked site, whose slots
+// are the same beacons). The base triples are drawn from the first q + L + 1 measurements: the
+// one non-collinear triple among them then holds the last of those.
+SimulatedSite line_first(SimulatedSite sim, int line) {
+  for (std::size_t stop = 0; stop < sim.scene.stops.size(); ++stop) {
+    const int m = static_cast<int>(sim.scene.stops[stop].measurements.size());
+    std::vector<int> beacon_of(static_cast<std::size_t>(m), -1);
+    for (std::size_t k = 0; k < sim.matching[stop].size(); ++k)
+      if (sim.matching[stop][k] >= 0) beacon_of[sim.matching[stop][k]] = static_cast<int>(k);
+    const auto rank = [&](int j) { return beacon_of[j] < 0 ? 1 : beacon_of[j] < line ? 0 : 2; };
+    std::vector<int> order(static_cast<std::size_t>(m));
+    for (int j = 0; j < m; ++j) order[j] = j;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return rank(a) < rank(b); });
+    std::vector<int> new_index(static_cast<std::size_t>(m));
+    std::vector<Direction> measurements;
+    for (int i = 0; i < m; ++i) {
+      new_index[order[i]] = i;
+      measurements.push_back(sim.scene.stops[stop].measurements[order[i]]);
+    }
+    sim.scene.stops[stop].measurements = measurements;
+    for (int& j : sim.matching[stop])
+      if (j >= 0) j = new_index[j];
+    for (int& j : sim.spurious[stop]) j = new_index[j];
+  }
+  return sim;
+}
+
+// More measurements than q + L + 1, the line's beacons and a spurious direction first: the truth
+// at every stop, contract and bisect.
+TEST(ManyBeacons, SitesWithTheLinesBeaconsMeasuredFirstCoverTheTruth) {
+  std::mt19937_64 rng(34);
+  SiteOptions o = line_site(8, 4, 6);
+  o.spurious = 1;
+  o.stops = 2;
+  int stops = 0, covered = 0, bisect_covered = 0;
+  for (int trial = 0; trial < scaled(8); ++trial) {
+    o.tracked = trial % 2 == 0;
+    const SimulatedSite sim = line_first(simulate_site(o, &rng), o.line_beacons);
+    LocateOptions lo;
+    lo.all_stops = true;
+    const LocateResult r = locate(sim.scene, lo);
+    ASSERT_NE(r.status, LocateStatus::kIncomplete) << r.message;
+    for (int s = 0; s < static_cast<int>(r.stops.size()); ++s) {
+      ++stops;
+      covered += covers_stop(r, sim, s);
+    }
+    bisect_covered += covers_stop(locate_bisect(sim.scene, 4'000'000), sim, 0);
+  }
+  EXPECT_EQ(covered, stops);
+  EXPECT_EQ(stops, 2 * scaled(8));
+  EXPECT_EQ(bisect_covered, scaled(8));
+}
+
 // A stop whose measurements may all be of the beacons of one line is refused, naming the stop;
 // so is a site whose beacons all lie on one line.
 TEST(ManyBeacons, AStopThatMayBeAllOfALinesBeaconsIsRefused) {
+  // validate() refuses s at `where` with a message that holds `part`.
+  const auto refused = [](const Scene& s, const std::string& where, const std::string& part) {
+    try {
+      validate(s);
+      ADD_FAILURE() << "accepted: " << part;
+    } catch (const InvalidInput& e) {
+      EXPECT_EQ(e.where(), where);
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
   std::mt19937_64 rng(32);
   SimulatedSite sim = simulate_site(line_site(7, 4, 5), &rng);
   EXPECT_NO_THROW(validate(sim.scene));
   Scene s = sim.scene;
   s.stops[0].measurements.pop_back();  // 4 measurements may be the line's 4 beacons
-  try {
-    validate(s);
-    ADD_FAILURE() << "accepted";
-  } catch (const InvalidInput& e) {
-    EXPECT_EQ(e.where(), "stops[0].measurements");
-    EXPECT_NE(std::string(e.what()).find("4 measurements, of which up to q = 0 spurious, may all "
-                                         "be of beacons 0, 1, 2 and 3, which lie on one line"),
-              std::string::npos)
-        << e.what();
-    EXPECT_NE(std::string(e.what()).find("at least q + 4 + 1 = 5 measurements"), std::string::npos);
-  }
+  refused(s, "stops[0].measurements",
+          "4 measurements, of which up to q = 0 spurious, may all be of beacons 0, 1, 2 and 3, "
+          "which lie on one line: their poses are a circle about it, not a point; a stop of this "
+          "site needs at least q + 4 + 1 = 5 measurements");
   s = sim.scene;
   s.outliers = 1;  // five measurements, one of them perhaps spurious: four left
-  EXPECT_THROW(validate(s), InvalidInput);
+  refused(s, "stops[0].measurements", "at least q + 4 + 1 = 6 measurements");
   s.beacons.resize(4);  // the line alone
-  try {
-    validate(s);
-    ADD_FAILURE() << "accepted";
-  } catch (const InvalidInput& e) {
-    EXPECT_EQ(e.where(), "beacons");
-    EXPECT_NE(std::string(e.what()).find("are collinear, as are all 4 beacons"), std::string::npos)
-        << e.what();
-  }
+  refused(s, "beacons", "beacons 0, 1 and 2 are collinear, as are all 4 beacons");
+  // A line that no stop can outnumber: q + L + 1 above the 16 measurements a stop may have.
+  s = sim.scene;
+  s.beacons.clear();
+  for (int k = 0; k < 16; ++k) s.beacons.emplace_back(10.0 * k, 0.0, 1.0);
+  s.beacons.emplace_back(5.0, 50.0, 2.0);
+  refused(s, "beacons",
+          "a stop would need q + 16 + 1 = 17 measurements at every stop, more than the 16 "
+          "supported");
 }
 
 // A box limit that cuts a stop short never leaves a listed stop without the truth: stop 0 cut

@@ -61,10 +61,23 @@ if(built_align STREQUAL "32")
 else()
   set(other_align 32)
 endif()
-run(${CMAKE_COMMAND} -S ${SOURCE_DIR}/examples/consumer -B ${WORK_DIR}/build-misaligned
-    -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix}
-    -DCMAKE_CXX_FLAGS=-DEIGEN_MAX_STATIC_ALIGN_BYTES=${other_align})
-execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build-misaligned --target handoff_example
+# A translation unit that defines another alignment itself, before a setloc header.
+set(misaligned ${WORK_DIR}/misaligned)
+file(MAKE_DIRECTORY ${misaligned})
+file(WRITE ${misaligned}/CMakeLists.txt "cmake_minimum_required(VERSION 3.16)
+project(misaligned CXX)
+find_package(setloc CONFIG REQUIRED)
+add_executable(misaligned main.cpp)
+target_link_libraries(misaligned PRIVATE setloc::setloc)
+")
+file(WRITE ${misaligned}/main.cpp "#undef EIGEN_MAX_STATIC_ALIGN_BYTES
+#define EIGEN_MAX_STATIC_ALIGN_BYTES ${other_align}
+#include \"setloc/locate/locate.hpp\"
+int main() { return 0; }
+")
+run(${CMAKE_COMMAND} -S ${misaligned} -B ${misaligned}/build -G ${GENERATOR}
+    -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${misaligned}/build
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc EQUAL 0 OR NOT "${out}${err}" MATCHES "setloc was built with the EIGEN_MAX_STATIC_ALIGN_BYTES")
   message(FATAL_ERROR "a consumer with EIGEN_MAX_STATIC_ALIGN_BYTES=${other_align} against a "

@@ -78,11 +78,12 @@ class Reader {
     for (std::size_t i = 0; i < line.size(); ++i) {
       const auto c = static_cast<unsigned char>(line[i]);
       if (c == '\t') fail(i, "a tab: the words of a block are separated by blanks");
-      if (c < 0x20 || c == 0x7f) {
+      if (c < 0x20 || c >= 0x7f) {
         char code[8];
         std::snprintf(code, sizeof code, "0x%02X", c);
-        fail(i, std::string("a control character (") + code +
-                    "): a block holds printable characters and blanks");
+        fail(i, std::string(c == 0x7f || c < 0x20 ? "a control character ("
+                                                  : "a byte beyond ASCII (") +
+                    code + "): a block holds printable ASCII characters and blanks");
       }
     }
     std::size_t pos = 0;

@@ -135,7 +135,8 @@ StopCount stop_count(const json& site) {
   c.min = 3 + q;
   const bool known = beacons && beacons->is_array() && beacons->size() >= 3;
   // With L >= 3 beacons on one line, q + L + 1 (docs/cli.md, "Many beacons"); beacons the scene's
-  // checks refuse (not numbers, coincident, all on one line) leave the count to them.
+  // checks refuse (not numbers, coincident, all on one line, a line that needs more than 16
+  // measurements) leave the count to them.
   std::size_t line = 2;
   if (known && beacons->size() <= static_cast<std::size_t>(kMaxBeacons)) {
     std::vector<Eigen::Vector3d> points;
@@ -148,8 +149,10 @@ StopCount stop_count(const json& site) {
     }
     if (points.size() == beacons->size()) {
       const BeaconLines lines(points);
-      if (lines.longest() >= 3 && lines.longest() < static_cast<int>(points.size()))
-        line = static_cast<std::size_t>(lines.longest());
+      const std::size_t longest = static_cast<std::size_t>(lines.longest());
+      if (longest >= 3 && longest < points.size() &&
+          q + longest + 1 <= static_cast<std::size_t>(kMaxMeasurements))
+        line = longest;
     }
   }
   if (line >= 3) c.min = std::max(c.min, q + line + 1);

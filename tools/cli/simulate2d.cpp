@@ -156,7 +156,7 @@ std::string summary_row(const sim::StudyConfiguration& c, const Row& r,
   add(format_number(o.model.step));
   add(format_number(o.model.resolution_deg));
   add(std::to_string(o.model.seed));
-  add(o.model.method == planar::Method::kGgt ? "ggt" : "total");
+  add(planar::to_string(o.model.method));
   line.push_back('\n');
   return line;
 }
@@ -225,7 +225,7 @@ CLI::App* add_simulate2d_command(CLI::App& app, Simulate2dOptions* options) {
   cmd->add_option("--seed", options->model.seed, "Seed of the random headings")
       ->transform(whole_number(0, UINT64_MAX, "must be a whole number >= 0"));
   add_choice(cmd, "--method", &options->model.method,
-             {{"ggt", planar::Method::kGgt}, {"total", planar::Method::kTotal}},
+             {std::begin(planar::kMethodNames), std::end(planar::kMethodNames)},
              "ggt: improved Generalized Geometric Triangulation; total: ToTal");
   cmd->add_option("--side", options->model.side, "Side of the square")->transform(decimal());
   cmd->add_option("--clip-percentile", options->clip_percentile,

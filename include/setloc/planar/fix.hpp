@@ -37,6 +37,13 @@ enum class Method { kGgt, kTotal };
 inline constexpr std::pair<const char*, Method> kMethodNames[] = {{"ggt", Method::kGgt},
                                                                   {"total", Method::kTotal}};
 
+// "ggt" or "total".
+constexpr const char* to_string(Method m) {
+  for (const auto& [name, method] : kMethodNames)
+    if (method == m) return name;
+  return "unknown";
+}
+
 struct Fix {
   FixStatus status = FixStatus::kInvalid;
   double x = 0.0;  // world frame
