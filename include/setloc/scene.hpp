@@ -92,6 +92,9 @@ class BeaconLines {
   int longest() const { return static_cast<int>(longest_line_.size()); }
   // The beacons of a line with longest() of them: those collinear with its first two.
   const std::vector<int>& longest_line() const { return longest_line_; }
+  // The fewest measurements a stop with up to q spurious ones needs: three of beacons, and with
+  // L >= 3 beacons on a line more than it holds, q + L + 1 (docs/locate.md, "Beacons on a line").
+  int measurements_needed(int q) const { return longest() >= 3 ? q + longest() + 1 : q + 3; }
 
  private:
   std::size_t n_;

@@ -30,8 +30,6 @@ inline std::string candidate_limit(std::size_t n, std::size_t reported) {
   return "the limit of " + std::to_string(kMaxCandidates) + " candidates in the result was reached";
 }
 
-class Budget;
-
 // Milliseconds of the steady clock since t0, for the run's statistics.
 inline double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -154,9 +154,12 @@ void validate(const Scene& scene) {
   // three beacons, or all on one line, no pose is isolated.
   const BeaconLines lines(scene.beacons);
   const std::vector<int>& l = lines.longest_line();
-  std::string line_names;  // "0, 1, 2 and 3"
-  for (std::size_t i = 0; i < l.size(); ++i)
-    line_names += (i == 0 ? "" : i + 1 == l.size() ? " and " : ", ") + std::to_string(l[i]);
+  const auto line_names = [&l] {  // "0, 1, 2 and 3", for the messages
+    std::string names;
+    for (std::size_t i = 0; i < l.size(); ++i)
+      names += (i == 0 ? "" : i + 1 == l.size() ? " and " : ", ") + std::to_string(l[i]);
+    return names;
+  };
   if (lines.longest() == n) {
     throw InvalidInput("beacons", "beacons " + std::to_string(l[0]) + ", " + std::to_string(l[1]) +
                                       " and " + std::to_string(l[2]) +
@@ -170,13 +173,14 @@ void validate(const Scene& scene) {
                        "spurious), got " +
                            std::to_string(scene.outliers));
   }
-  if (const int line = lines.longest(); line >= 3 && scene.outliers + line + 1 > kMaxMeasurements) {
-    throw InvalidInput("beacons", "beacons " + line_names +
-                                      " lie on one line: a stop would need q + " +
-                                      std::to_string(line) +
-                                      " + 1 = " + std::to_string(scene.outliers + line + 1) +
-                                      " measurements at every stop, more than the " +
-                                      std::to_string(kMaxMeasurements) + " supported");
+  if (const int line = lines.longest();
+      line >= 3 && lines.measurements_needed(scene.outliers) > kMaxMeasurements) {
+    throw InvalidInput("beacons",
+                       "beacons " + line_names() + " lie on one line: a stop would need q + " +
+                           std::to_string(line) +
+                           " + 1 = " + std::to_string(lines.measurements_needed(scene.outliers)) +
+                           " measurements at every stop, more than the " +
+                           std::to_string(kMaxMeasurements) + " supported");
   }
   require_length(scene.range_min, "range[0]");
   require_length(scene.range_max, "range[1]");
@@ -291,15 +295,17 @@ void validate(const Scene& scene) {
     // Beacons on one line are no base (BeaconLines): a stop's measurements must leave more of
     // them matched than any line holds, else they may all be of the line's beacons, whose poses
     // form a circle about it and are not enclosed (docs/locate.md, "Many beacons").
-    if (const int line = lines.longest(); line >= 3 && m_count < scene.outliers + line + 1) {
-      throw InvalidInput(
-          where + ".measurements",
-          std::to_string(m_count) + " measurements, of which up to q = " +
-              std::to_string(scene.outliers) + " spurious, may all be of beacons " + line_names +
-              ", which lie on one line: their poses are a circle about it, not a point; a stop "
-              "of this site needs at least q + " +
-              std::to_string(line) + " + 1 = " + std::to_string(scene.outliers + line + 1) +
-              " measurements");
+    if (const int line = lines.longest();
+        line >= 3 && m_count < lines.measurements_needed(scene.outliers)) {
+      throw InvalidInput(where + ".measurements",
+                         std::to_string(m_count) +
+                             " measurements, of which up to q = " + std::to_string(scene.outliers) +
+                             " spurious, may all be of beacons " + line_names() +
+                             ", which lie on one line: their poses are a circle about it, not a "
+                             "point; a stop of this site needs at least q + " +
+                             std::to_string(line) +
+                             " + 1 = " + std::to_string(lines.measurements_needed(scene.outliers)) +
+                             " measurements");
     }
     for (int m = 0; m < m_count; ++m) {
       const std::string mw = where + ".measurements[" + std::to_string(m) + "]";

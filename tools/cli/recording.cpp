@@ -149,13 +149,15 @@ StopCount stop_count(const json& site) {
     }
     if (points.size() == beacons->size()) {
       const BeaconLines lines(points);
-      const std::size_t longest = static_cast<std::size_t>(lines.longest());
-      if (longest >= 3 && longest < points.size() &&
-          q + longest + 1 <= static_cast<std::size_t>(kMaxMeasurements))
-        line = longest;
+      const std::size_t needed =
+          static_cast<std::size_t>(lines.measurements_needed(static_cast<int>(q)));
+      if (lines.longest() >= 3 && static_cast<std::size_t>(lines.longest()) < points.size() &&
+          needed <= static_cast<std::size_t>(kMaxMeasurements)) {
+        line = static_cast<std::size_t>(lines.longest());
+        c.min = needed;
+      }
     }
   }
-  if (line >= 3) c.min = std::max(c.min, q + line + 1);
   if (known) c.max = std::max(c.min, std::min(c.max, beacons->size() + q));
   if (c.min == 3 && c.max == 3) {
     c.text = "3 (one per beacon)";
