@@ -26,6 +26,16 @@ namespace setloc::locate_detail {
 namespace {
 
 std::vector<std::array<int, 3>> greedy_base_triples(int m, int q);
+std::vector<std::array<int, 3>> line_cover_triples(int p, int q);
+
+// Every triple i < j < k of the first p measurements, in lexicographic order.
+std::vector<std::array<int, 3>> all_triples(int p) {
+  std::vector<std::array<int, 3>> all;
+  for (int i = 0; i < p; ++i)
+    for (int j = i + 1; j < p; ++j)
+      for (int k = j + 1; k < p; ++k) all.push_back({i, j, k});
+  return all;
+}
 
 using Clock = std::chrono::steady_clock;
 
@@ -33,6 +43,7 @@ using Clock = std::chrono::steady_clock;
 struct StopData {
   const Scene* scene = nullptr;
   const BeaconLines* lines = nullptr;  // of the scene's beacons: collinear triples are no base
+  bool one_line = false;               // every collinear triple on the longest line (one_line())
   int stop = 0;
   int m = 0;  // measurements
   int n = 0;  // beacons
@@ -56,6 +67,7 @@ StopData stop_data(const Scene& scene, const BeaconLines& lines, int stop,
   const Stop& st = scene.stops[stop];
   d.m = static_cast<int>(st.measurements.size());
   d.n = static_cast<int>(scene.beacons.size());
+  d.one_line = one_line(lines, d.n);
   const AngleBounds bounds = angle_bounds(scene);
   for (const Direction& dir : st.measurements) {
     d.directions.push_back(direction_box(dir, scene.angles, bounds));
@@ -334,7 +346,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                       PavingMethod method, Budget* budget, LocateStats* stats) {
   StopParts out;
   // Beacons on one line are no base: no frame, and poses seen from them alone are not isolated.
-  const auto triples = base_triples(d.m, scene.outliers, d.lines->longest());
+  const auto triples = base_triples(d.m, scene.outliers, d.lines->longest(), d.one_line);
   std::vector<std::vector<int>> extensions;
   std::size_t stored = 0;  // boxes kept, once per matching
   PairTable pairs(d, d.m);
@@ -647,30 +659,95 @@ Candidate make_candidate(const Scene& scene, const StopData& d, const std::vecto
 
 }  // namespace
 
-std::vector<std::array<int, 3>> base_triples(int m, int q, int line) {
-  if (line >= 3) {
-    const int first = std::min(m, q + line + 1);
-    std::vector<std::array<int, 3>> all;
-    for (int i = 0; i < first; ++i)
-      for (int j = i + 1; j < first; ++j)
-        for (int k = j + 1; k < first; ++k) all.push_back({i, j, k});
-    return all;
-  }
-  // Computed once per (M, q) and process: the greedy cover below takes up to a few hundred ms for
-  // M = 16.
+bool one_line(const BeaconLines& lines, int n) {
+  std::vector<char> on(static_cast<std::size_t>(n), 0);
+  for (const int k : lines.longest_line()) on[k] = 1;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k)
+        if (lines.collinear(i, j, k) && !(on[i] && on[j] && on[k])) return false;
+  return true;
+}
+
+std::vector<std::array<int, 3>> base_triples(int m, int q, int line, bool one_line) {
+  const int first = std::min(m, q + line + 1);
+  const bool cover = line >= 3 && one_line && first == q + line + 1;
+  if (line >= 3 && !cover) return all_triples(first);
+  // Computed once per family and process: the greedy covers below take up to a few hundred ms
+  // for 16 measurements.
   static std::mutex mutex;
-  static std::map<std::pair<int, int>, std::vector<std::array<int, 3>>> cache;
+  static std::map<std::array<int, 3>, std::vector<std::array<int, 3>>> cache;
+  const std::array<int, 3> key = {cover ? 1 : 0, cover ? first : m, q};
   {
     const std::lock_guard<std::mutex> lock(mutex);
-    if (const auto it = cache.find({m, q}); it != cache.end()) return it->second;
+    if (const auto it = cache.find(key); it != cache.end()) return it->second;
   }
-  std::vector<std::array<int, 3>> out = greedy_base_triples(m, q);
+  std::vector<std::array<int, 3>> out =
+      cover ? line_cover_triples(first, q) : greedy_base_triples(m, q);
   const std::lock_guard<std::mutex> lock(mutex);
-  cache.emplace(std::make_pair(m, q), out);
+  cache.emplace(key, out);
   return out;
 }
 
 namespace {
+
+std::vector<std::array<int, 3>> line_cover_triples(int p, int q) {
+  // The pairs (t, Q) to cover: a measurement t and q others Q (a mask), covered by a triple that
+  // holds t and none of Q. Lazy greedy set cover (a triple's gain only falls as pairs are
+  // covered): the triple of the largest gain, ties to the lowest index (lexicographic order).
+  std::vector<unsigned> qsets;
+  for (unsigned mask = 0; mask < (1u << p); ++mask)
+    if (__builtin_popcount(mask) == q) qsets.push_back(mask);
+  const std::vector<std::array<int, 3>> all = all_triples(p);
+  std::vector<char> covered(static_cast<std::size_t>(p) << p, 0);  // [t][Q]
+  const auto bits_of = [](const std::array<int, 3>& t) {
+    return (1u << t[0]) | (1u << t[1]) | (1u << t[2]);
+  };
+  const auto gain = [&](const std::array<int, 3>& t, bool take) {
+    const unsigned bits = bits_of(t);
+    std::size_t g = 0;
+    for (const unsigned mask : qsets) {
+      if (mask & bits) continue;
+      for (const int u : t) {
+        char& c = covered[(static_cast<std::size_t>(u) << p) | mask];
+        if (!c) {
+          ++g;
+          if (take) c = 1;
+        }
+      }
+    }
+    return g;
+  };
+  std::size_t left = 0;
+  for (int t = 0; t < p; ++t)
+    for (const unsigned mask : qsets)
+      if (!(mask >> t & 1u)) ++left;
+  // A max-heap of (gain when last computed, -index): the top, its gain recomputed, is taken when
+  // it still heads the heap.
+  std::vector<std::pair<std::size_t, int>> heap;
+  for (int t = 0; t < static_cast<int>(all.size()); ++t) heap.push_back({gain(all[t], false), -t});
+  std::make_heap(heap.begin(), heap.end());
+  std::vector<std::array<int, 3>> out;
+  while (left > 0 && !heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end());
+    auto [stored, minus_t] = heap.back();
+    heap.pop_back();
+    const std::size_t now = gain(all[-minus_t], false);
+    if (now == 0) continue;
+    if (now < stored && !heap.empty() && std::make_pair(now, minus_t) < heap.front()) {
+      heap.push_back({now, minus_t});
+      std::push_heap(heap.begin(), heap.end());
+      continue;
+    }
+    left -= gain(all[-minus_t], true);
+    out.push_back(all[-minus_t]);
+  }
+  // Every triple covers every pair when p >= q + 3 (the callers' p = q + L + 1, L >= 3), so
+  // nothing is left; were anything left, every triple would be the family.
+  if (left > 0) return all;
+  std::sort(out.begin(), out.end());
+  return out;
+}
 
 std::vector<std::array<int, 3>> greedy_base_triples(int m, int q) {
   // A family holds a triple of every set that leaves out at most q measurements exactly when no
@@ -681,10 +758,7 @@ std::vector<std::array<int, 3>> greedy_base_triples(int m, int q) {
   std::vector<unsigned> qsets;
   for (unsigned mask = 0; mask < (1u << m); ++mask)
     if (__builtin_popcount(mask) == q) qsets.push_back(mask);
-  std::vector<std::array<int, 3>> all;
-  for (int i = 0; i < m; ++i)
-    for (int j = i + 1; j < m; ++j)
-      for (int k = j + 1; k < m; ++k) all.push_back({i, j, k});
+  const std::vector<std::array<int, 3>> all = all_triples(m);
   std::vector<char> covered(qsets.size(), 0);
   std::size_t left = qsets.size();
   std::vector<std::array<int, 3>> out;

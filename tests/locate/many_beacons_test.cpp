@@ -80,6 +80,134 @@ TEST(ManyBeacons, BaseTriplesWithBeaconsOnALineHoldANonCollinearTripleOfEverySet
   }
 }
 
+// Whether every way the first p measurements may be seen on the site — each of a distinct beacon or
+// unmatched, at most q unmatched — leaves a triple of `triples` whose three measurements are
+// matched to beacons the table does not call collinear. Counts the ways checked in *ways.
+bool every_matching_keeps_a_base(const BeaconLines& lines, int n, int p, int q,
+                                 const std::vector<std::array<int, 3>>& triples, long* ways) {
+  std::vector<int> beacon(static_cast<std::size_t>(p), -1);
+  std::vector<char> used(static_cast<std::size_t>(n), 0);
+  const auto based = [&] {
+    for (const auto& t : triples) {
+      const int a = beacon[t[0]], b = beacon[t[1]], c = beacon[t[2]];
+      if (a >= 0 && b >= 0 && c >= 0 && !lines.collinear(a, b, c)) return true;
+    }
+    return false;
+  };
+  const auto assign = [&](auto&& self, int i, int unmatched) -> bool {
+    if (i == p) {
+      ++*ways;
+      return based();
+    }
+    if (unmatched < q) {
+      beacon[i] = -1;
+      if (!self(self, i + 1, unmatched + 1)) return false;
+    }
+    for (int k = 0; k < n; ++k) {
+      if (used[k]) continue;
+      used[k] = 1;
+      beacon[i] = k;
+      const bool ok = self(self, i + 1, unmatched);
+      used[k] = 0;
+      if (!ok) return false;
+    }
+    return true;
+  };
+  return assign(assign, 0, 0);
+}
+
+// Beacons a + s dir (s in `along`) and the others at `off`.
+std::vector<Eigen::Vector3d> on_a_line(const Eigen::Vector3d& a, const Eigen::Vector3d& dir,
+                                       const std::vector<double>& along,
+                                       const std::vector<Eigen::Vector3d>& off) {
+  std::vector<Eigen::Vector3d> b;
+  for (const double s : along) b.push_back(a + s * dir);
+  b.insert(b.end(), off.begin(), off.end());
+  return b;
+}
+
+// On a site whose collinear triples all lie on its longest line (one road of prisms), the smaller
+// family holds a base in every matching of the first q + L + 1 measurements, checked against
+// every matching; so does every triple of those on a site with a second line, and there the
+// smaller family does not (a shared measurement of two of its triples seen as the beacon the two
+// lines share).
+TEST(ManyBeacons, BaseTriplesOfASiteWithOneLineHoldABaseInEveryMatching) {
+  std::mt19937_64 rng(35);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  long ways = 0;
+  int one_line_sites = 0;
+  for (int trial = 0; trial < scaled(60); ++trial) {
+    const int line = 3 + static_cast<int>(rng() % 3);
+    const int q = static_cast<int>(rng() % 3);
+    const int n = line + 1 + static_cast<int>(rng() % 3);
+    const int p = q + line + 1;
+    if (p > n + q) continue;  // more measurements than beacons and spurious ones
+    const Eigen::Vector3d a(30 * u(rng), 30 * u(rng), 3 * u(rng));
+    const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), 0.2 * u(rng)).normalized();
+    std::vector<double> along;
+    for (int k = 0; k < line; ++k) along.push_back(10.0 * k + 5.0 * u(rng) + 1.0);
+    std::vector<Eigen::Vector3d> off;
+    for (int k = line; k < n; ++k) off.emplace_back(50 * u(rng), 50 * u(rng), 5 + 5 * u(rng));
+    const auto b = on_a_line(a, dir, along, off);
+    const BeaconLines lines(b);
+    ASSERT_EQ(lines.longest(), line) << "trial " << trial;
+    const bool one = locate_detail::one_line(lines, n);
+    one_line_sites += one;
+    const auto triples = locate_detail::base_triples(p, q, line, one);
+    if (one) {
+      EXPECT_LT(triples.size(), static_cast<std::size_t>(p * (p - 1) * (p - 2) / 6));
+    }
+    ASSERT_TRUE(every_matching_keeps_a_base(lines, n, p, q, triples, &ways))
+        << "trial " << trial << " L " << line << " q " << q << " N " << n;
+  }
+  EXPECT_GE(one_line_sites, scaled(60) * 9 / 10);
+  EXPECT_GT(ways, 100000);
+  // The families named: two triples for M 5 (L 4, q 0) instead of 10, five for M 6 (q 1)
+  // instead of 20.
+  EXPECT_EQ(locate_detail::base_triples(5, 0, 4, true).size(), 2u);
+  EXPECT_LE(locate_detail::base_triples(6, 1, 4, true).size(), 5u);
+
+  // Two lines of three through beacon 0 and a line of four (L 4): not one line, every triple.
+  const Eigen::Vector3d x(1, 0, 0), y(0, 1, 0), c(40, 40, 5), w(1, 0, 3);
+  const std::vector<Eigen::Vector3d> two_lines = {
+      Eigen::Vector3d::Zero(), 10 * x, 25 * x, 10 * y, 22 * y, c, c + 3 * w, c + 7 * w, c + 11 * w};
+  const BeaconLines lines(two_lines);
+  ASSERT_EQ(lines.longest(), 4);
+  ASSERT_FALSE(locate_detail::one_line(lines, 9));
+  for (int q = 0; q <= 1; ++q) {
+    const int p = q + 5;
+    EXPECT_TRUE(every_matching_keeps_a_base(lines, 9, p, q,
+                                            locate_detail::base_triples(p, q, 4, false), &ways));
+    EXPECT_FALSE(every_matching_keeps_a_base(lines, 9, p, q,
+                                             locate_detail::base_triples(p, q, 4, true), &ways));
+  }
+}
+
+// The one-line family for every P <= 16 and q the contract allows: for every measurement t of
+// the first P and every q others, a triple holds t and none of them.
+TEST(ManyBeacons, TheOneLineFamilyHoldsEveryMeasurementWithoutAnyQOthers) {
+  for (int p = 4; p <= 16; ++p) {
+    for (int q = 0; q + 4 <= p; ++q) {
+      const int line = p - q - 1;
+      const auto triples = locate_detail::base_triples(p, q, line, true);
+      ASSERT_FALSE(triples.empty());
+      EXPECT_LE(triples.size(), static_cast<std::size_t>(p * (p - 1) * (p - 2) / 6));
+      for (unsigned mask = 0; mask < (1u << p); ++mask) {
+        if (__builtin_popcount(mask) != q) continue;
+        for (int t = 0; t < p; ++t) {
+          if (mask >> t & 1u) continue;
+          bool held = false;
+          for (const auto& tr : triples) {
+            const unsigned bits = (1u << tr[0]) | (1u << tr[1]) | (1u << tr[2]);
+            held = held || ((bits >> t & 1u) && (bits & mask) == 0);
+          }
+          ASSERT_TRUE(held) << "P " << p << " q " << q << " t " << t << " others " << mask;
+        }
+      }
+    }
+  }
+}
+
 // Every set of more beacons than BeaconLines::longest() holds a triple the table calls not
 // collinear, on sites near its threshold too. The table had decided a triple from each of its
 // corners, whose areas round differently: on the thin parallelogram below every triple was
