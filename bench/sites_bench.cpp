@@ -5,7 +5,8 @@
 //   N 3, M 3, q 0 through locate() (the three-beacon engine) beside the many-beacon path;
 //   and, for N 8, the box evaluations of enumerating every assignment of three measurements to
 //   three beacons with the three-beacon engine, on the same sites;
-//   N 8 of which 4 on a line (prisms along a road), M 5, q 0, and M 6 of which 1 spurious, q 1.
+//   N 8 of which 4 on a line (prisms along a road), M 5, q 0, and M 6 of which 1 spurious, q 1;
+//   N 10 of which 4 + 4 on two parallel lines (both sides of a road), the same M and q.
 //
 //   build/bench/bench_sites [--sites N] [--seed S] [--only 8|20|3|line]
 #include <algorithm>
@@ -47,13 +48,15 @@ bool covers(const LocateResult& r, const SimulatedSite& sim) {
   return false;
 }
 
-// line: the first `line` beacons on one line (SiteOptions::line_beacons), 0 for none.
+// line: the first `line` beacons on one line (SiteOptions::line_beacons), 0 for none; second: the
+// next `second` on a line beside it (SiteOptions::second_line_beacons).
 std::vector<SimulatedSite> sites(int n_beacons, int measured, int spurious, int count,
-                                 std::uint64_t seed, int line = 0) {
+                                 std::uint64_t seed, int line = 0, int second = 0) {
   std::mt19937_64 rng(seed);
   SiteOptions o;
   o.beacons = n_beacons;
   o.line_beacons = line;
+  o.second_line_beacons = second;
   o.measured = measured;
   o.spurious = spurious;
   o.outliers = spurious;
@@ -182,9 +185,12 @@ int main(int argc, char** argv) {
     print("N 20, M 8 (2 spurious), q 2", run(sites(20, 6, 2, count, seed + 1), lo));
   }
   if (only.empty() || only == "line") {
-    // A line of beacons is no base: every triple of the first q + 4 + 1 measurements is one.
+    // A line of beacons is no base: bases are triples of the first q + 4 + 1 measurements.
     print("N 8 (4 on a line), M 5, q 0", run(sites(8, 5, 0, count, seed + 3, 4), lo));
     print("N 8 (4 on a line), M 6 (1 spurious), q 1", run(sites(8, 5, 1, count, seed + 4, 4), lo));
+    print("N 10 (4 + 4 on two lines), M 5, q 0", run(sites(10, 5, 0, count, seed + 5, 4, 4), lo));
+    print("N 10 (4 + 4 on two lines), M 6 (1 spurious), q 1",
+          run(sites(10, 5, 1, count, seed + 6, 4, 4), lo));
   }
   if (only.empty() || only == "3") {
     // The same three-beacon sites through locate() and through the many-beacon path, which

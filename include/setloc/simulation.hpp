@@ -100,6 +100,9 @@ struct SiteOptions {
   // When >= 3: the first line_beacons beacons stand on one straight line at one height, 8-20 m
   // apart (prisms along a road); the others as above, none on that line.
   int line_beacons = 0;
+  // When >= 3 (and line_beacons >= 3): the next second_line_beacons beacons stand on a line
+  // parallel to the first, 6-15 m beside it at another height (both sides of a road).
+  int second_line_beacons = 0;
 };
 
 struct SimulatedSite {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <mutex>
 #include <new>
@@ -26,7 +27,7 @@ namespace setloc::locate_detail {
 namespace {
 
 std::vector<std::array<int, 3>> greedy_base_triples(int m, int q);
-std::vector<std::array<int, 3>> line_cover_triples(int p, int q);
+std::vector<std::array<int, 3>> connected_triples(int p, int q);
 
 // Every triple i < j < k of the first p measurements, in lexicographic order.
 std::vector<std::array<int, 3>> all_triples(int p) {
@@ -43,7 +44,7 @@ using Clock = std::chrono::steady_clock;
 struct StopData {
   const Scene* scene = nullptr;
   const BeaconLines* lines = nullptr;  // of the scene's beacons: collinear triples are no base
-  bool one_line = false;               // every collinear triple on the longest line (one_line())
+  bool lines_apart = false;            // no beacon on two lines (lines_apart())
   int stop = 0;
   int m = 0;  // measurements
   int n = 0;  // beacons
@@ -67,7 +68,7 @@ StopData stop_data(const Scene& scene, const BeaconLines& lines, int stop,
   const Stop& st = scene.stops[stop];
   d.m = static_cast<int>(st.measurements.size());
   d.n = static_cast<int>(scene.beacons.size());
-  d.one_line = one_line(lines, d.n);
+  d.lines_apart = lines_apart(lines, d.n);
   const AngleBounds bounds = angle_bounds(scene);
   for (const Direction& dir : st.measurements) {
     d.directions.push_back(direction_box(dir, scene.angles, bounds));
@@ -346,7 +347,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                       PavingMethod method, Budget* budget, LocateStats* stats) {
   StopParts out;
   // Beacons on one line are no base: no frame, and poses seen from them alone are not isolated.
-  const auto triples = base_triples(d.m, scene.outliers, d.lines->longest(), d.one_line);
+  const auto triples = base_triples(d.m, scene.outliers, d.lines->longest(), d.lines_apart);
   std::vector<std::vector<int>> extensions;
   std::size_t stored = 0;  // boxes kept, once per matching
   PairTable pairs(d, d.m);
@@ -659,31 +660,44 @@ Candidate make_candidate(const Scene& scene, const StopData& d, const std::vecto
 
 }  // namespace
 
-bool one_line(const BeaconLines& lines, int n) {
-  std::vector<char> on(static_cast<std::size_t>(n), 0);
-  for (const int k : lines.longest_line()) on[k] = 1;
+bool lines_apart(const BeaconLines& lines, int n) {
+  // Beacons joined by a collinear triple, transitively; then each group's every triple collinear.
+  std::vector<int> root(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) root[i] = i;
+  const auto find = [&](int i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  const auto join = [&](int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) root[std::max(a, b)] = std::min(a, b);
+  };
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
       for (int k = j + 1; k < n; ++k)
-        if (lines.collinear(i, j, k) && !(on[i] && on[j] && on[k])) return false;
+        if (lines.collinear(i, j, k)) join(i, j), join(i, k);
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k)
+        if (find(i) == find(j) && find(j) == find(k) && !lines.collinear(i, j, k)) return false;
   return true;
 }
 
-std::vector<std::array<int, 3>> base_triples(int m, int q, int line, bool one_line) {
+std::vector<std::array<int, 3>> base_triples(int m, int q, int line, bool lines_apart) {
   const int first = std::min(m, q + line + 1);
-  const bool cover = line >= 3 && one_line && first == q + line + 1;
-  if (line >= 3 && !cover) return all_triples(first);
+  const bool connected = line >= 3 && lines_apart && first == q + line + 1;
+  if (line >= 3 && !connected) return all_triples(first);
   // Computed once per family and process: the greedy covers below take up to a few hundred ms
   // for 16 measurements.
   static std::mutex mutex;
   static std::map<std::array<int, 3>, std::vector<std::array<int, 3>>> cache;
-  const std::array<int, 3> key = {cover ? 1 : 0, cover ? first : m, q};
+  const std::array<int, 3> key = {connected ? 1 : 0, connected ? first : m, q};
   {
     const std::lock_guard<std::mutex> lock(mutex);
     if (const auto it = cache.find(key); it != cache.end()) return it->second;
   }
   std::vector<std::array<int, 3>> out =
-      cover ? line_cover_triples(first, q) : greedy_base_triples(m, q);
+      connected ? connected_triples(first, q) : greedy_base_triples(m, q);
   const std::lock_guard<std::mutex> lock(mutex);
   cache.emplace(key, out);
   return out;
@@ -691,37 +705,41 @@ std::vector<std::array<int, 3>> base_triples(int m, int q, int line, bool one_li
 
 namespace {
 
-std::vector<std::array<int, 3>> line_cover_triples(int p, int q) {
-  // The pairs (t, Q) to cover: a measurement t and q others Q (a mask), covered by a triple that
-  // holds t and none of Q. Lazy greedy set cover (a triple's gain only falls as pairs are
-  // covered): the triple of the largest gain, ties to the lowest index (lexicographic order).
+std::vector<std::array<int, 3>> connected_triples(int p, int q) {
+  // For each set S of p - q measurements (its complement a q-set), a union-find over S joined by
+  // the family's triples within S; the family is done when each S is one group. A triple within
+  // S joins as many groups as its members' distinct roots less one; that only falls as the family
+  // grows, so the greedy is lazy: the triple of the largest gain, ties to the lowest index.
   std::vector<unsigned> qsets;
   for (unsigned mask = 0; mask < (1u << p); ++mask)
     if (__builtin_popcount(mask) == q) qsets.push_back(mask);
   const std::vector<std::array<int, 3>> all = all_triples(p);
-  std::vector<char> covered(static_cast<std::size_t>(p) << p, 0);  // [t][Q]
-  const auto bits_of = [](const std::array<int, 3>& t) {
-    return (1u << t[0]) | (1u << t[1]) | (1u << t[2]);
+  std::vector<std::uint8_t> root(qsets.size() * static_cast<std::size_t>(p));  // [S][t]
+  for (std::size_t s = 0; s < qsets.size(); ++s)
+    for (int t = 0; t < p; ++t) root[s * p + t] = static_cast<std::uint8_t>(t);
+  const auto find = [&](std::size_t s, int t) {
+    std::uint8_t* r = &root[s * p];
+    while (r[t] != t) t = r[t] = r[r[t]];
+    return t;
   };
-  const auto gain = [&](const std::array<int, 3>& t, bool take) {
-    const unsigned bits = bits_of(t);
+  // Groups to join in all: each S starts with p - q of them.
+  std::size_t left = qsets.size() * static_cast<std::size_t>(p - q - 1);
+  const auto gain = [&](const std::array<int, 3>& tr, bool take) {
+    const unsigned bits = (1u << tr[0]) | (1u << tr[1]) | (1u << tr[2]);
     std::size_t g = 0;
-    for (const unsigned mask : qsets) {
-      if (mask & bits) continue;
-      for (const int u : t) {
-        char& c = covered[(static_cast<std::size_t>(u) << p) | mask];
-        if (!c) {
-          ++g;
-          if (take) c = 1;
-        }
+    for (std::size_t s = 0; s < qsets.size(); ++s) {
+      if (qsets[s] & bits) continue;
+      int a = find(s, tr[0]), b = find(s, tr[1]), c = find(s, tr[2]);
+      const int roots = 1 + (b != a) + (c != a && c != b);
+      g += static_cast<std::size_t>(roots - 1);
+      if (take && roots > 1) {
+        std::uint8_t* r = &root[s * p];
+        const int low = std::min(a, std::min(b, c));
+        r[a] = r[b] = r[c] = static_cast<std::uint8_t>(low);
       }
     }
     return g;
   };
-  std::size_t left = 0;
-  for (int t = 0; t < p; ++t)
-    for (const unsigned mask : qsets)
-      if (!(mask >> t & 1u)) ++left;
   // A max-heap of (gain when last computed, -index): the top, its gain recomputed, is taken when
   // it still heads the heap.
   std::vector<std::pair<std::size_t, int>> heap;
@@ -730,7 +748,7 @@ std::vector<std::array<int, 3>> line_cover_triples(int p, int q) {
   std::vector<std::array<int, 3>> out;
   while (left > 0 && !heap.empty()) {
     std::pop_heap(heap.begin(), heap.end());
-    auto [stored, minus_t] = heap.back();
+    const auto [stored, minus_t] = heap.back();
     heap.pop_back();
     const std::size_t now = gain(all[-minus_t], false);
     if (now == 0) continue;
@@ -742,8 +760,8 @@ std::vector<std::array<int, 3>> line_cover_triples(int p, int q) {
     left -= gain(all[-minus_t], true);
     out.push_back(all[-minus_t]);
   }
-  // Every triple covers every pair when p >= q + 3 (the callers' p = q + L + 1, L >= 3), so
-  // nothing is left; were anything left, every triple would be the family.
+  // Every triple joins every S when p - q >= 3 (the callers' p - q = L + 1 >= 4), so nothing is
+  // left; were anything left, every triple would be the family.
   if (left > 0) return all;
   std::sort(out.begin(), out.end());
   return out;

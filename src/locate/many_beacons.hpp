@@ -23,18 +23,20 @@ namespace setloc::locate_detail {
 // When up to `line` >= 3 beacons lie on one line (BeaconLines::longest()), which no base takes, a
 // base must be a triple of matched measurements whose beacons are not all on a line: then triples
 // of the first P = q + line + 1 measurements (M >= P, as validate() requires). A set missing at
-// most q of those keeps line + 1 of them, matched to distinct beacons, more than any line holds.
-// - In general (`one_line` false): every triple of the P; three of the line + 1 are not collinear.
-// - When every collinear triple lies on the one longest line (`one_line`, see one_line()): fewer,
-//   a greedy cover in which for every measurement t and every q others some triple holds t and
-//   none of the q. One of the line + 1 matched measurements, t, is of a beacon off the line; the q
-//   unmatched ones (padded to q) leave a triple of matched measurements with t, and a triple with
-//   a beacon off the line is not collinear.
-std::vector<std::array<int, 3>> base_triples(int m, int q, int line = 2, bool one_line = false);
+// most q of those keeps a set S of line + 1 of them, matched to distinct beacons, more than any
+// line holds.
+// - In general (`lines_apart` false): every triple of the P; three of S are not collinear.
+// - When no beacon lies on two lines (`lines_apart`, see lines_apart()): fewer, a greedy family
+//   whose triples within each set S of P - q of the P join all of S (connected through shared
+//   measurements). Were every such triple of collinear beacons, two of them sharing a
+//   measurement would lie on the one line through its beacon, so all of S would lie on one
+//   line: more beacons than it holds.
+std::vector<std::array<int, 3>> base_triples(int m, int q, int line = 2, bool lines_apart = false);
 
-// Whether every triple the table calls collinear lies within BeaconLines::longest_line() (n: the
-// number of beacons).
-bool one_line(const BeaconLines& lines, int n);
+// Whether the lines of the site share no beacon: the beacons joined by the table's collinear
+// triples (transitively) fall in groups whose every triple the table calls collinear (n: the
+// number of beacons). One line, or parallel lines, for example.
+bool lines_apart(const BeaconLines& lines, int n);
 
 // The scene of one base: beacons k[0], k[1], k[2] and, at stop `stop` only, measurements
 // t[0], t[1], t[2] (as measurements 0, 1, 2), every error and convention of `scene`.

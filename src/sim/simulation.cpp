@@ -233,9 +233,20 @@ SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
       const Eigen::Vector3d along(std::cos(heading), std::sin(heading), 0.0);
       Eigen::Vector3d b(o.site_size * u(*rng), o.site_size * u(*rng),
                         o.beacon_max_height * u(*rng));
+      const Eigen::Vector3d start = b;
       for (int k = 0; k < o.line_beacons && k < o.beacons; ++k) {
         s.beacons.push_back(b);
         b += (8.0 + 12.0 * u(*rng)) * along;
+      }
+      if (o.second_line_beacons >= 3) {
+        const Eigen::Vector3d beside(-along.y(), along.x(), 0.0);
+        Eigen::Vector3d c = start + (6.0 + 9.0 * u(*rng)) * beside + 10.0 * u(*rng) * along;
+        c.z() = o.beacon_max_height * u(*rng);
+        for (int k = 0; k < o.second_line_beacons && static_cast<int>(s.beacons.size()) < o.beacons;
+             ++k) {
+          s.beacons.push_back(c);
+          c += (8.0 + 12.0 * u(*rng)) * along;
+        }
       }
     }
     for (int beacon_draws = 0; static_cast<int>(s.beacons.size()) < o.beacons;) {

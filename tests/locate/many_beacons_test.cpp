@@ -126,54 +126,61 @@ std::vector<Eigen::Vector3d> on_a_line(const Eigen::Vector3d& a, const Eigen::Ve
   return b;
 }
 
-// On a site whose collinear triples all lie on its longest line (one road of prisms), the smaller
+// On a site whose lines share no beacon (one road of prisms, or both sides of a road), the smaller
 // family holds a base in every matching of the first q + L + 1 measurements, checked against
-// every matching; so does every triple of those on a site with a second line, and there the
-// smaller family does not (a shared measurement of two of its triples seen as the beacon the two
-// lines share).
-TEST(ManyBeacons, BaseTriplesOfASiteWithOneLineHoldABaseInEveryMatching) {
+// every matching; so does every triple of those on a site with two lines through one beacon, and
+// there the smaller family does not (a measurement two of its triples share, seen as the beacon
+// the lines share).
+TEST(ManyBeacons, BaseTriplesOfASiteWithLinesApartHoldABaseInEveryMatching) {
   std::mt19937_64 rng(35);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   long ways = 0;
-  int one_line_sites = 0;
-  for (int trial = 0; trial < scaled(60); ++trial) {
+  int apart_sites = 0, two_line_sites = 0;
+  for (int trial = 0; trial < scaled(80); ++trial) {
     const int line = 3 + static_cast<int>(rng() % 3);
     const int q = static_cast<int>(rng() % 3);
-    const int n = line + 1 + static_cast<int>(rng() % 3);
+    // Half the sites have a second line of 3 to `line` beacons, parallel to the first.
+    const int second = trial % 2 ? 3 + static_cast<int>(rng() % (line - 2)) : 0;
+    const int n = line + second + 1 + static_cast<int>(rng() % 2);
     const int p = q + line + 1;
-    if (p > n + q) continue;  // more measurements than beacons and spurious ones
     const Eigen::Vector3d a(30 * u(rng), 30 * u(rng), 3 * u(rng));
     const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), 0.2 * u(rng)).normalized();
+    const Eigen::Vector3d across = dir.cross(Eigen::Vector3d(0, 0, 1)).normalized();
     std::vector<double> along;
     for (int k = 0; k < line; ++k) along.push_back(10.0 * k + 5.0 * u(rng) + 1.0);
     std::vector<Eigen::Vector3d> off;
-    for (int k = line; k < n; ++k) off.emplace_back(50 * u(rng), 50 * u(rng), 5 + 5 * u(rng));
+    for (int k = 0; k < second; ++k)
+      off.push_back(a + 12.0 * across + (10.0 * k + 5.0 * u(rng) + 1.0) * dir);
+    for (int k = line + second; k < n; ++k)
+      off.emplace_back(50 * u(rng), 50 * u(rng), 5 + 5 * u(rng));
     const auto b = on_a_line(a, dir, along, off);
     const BeaconLines lines(b);
     ASSERT_EQ(lines.longest(), line) << "trial " << trial;
-    const bool one = locate_detail::one_line(lines, n);
-    one_line_sites += one;
-    const auto triples = locate_detail::base_triples(p, q, line, one);
-    if (one) {
+    const bool apart = locate_detail::lines_apart(lines, n);
+    apart_sites += apart;
+    two_line_sites += apart && second > 0;
+    const auto triples = locate_detail::base_triples(p, q, line, apart);
+    if (apart) {
       EXPECT_LT(triples.size(), static_cast<std::size_t>(p * (p - 1) * (p - 2) / 6));
     }
     ASSERT_TRUE(every_matching_keeps_a_base(lines, n, p, q, triples, &ways))
-        << "trial " << trial << " L " << line << " q " << q << " N " << n;
+        << "trial " << trial << " L " << line << " second " << second << " q " << q << " N " << n;
   }
-  EXPECT_GE(one_line_sites, scaled(60) * 9 / 10);
+  EXPECT_GE(apart_sites, scaled(80) * 9 / 10);
+  EXPECT_GE(two_line_sites, scaled(80) * 4 / 10);
   EXPECT_GT(ways, 100000);
-  // The families named: two triples for M 5 (L 4, q 0) instead of 10, five for M 6 (q 1)
+  // The families named: two triples for M 5 (L 4, q 0) instead of 10, four for M 6 (q 1)
   // instead of 20.
   EXPECT_EQ(locate_detail::base_triples(5, 0, 4, true).size(), 2u);
-  EXPECT_LE(locate_detail::base_triples(6, 1, 4, true).size(), 5u);
+  EXPECT_EQ(locate_detail::base_triples(6, 1, 4, true).size(), 4u);
 
-  // Two lines of three through beacon 0 and a line of four (L 4): not one line, every triple.
+  // Two lines of three through beacon 0 and a line of four (L 4): not apart, every triple.
   const Eigen::Vector3d x(1, 0, 0), y(0, 1, 0), c(40, 40, 5), w(1, 0, 3);
   const std::vector<Eigen::Vector3d> two_lines = {
       Eigen::Vector3d::Zero(), 10 * x, 25 * x, 10 * y, 22 * y, c, c + 3 * w, c + 7 * w, c + 11 * w};
   const BeaconLines lines(two_lines);
   ASSERT_EQ(lines.longest(), 4);
-  ASSERT_FALSE(locate_detail::one_line(lines, 9));
+  ASSERT_FALSE(locate_detail::lines_apart(lines, 9));
   for (int q = 0; q <= 1; ++q) {
     const int p = q + 5;
     EXPECT_TRUE(every_matching_keeps_a_base(lines, 9, p, q,
@@ -183,9 +190,9 @@ TEST(ManyBeacons, BaseTriplesOfASiteWithOneLineHoldABaseInEveryMatching) {
   }
 }
 
-// The one-line family for every P <= 16 and q the contract allows: for every measurement t of
-// the first P and every q others, a triple holds t and none of them.
-TEST(ManyBeacons, TheOneLineFamilyHoldsEveryMeasurementWithoutAnyQOthers) {
+// The family for lines apart, for every P <= 16 and q the contract allows: within every set of
+// P - q of the first P measurements, its triples there join the whole set.
+TEST(ManyBeacons, TheLinesApartFamilyJoinsEverySetOfPMinusQMeasurements) {
   for (int p = 4; p <= 16; ++p) {
     for (int q = 0; q + 4 <= p; ++q) {
       const int line = p - q - 1;
@@ -194,15 +201,18 @@ TEST(ManyBeacons, TheOneLineFamilyHoldsEveryMeasurementWithoutAnyQOthers) {
       EXPECT_LE(triples.size(), static_cast<std::size_t>(p * (p - 1) * (p - 2) / 6));
       for (unsigned mask = 0; mask < (1u << p); ++mask) {
         if (__builtin_popcount(mask) != q) continue;
-        for (int t = 0; t < p; ++t) {
-          if (mask >> t & 1u) continue;
-          bool held = false;
-          for (const auto& tr : triples) {
-            const unsigned bits = (1u << tr[0]) | (1u << tr[1]) | (1u << tr[2]);
-            held = held || ((bits >> t & 1u) && (bits & mask) == 0);
+        // Grow the group of the first member of the set through the triples within the set.
+        const unsigned set = ~mask & ((1u << p) - 1u);
+        unsigned group = set & (~set + 1u);
+        for (bool grew = true; grew;) {
+          grew = false;
+          for (const auto& t : triples) {
+            const unsigned bits = (1u << t[0]) | (1u << t[1]) | (1u << t[2]);
+            if ((bits & set) == bits && (bits & group) && (bits & ~group))
+              group |= bits, grew = true;
           }
-          ASSERT_TRUE(held) << "P " << p << " q " << q << " t " << t << " others " << mask;
         }
+        ASSERT_EQ(group, set) << "P " << p << " q " << q << " left out " << mask;
       }
     }
   }
@@ -549,6 +559,17 @@ SiteOptions line_site(int beacons, int line, int measured) {
   return o;
 }
 
+// `count` sites of `o` run at every stop: the truth covered, no wrong unique, every candidate
+// bounded; stops and unique results added to *all.
+void run_covered(const SiteOptions& o, int count, std::uint64_t seed, SiteRun* all, int trial) {
+  const SiteRun r = run_sites(o, count, seed, false);
+  EXPECT_EQ(r.covered, r.stops) << "trial " << trial;
+  EXPECT_EQ(r.wrong_unique, 0) << "trial " << trial;
+  EXPECT_EQ(r.unbounded, 0) << "trial " << trial;
+  all->stops += r.stops;
+  all->unique += r.unique;
+}
+
 // Prisms along a road: three to five beacons on one line (no base), the others off it, and more
 // measurements than the line holds beacons. The truth at every stop, as on any site, and bisect
 // (the natural inclusion function) finds it too at stop 0.
@@ -563,12 +584,7 @@ TEST(ManyBeacons, SitesWithBeaconsOnALineCoverTheTruthAtEveryStop) {
     o.measured = o.line_beacons + 1;
     o.spurious = static_cast<int>(rng() % 2);
     o.tracked = rng() & 1;
-    const SiteRun r = run_sites(o, 5, rng(), false);
-    EXPECT_EQ(r.covered, r.stops) << "trial " << trial;
-    EXPECT_EQ(r.wrong_unique, 0) << "trial " << trial;
-    EXPECT_EQ(r.unbounded, 0) << "trial " << trial;
-    all.stops += r.stops;
-    all.unique += r.unique;
+    run_covered(o, 5, rng(), &all, trial);
   }
   EXPECT_GE(all.stops, scaled(6) * 5 * 2);
   EXPECT_GT(all.unique, 0);
@@ -582,6 +598,49 @@ TEST(ManyBeacons, SitesWithBeaconsOnALineCoverTheTruthAtEveryStop) {
       EXPECT_FALSE(BeaconLines(sim.scene.beacons)
                        .collinear(c.base_beacons[0], c.base_beacons[1], c.base_beacons[2]));
     }
+  }
+}
+
+// Prisms on both sides of a road: two parallel lines of three to five beacons, whose lines share
+// no beacon (the smaller family of bases), the others off both. The truth at every stop.
+TEST(ManyBeacons, SitesWithTwoParallelLinesCoverTheTruthAtEveryStop) {
+  std::mt19937_64 rng(36);
+  SiteRun all;
+  int apart = 0;
+  for (int trial = 0; trial < scaled(6); ++trial) {
+    SiteOptions o;
+    o.stops = 3;
+    o.line_beacons = 3 + static_cast<int>(rng() % 3);
+    o.second_line_beacons = 3 + static_cast<int>(rng() % (o.line_beacons - 2));
+    o.beacons = o.line_beacons + o.second_line_beacons + 1 + static_cast<int>(rng() % 2);
+    o.measured = o.line_beacons + 1;
+    o.spurious = static_cast<int>(rng() % 2);
+    o.tracked = rng() & 1;
+    std::mt19937_64 site_rng(rng());
+    const SimulatedSite sim = simulate_site(o, &site_rng);
+    const BeaconLines lines(sim.scene.beacons);
+    ASSERT_EQ(lines.longest(), o.line_beacons);
+    apart += locate_detail::lines_apart(lines, o.beacons);
+    run_covered(o, 3, rng(), &all, trial);
+  }
+  EXPECT_EQ(apart, scaled(6));
+  EXPECT_GE(all.stops, scaled(6) * 3 * 2);
+  EXPECT_GT(all.unique, 0);
+  // Two lines of four and as few measurements as they allow (M = L + 1, q 0): the truth at the
+  // first stop, and no candidate's base of collinear beacons. (Bisect, which takes no
+  // contractor, keeps more than the engine's 200 000 boxes on these sites even at epsilon 0.4.)
+  SiteOptions o = line_site(10, 4, 5);
+  o.second_line_beacons = 4;
+  o.stops = 1;
+  for (int trial = 0; trial < scaled(10); ++trial) {
+    const SimulatedSite sim = simulate_site(o, &rng);
+    const LocateResult r = locate(sim.scene);
+    ASSERT_FALSE(r.stops.empty()) << r.message;
+    EXPECT_TRUE(covers_stop(r, sim, 0)) << trial;
+    const BeaconLines lines(sim.scene.beacons);
+    EXPECT_TRUE(locate_detail::lines_apart(lines, o.beacons));
+    for (const Candidate& c : r.stops[0].candidates)
+      EXPECT_FALSE(lines.collinear(c.base_beacons[0], c.base_beacons[1], c.base_beacons[2]));
   }
 }
 
