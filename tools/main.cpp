@@ -19,6 +19,7 @@
 #if defined(__linux__) && defined(__GLIBC__)
 #include <malloc.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
 #endif
 
 #include "cli/exit_codes.hpp"
@@ -75,6 +76,23 @@ void warm_heap() {
   const std::uintptr_t end = (at + kWarmHeap) & ~(kPage - 1);
   (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_POPULATE_WRITE);  // advice
   std::free(block);
+#endif
+}
+
+// Under a memory limit (ulimit -v, or a data limit), every thread allocates from the main malloc
+// arena: glibc gives each thread that allocates an arena of its own, which reserves 64 MiB of
+// address space at once, so the default threads took about 128 MiB of a limit before any work,
+// and a batch that one thread ran in 45 MB lost every line below 100 MB (docs/reliability.md).
+// Without a limit nothing changes. Before any thread starts.
+void one_arena_under_a_limit() {
+#if defined(__linux__) && defined(__GLIBC__)
+  for (const int resource : {RLIMIT_AS, RLIMIT_DATA}) {
+    rlimit limit{};
+    if (::getrlimit(resource, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
+      (void)mallopt(M_ARENA_MAX, 1);
+      return;
+    }
+  }
 #endif
 }
 
@@ -153,6 +171,7 @@ int report(const std::exception_ptr& e) {
 
 int run(int argc, char** argv) {
   using namespace setloc::cli;
+  one_arena_under_a_limit();
   warm_heap();
   CLI::App app{
       "setloc: guaranteed localization of vehicles from beacon angles.\n"

@@ -145,6 +145,41 @@ TEST(HostileResources, OneThreadStartsNoThread) {
   EXPECT_GT(complete_runs, 0) << "no limit was loose enough to run anything";
 }
 
+// A batch on two threads under an address-space limit writes every line, each complete or
+// incomplete (exit 0 or 3): each thread's malloc arena reserved 64 MiB at its first allocation,
+// and below 100 MB a batch that one thread runs in 45 MB lost every line after the first
+// ("setloc: out of memory", exit 3). 20 scenes of scripts/seeded_scenes.py --count 20 --seed 5
+// --stops 4 --bound-arcsec 300.
+TEST(HostileResources, ABatchOnTwoThreadsUnderAMemoryLimitLosesNoLine) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
+#endif
+  const std::string scenes =
+      std::string(SETLOC_SOURCE_DIR) + "/tests/cli/data/seeded_300arcsec.jsonl";
+  const std::size_t count = lines_of(read_file(scenes)).size();
+  ASSERT_EQ(count, 20u);
+  const std::string out = scratch_path("batch.out"), err = scratch_path("batch.err");
+  int complete_runs = 0;
+  for (int kb = 30000; kb <= 90000; kb += 10000) {
+    const int status =
+        run_limited("locate --threads 2 --jsonl --compact --all-stops " + scenes, kb, out, err);
+    ASSERT_TRUE(WIFEXITED(status)) << kb << " kB: killed by a signal";
+    const int code = WEXITSTATUS(status);
+    EXPECT_TRUE(code == 0 || code == 3) << kb << " kB: exit " << code << ": " << read_file(err);
+    EXPECT_EQ(read_file(err).find("setloc: out of memory"), std::string::npos)
+        << kb << " kB: " << read_file(err);
+    const auto lines = lines_of(read_file(out));
+    ASSERT_EQ(lines.size(), count) << kb << " kB: " << read_file(err);
+    for (const std::string& line : lines) {
+      const std::string status_of = json::parse(line).at("status");
+      EXPECT_TRUE(status_of == "incomplete" || status_of == "unique" || status_of == "ambiguous")
+          << kb << " kB: " << line.substr(0, 200);
+    }
+    complete_runs += code == 0;
+  }
+  EXPECT_GT(complete_runs, 0) << "no limit was loose enough to run the batch";
+}
+
 // Standard input that cannot be read (a directory, a closed descriptor) is said, exit 2: with
 // --jsonl it was taken as the end of an empty batch (exit 0, no output, no message).
 TEST(HostileInput, StandardInputThatCannotBeReadIsSaid) {
