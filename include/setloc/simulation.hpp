@@ -101,7 +101,8 @@ struct SiteOptions {
   // apart (prisms along a road); the others as above, none on that line.
   int line_beacons = 0;
   // When >= 3 (and line_beacons >= 3): the next second_line_beacons beacons stand on a line
-  // parallel to the first, 6-15 m beside it at another height (both sides of a road).
+  // parallel to the first, 6-15 m beside it, at a height drawn as the first line's (both sides
+  // of a road).
   int second_line_beacons = 0;
 };
 

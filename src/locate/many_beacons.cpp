@@ -706,6 +706,8 @@ std::vector<std::array<int, 3>> base_triples(int m, int q, int line, bool lines_
 namespace {
 
 std::vector<std::array<int, 3>> connected_triples(int p, int q) {
+  // validate() keeps p <= 16 (masks of p bits, roots in a byte); beyond, every triple.
+  if (p > 16) return all_triples(p);
   // For each set S of p - q measurements (its complement a q-set), a union-find over S joined by
   // the family's triples within S; the family is done when each S is one group. A triple within
   // S joins as many groups as its members' distinct roots less one; that only falls as the family

@@ -28,9 +28,10 @@ namespace setloc::locate_detail {
 // - In general (`lines_apart` false): every triple of the P; three of S are not collinear.
 // - When no beacon lies on two lines (`lines_apart`, see lines_apart()): fewer, a greedy family
 //   whose triples within each set S of P - q of the P join all of S (connected through shared
-//   measurements). Were every such triple of collinear beacons, two of them sharing a
-//   measurement would lie on the one line through its beacon, so all of S would lie on one
-//   line: more beacons than it holds.
+//   measurements). Were every such triple of beacons the table calls collinear, each would lie in
+//   one group of lines_apart() and two sharing a measurement in the group of its beacon, so all
+//   of S would lie in one group, whose every triple the table calls collinear: line + 1 beacons,
+//   more than BeaconLines::longest() allows.
 std::vector<std::array<int, 3>> base_triples(int m, int q, int line = 2, bool lines_apart = false);
 
 // Whether the lines of the site share no beacon: the beacons joined by the table's collinear

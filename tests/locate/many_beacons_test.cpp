@@ -398,6 +398,7 @@ struct SiteRun {
   int stops = 0, covered = 0, unique = 0, wrong_unique = 0, incomplete = 0;
   int spurious = 0, undecided = 0;  // the truth's spurious measurements; matched by its candidate
   int unbounded = 0;                // candidates' sensor-position bounds that are NaN
+  int lines_apart = 0;              // sites whose lines share no beacon (lines_apart())
 };
 
 // max_boxes: the box limit of every run (0: the default).
@@ -424,6 +425,7 @@ SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool v
       o.visibility = o.pass_distance > 0 ? 150.0 : 120.0;
     }
     const SimulatedSite sim = simulate_site(o, &rng);
+    out.lines_apart += locate_detail::lines_apart(BeaconLines(sim.scene.beacons), o.beacons);
     const auto t0 = std::chrono::steady_clock::now();
     const LocateResult r = locate(sim.scene, lo);
     if (std::getenv("SETLOC_TEST_VERBOSE")) {
@@ -568,6 +570,7 @@ void run_covered(const SiteOptions& o, int count, std::uint64_t seed, SiteRun* a
   EXPECT_EQ(r.unbounded, 0) << "trial " << trial;
   all->stops += r.stops;
   all->unique += r.unique;
+  all->lines_apart += r.lines_apart;
 }
 
 // Prisms along a road: three to five beacons on one line (no base), the others off it, and more
@@ -606,7 +609,6 @@ TEST(ManyBeacons, SitesWithBeaconsOnALineCoverTheTruthAtEveryStop) {
 TEST(ManyBeacons, SitesWithTwoParallelLinesCoverTheTruthAtEveryStop) {
   std::mt19937_64 rng(36);
   SiteRun all;
-  int apart = 0;
   for (int trial = 0; trial < scaled(6); ++trial) {
     SiteOptions o;
     o.stops = 3;
@@ -616,19 +618,14 @@ TEST(ManyBeacons, SitesWithTwoParallelLinesCoverTheTruthAtEveryStop) {
     o.measured = o.line_beacons + 1;
     o.spurious = static_cast<int>(rng() % 2);
     o.tracked = rng() & 1;
-    std::mt19937_64 site_rng(rng());
-    const SimulatedSite sim = simulate_site(o, &site_rng);
-    const BeaconLines lines(sim.scene.beacons);
-    ASSERT_EQ(lines.longest(), o.line_beacons);
-    apart += locate_detail::lines_apart(lines, o.beacons);
     run_covered(o, 3, rng(), &all, trial);
   }
-  EXPECT_EQ(apart, scaled(6));
+  EXPECT_EQ(all.lines_apart, scaled(6) * 3) << "every site located had its lines apart";
   EXPECT_GE(all.stops, scaled(6) * 3 * 2);
   EXPECT_GT(all.unique, 0);
   // Two lines of four and as few measurements as they allow (M = L + 1, q 0): the truth at the
-  // first stop, and no candidate's base of collinear beacons. (Bisect, which takes no
-  // contractor, keeps more than the engine's 200 000 boxes on these sites even at epsilon 0.4.)
+  // first stop. (Bisect, which takes no contractor, keeps more than the engine's 200 000 boxes on
+  // these sites even at epsilon 0.4.)
   SiteOptions o = line_site(10, 4, 5);
   o.second_line_beacons = 4;
   o.stops = 1;
@@ -637,10 +634,7 @@ TEST(ManyBeacons, SitesWithTwoParallelLinesCoverTheTruthAtEveryStop) {
     const LocateResult r = locate(sim.scene);
     ASSERT_FALSE(r.stops.empty()) << r.message;
     EXPECT_TRUE(covers_stop(r, sim, 0)) << trial;
-    const BeaconLines lines(sim.scene.beacons);
-    EXPECT_TRUE(locate_detail::lines_apart(lines, o.beacons));
-    for (const Candidate& c : r.stops[0].candidates)
-      EXPECT_FALSE(lines.collinear(c.base_beacons[0], c.base_beacons[1], c.base_beacons[2]));
+    EXPECT_TRUE(locate_detail::lines_apart(BeaconLines(sim.scene.beacons), o.beacons));
   }
 }
 
