@@ -27,6 +27,7 @@
 #include "cli/help_topics.hpp"
 #include "cli/import.hpp"
 #include "cli/locate.hpp"
+#include "cli/memory_reserve.hpp"
 #include "cli/simulate2d.hpp"
 #include "cli/study3d.hpp"
 #include "cli/triangulate.hpp"
@@ -79,20 +80,20 @@ void warm_heap() {
 #endif
 }
 
-// Under a memory limit (ulimit -v, or a data limit), every thread allocates from the main malloc
-// arena: glibc gives each thread that allocates an arena of its own, which reserves 64 MiB of
-// address space at once, so the default threads took about 128 MiB of a limit before any work,
-// and a batch that one thread ran in 45 MB lost every line below 100 MB (docs/reliability.md).
-// Without a limit nothing changes. Before any thread starts.
-void one_arena_under_a_limit() {
+// Under an address-space limit (ulimit -v), threads share malloc arenas: glibc gives each thread
+// that allocates an arena of its own, reserving 64 MiB of address space for it, and a thread
+// whose arena finds no room takes every allocation from the system, one mapping each. A --jsonl
+// batch on two threads lost 19 of its 20 lines at 40 MB that way
+// (HostileResources.ABatchOnTwoThreadsUnderAMemoryLimitLosesNoLine). One arena for every 512 MiB
+// of the limit, at least one; without a limit nothing changes. (A data limit, ulimit -d, does not
+// count the reservation, which is not writable: the batch ran at 20 MB of it before.) Before any
+// thread starts.
+void arenas_within_a_limit() {
 #if defined(__linux__) && defined(__GLIBC__)
-  for (const int resource : {RLIMIT_AS, RLIMIT_DATA}) {
-    rlimit limit{};
-    if (::getrlimit(resource, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
-      (void)mallopt(M_ARENA_MAX, 1);
-      return;
-    }
-  }
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return;
+  const rlim_t arenas = limit.rlim_cur / (rlim_t{512} << 20);
+  (void)mallopt(M_ARENA_MAX, arenas < 1 ? 1 : arenas > 1024 ? 1024 : static_cast<int>(arenas));
 #endif
 }
 
@@ -171,8 +172,9 @@ int report(const std::exception_ptr& e) {
 
 int run(int argc, char** argv) {
   using namespace setloc::cli;
-  one_arena_under_a_limit();
+  arenas_within_a_limit();
   warm_heap();
+  hold_memory_reserve();
   CLI::App app{
       "setloc: guaranteed localization of vehicles from beacon angles.\n"
       "Exit codes: 0 success, 2 unusable input or arguments, 3 resource limit hit\n"

@@ -146,10 +146,16 @@ TEST(HostileResources, OneThreadStartsNoThread) {
 }
 
 // A batch on two threads under an address-space limit writes every line, each complete or
-// incomplete (exit 0 or 3): each thread's malloc arena reserved 64 MiB at its first allocation,
-// and below 100 MB a batch that one thread runs in 45 MB lost every line after the first
-// ("setloc: out of memory", exit 3). 20 scenes of scripts/seeded_scenes.py --count 20 --seed 5
-// --stops 4 --bound-arcsec 300.
+// incomplete (exit 0 or 3), down to where the command cannot start at all. On two threads, with
+// 20 scenes of scripts/seeded_scenes.py --count 20 --seed 5 --stops 4 --bound-arcsec 300:
+// - at 40 MB, 19 of the 20 lines were lost ("setloc: out of memory"): a thread whose malloc arena
+//   finds no room for its 64 MiB reservation takes every allocation from the system, one mapping
+//   each; under a limit the threads now share one arena;
+// - at 14-19 MB, every line was lost ("cannot start a thread"): the pipeline now goes on on the
+//   calling thread with the lines read and not written;
+// - a result whose text found no room ended the run in std::terminate (a JSON value's destructor
+//   allocates, and failed while the first failure unwound): a reserve is now freed for the
+//   unwinding, and a line that finds no room for its result is written from text that needs none.
 TEST(HostileResources, ABatchOnTwoThreadsUnderAMemoryLimitLosesNoLine) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit";
@@ -160,7 +166,7 @@ TEST(HostileResources, ABatchOnTwoThreadsUnderAMemoryLimitLosesNoLine) {
   ASSERT_EQ(count, 20u);
   const std::string out = scratch_path("batch.out"), err = scratch_path("batch.err");
   int complete_runs = 0;
-  for (int kb = 30000; kb <= 90000; kb += 10000) {
+  for (const int kb : {14000, 16000, 18000, 20000, 25000, 30000, 40000, 60000, 90000}) {
     const int status =
         run_limited("locate --threads 2 --jsonl --compact --all-stops " + scenes, kb, out, err);
     ASSERT_TRUE(WIFEXITED(status)) << kb << " kB: killed by a signal";

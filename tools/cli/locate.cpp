@@ -24,6 +24,7 @@
 #include "cli/exit_codes.hpp"
 #include "cli/line_reader.hpp"
 #include "cli/locate_summary.hpp"
+#include "cli/memory_reserve.hpp"
 #include "cli/ordered_pipeline.hpp"
 #include "cli/picture.hpp"
 #include "cli/scene_json.hpp"
@@ -183,7 +184,15 @@ struct Outcome {
   std::vector<std::string> messages;  // for standard error
   // The result stands; the command then exits 2, or 3 when memory ran out while drawing.
   int picture_exit = kExitOk;
+  // Memory ran out outside the engine's steps (reading the scene, building or writing its result):
+  // kMemoryLostLine is written in its place and kMemoryLost said, neither of which allocates.
+  bool memory_lost = false;
 };
+
+constexpr char kMemoryLost[] = "incomplete: out of memory; nothing may be concluded";
+constexpr char kMemoryLostLine[] =
+    "{\"message\":\"incomplete: out of memory; nothing may be concluded\",\"status\":"
+    "\"incomplete\",\"stops\":[]}\n";
 
 // The JSON text of a result. A message may quote a scene's bytes that are not UTF-8 (a parse
 // error names the byte it stopped at): they are written as U+FFFD, not thrown on, so that the
@@ -203,6 +212,13 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     if (options.epsilon) engine.epsilon = *options.epsilon;
     engine.keep_boxes = !options.picture.empty();
     const LocateResult r = locate(in.scene, engine);
+    // The engine's pavings may have run out of memory and spent the reserve; without it, the
+    // unwinding of a result that finds no room could end the run (memory_reserve.hpp).
+    if (!restore_memory_reserve()) {
+      out.memory_lost = true;
+      out.exit_code = kExitIncomplete;
+      return out;
+    }
     out.result = result_to_json(in.scene, r);
     out.located = r;
     if (!options.picture.empty()) {
@@ -229,13 +245,11 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     out.messages.push_back(where + e.what());
     out.result = {{"status", "invalid"}, {"error", where + e.what()}};
   } catch (const std::bad_alloc&) {
-    // Outside the engine's own steps (which report the stops done): reading the scene or writing
-    // the result. The scene gets its line, incomplete, and the batch goes on.
-    out = Outcome{};
+    // Outside the engine's own steps (which report the stops done): reading the scene or building
+    // the result. The scene gets its line, incomplete, and the batch goes on; nothing here may
+    // allocate (or free a JSON value, whose destructor allocates).
+    out.memory_lost = true;
     out.exit_code = kExitIncomplete;
-    const std::string why = "incomplete: out of memory; nothing may be concluded";
-    out.messages.push_back(where + why);
-    out.result = {{"status", "incomplete"}, {"message", why}, {"stops", json::array()}};
   }
   return out;
 }
@@ -289,6 +303,12 @@ int run_text(const LocateCommandOptions& options, const std::string& text,
   JsonSink sink(options.output);
   Outcome o = solve_text(text, options, name + ": ");
   print_messages(o);
+  if (o.memory_lost) {
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), kMemoryLost);
+    if (where.json_on_stdout || !options.output.empty()) std::fputs(kMemoryLostLine, sink.get());
+    sink.close();
+    return kExitIncomplete;
+  }
   if (o.exit_code == kExitBadInput) return kExitBadInput;  // nothing to print but the message
   if (where.summary_on_stdout && o.located) {
     write_text(locate_summary(*o.located), stdout);
@@ -383,6 +403,7 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
     }
   };
   const auto solve = [&](Line* l) {
+    restore_memory_reserve();  // after a line that ran out of memory freed it
     const std::string where = name + ": line " + std::to_string(l->number) + ": ";
     if (l->text == "\x01") {
       l->outcome.exit_code = kExitBadInput;
@@ -400,9 +421,22 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
   const auto write = [&](Line* l) {
     std::unique_ptr<Line> owned(l);
     print_messages(owned->outcome);
-    write_text(dump_json(owned->outcome.result, -1) + "\n", out);
+    int line_exit = owned->outcome.exit_code;
+    bool lost = owned->outcome.memory_lost;
+    if (!lost) {
+      try {
+        write_text(dump_json(owned->outcome.result, -1) + "\n", out);
+      } catch (const std::bad_alloc&) {
+        lost = true;  // the text of the result found no room: the line still gets its place
+      }
+    }
+    if (lost) {
+      std::fputs(kMemoryLostLine, out);
+      std::fprintf(stderr, "%s: line %zu: %s\n", name.c_str(), owned->number, kMemoryLost);
+      line_exit = worst(line_exit, kExitIncomplete);
+    }
     if (std::ferror(out) != 0) write_failed = true;
-    exit_code = worst(exit_code, owned->outcome.exit_code);
+    exit_code = worst(exit_code, line_exit);
     ++done;
     if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
       last = std::chrono::steady_clock::now();
