@@ -173,8 +173,8 @@ int report(const std::exception_ptr& e) {
 int run(int argc, char** argv) {
   using namespace setloc::cli;
   arenas_within_a_limit();
+  hold_memory_reserve();  // first: warm_heap()'s populated pages are for the work, not the reserve
   warm_heap();
-  hold_memory_reserve();
   CLI::App app{
       "setloc: guaranteed localization of vehicles from beacon angles.\n"
       "Exit codes: 0 success, 2 unusable input or arguments, 3 resource limit hit\n"
