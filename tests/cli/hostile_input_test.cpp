@@ -145,8 +145,9 @@ TEST(HostileResources, OneThreadStartsNoThread) {
   EXPECT_GT(complete_runs, 0) << "no limit was loose enough to run anything";
 }
 
-// A batch on two threads under an address-space limit writes every line, each complete or
-// incomplete (exit 0 or 3), down to where the command cannot start at all. On two threads, with
+// A batch on two threads under an address-space limit writes every line in its place, each
+// complete (the same as without a limit) or incomplete (exit 0 or 3), from just above where the
+// command can start at all. On two threads, with
 // 20 scenes of scripts/seeded_scenes.py --count 20 --seed 5 --stops 4 --bound-arcsec 300:
 // - at 40 MB, 19 of the 20 lines were lost ("setloc: out of memory"): a thread whose malloc arena
 //   finds no room for its 64 MiB reservation takes every allocation from the system, one mapping
@@ -162,28 +163,55 @@ TEST(HostileResources, ABatchOnTwoThreadsUnderAMemoryLimitLosesNoLine) {
 #endif
   const std::string scenes =
       std::string(SETLOC_SOURCE_DIR) + "/tests/cli/data/seeded_300arcsec.jsonl";
-  const std::size_t count = lines_of(read_file(scenes)).size();
-  ASSERT_EQ(count, 20u);
+  const auto inputs = lines_of(read_file(scenes));
+  ASSERT_EQ(inputs.size(), 20u);
+  const std::string args = "locate --jsonl --compact --all-stops ";
+  // Each line without its timings: what a complete line must equal.
+  const auto without_stats = [](const std::string& line) {
+    json j = json::parse(line);
+    j.erase("stats");
+    return j.dump();
+  };
+  const auto reference = run_setloc(args + "--threads 1 " + scenes);
+  ASSERT_EQ(reference.exit_code, 0) << reference.err;
+  const auto expected = lines_of(reference.out);
+  ASSERT_EQ(expected.size(), inputs.size());
   const std::string out = scratch_path("batch.out"), err = scratch_path("batch.err");
-  int complete_runs = 0;
-  for (const int kb : {14000, 16000, 18000, 20000, 25000, 30000, 40000, 60000, 90000}) {
-    const int status =
-        run_limited("locate --threads 2 --jsonl --compact --all-stops " + scenes, kb, out, err);
+  // Where the command can start at all on this build (its libraries and mappings set it): the
+  // first scene alone, one thread.
+  const std::string first = scratch_path("first.jsonl");
+  write_file(first, inputs[0] + "\n");
+  int floor_kb = 0;
+  for (int kb = 6000; kb <= 40000 && floor_kb == 0; kb += 500) {
+    const int status = run_limited(args + "--threads 1 " + first, kb, out, err);
+    if (WIFEXITED(status) && WEXITSTATUS(status) != 2 && lines_of(read_file(out)).size() == 1)
+      floor_kb = kb;
+  }
+  ASSERT_GT(floor_kb, 0) << "the first scene did not run within 40 MB";
+  int complete_runs = 0, limited_lines = 0;
+  for (const int above : {1000, 2000, 3000, 4000, 6000, 10000, 20000, 40000, 80000}) {
+    const int kb = floor_kb + above;
+    const int status = run_limited(args + "--threads 2 " + scenes, kb, out, err);
     ASSERT_TRUE(WIFEXITED(status)) << kb << " kB: killed by a signal";
     const int code = WEXITSTATUS(status);
     EXPECT_TRUE(code == 0 || code == 3) << kb << " kB: exit " << code << ": " << read_file(err);
     EXPECT_EQ(read_file(err).find("setloc: out of memory"), std::string::npos)
         << kb << " kB: " << read_file(err);
     const auto lines = lines_of(read_file(out));
-    ASSERT_EQ(lines.size(), count) << kb << " kB: " << read_file(err);
-    for (const std::string& line : lines) {
-      const std::string status_of = json::parse(line).at("status");
-      EXPECT_TRUE(status_of == "incomplete" || status_of == "unique" || status_of == "ambiguous")
-          << kb << " kB: " << line.substr(0, 200);
+    ASSERT_EQ(lines.size(), inputs.size()) << kb << " kB: " << read_file(err);
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const std::string status_of = json::parse(lines[k]).at("status");
+      if (status_of == "incomplete") {
+        ++limited_lines;
+        continue;
+      }
+      // A complete line is the scene's own, in its place.
+      EXPECT_EQ(without_stats(lines[k]), without_stats(expected[k])) << kb << " kB, line " << k;
     }
     complete_runs += code == 0;
   }
   EXPECT_GT(complete_runs, 0) << "no limit was loose enough to run the batch";
+  EXPECT_GT(limited_lines, 0) << "no limit was tight enough to cut a scene short";
 }
 
 // Standard input that cannot be read (a directory, a closed descriptor) is said, exit 2: with

@@ -399,7 +399,19 @@ struct SiteRun {
   int spurious = 0, undecided = 0;  // the truth's spurious measurements; matched by its candidate
   int unbounded = 0;                // candidates' sensor-position bounds that are NaN
   int lines_apart = 0;              // sites whose lines share no beacon (lines_apart())
+  int two_lines = 0;                // sites with a collinear triple off their longest line
 };
+
+// Whether some triple the table calls collinear has a beacon off BeaconLines::longest_line().
+bool has_second_line(const BeaconLines& lines, int n) {
+  std::vector<char> on(static_cast<std::size_t>(n), 0);
+  for (const int k : lines.longest_line()) on[k] = 1;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k)
+        if (lines.collinear(i, j, k) && !(on[i] && on[j] && on[k])) return true;
+  return false;
+}
 
 // max_boxes: the box limit of every run (0: the default).
 SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool vary,
@@ -425,7 +437,10 @@ SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool v
       o.visibility = o.pass_distance > 0 ? 150.0 : 120.0;
     }
     const SimulatedSite sim = simulate_site(o, &rng);
-    out.lines_apart += locate_detail::lines_apart(BeaconLines(sim.scene.beacons), o.beacons);
+    const BeaconLines site_lines(sim.scene.beacons);
+    out.lines_apart += locate_detail::lines_apart(site_lines, o.beacons);
+    out.two_lines += o.line_beacons >= 3 && site_lines.longest() == o.line_beacons &&
+                     has_second_line(site_lines, o.beacons);
     const auto t0 = std::chrono::steady_clock::now();
     const LocateResult r = locate(sim.scene, lo);
     if (std::getenv("SETLOC_TEST_VERBOSE")) {
@@ -571,6 +586,7 @@ void run_covered(const SiteOptions& o, int count, std::uint64_t seed, SiteRun* a
   all->stops += r.stops;
   all->unique += r.unique;
   all->lines_apart += r.lines_apart;
+  all->two_lines += r.two_lines;
 }
 
 // Prisms along a road: three to five beacons on one line (no base), the others off it, and more
@@ -621,6 +637,7 @@ TEST(ManyBeacons, SitesWithTwoParallelLinesCoverTheTruthAtEveryStop) {
     run_covered(o, 3, rng(), &all, trial);
   }
   EXPECT_EQ(all.lines_apart, scaled(6) * 3) << "every site located had its lines apart";
+  EXPECT_EQ(all.two_lines, scaled(6) * 3) << "and two lines, the longest of line_beacons";
   EXPECT_GE(all.stops, scaled(6) * 3 * 2);
   EXPECT_GT(all.unique, 0);
   // Two lines of four and as few measurements as they allow (M = L + 1, q 0): the truth at the

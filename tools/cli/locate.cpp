@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <deque>
+#include <iterator>
 #include <memory>
 #include <new>
 #include <optional>
@@ -211,7 +212,7 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     if (in.epsilon) engine.epsilon = *in.epsilon;
     if (options.epsilon) engine.epsilon = *options.epsilon;
     engine.keep_boxes = !options.picture.empty();
-    const LocateResult r = locate(in.scene, engine);
+    LocateResult r = locate(in.scene, engine);
     // The engine's pavings may have run out of memory and spent the reserve; without it, the
     // unwinding of a result that finds no room could end the run (memory_reserve.hpp).
     if (!restore_memory_reserve()) {
@@ -220,7 +221,6 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
       return out;
     }
     out.result = result_to_json(in.scene, r);
-    out.located = r;
     if (!options.picture.empty()) {
       // A picture that cannot be written loses no result: the JSON is still written.
       try {
@@ -240,10 +240,16 @@ Outcome solve_text(std::string_view text, const LocateCommandOptions& options,
     } else if (r.status == LocateStatus::kEmpty) {
       out.messages.push_back(where + r.message);
     }
+    out.located.emplace(std::move(r));  // for the summary of a single scene
   } catch (const InvalidInput& e) {
-    out.exit_code = kExitBadInput;
-    out.messages.push_back(where + e.what());
-    out.result = {{"status", "invalid"}, {"error", where + e.what()}};
+    try {
+      out.exit_code = kExitBadInput;
+      out.messages.push_back(where + e.what());
+      out.result = {{"status", "invalid"}, {"error", where + e.what()}};
+    } catch (const std::bad_alloc&) {
+      out.memory_lost = true;  // no room to say what is wrong
+      out.exit_code = kExitIncomplete;
+    }
   } catch (const std::bad_alloc&) {
     // Outside the engine's own steps (which report the stops done): reading the scene or building
     // the result. The scene gets its line, incomplete, and the batch goes on; nothing here may
@@ -315,7 +321,14 @@ int run_text(const LocateCommandOptions& options, const std::string& text,
     write_text(bounds_line(o.result), stdout);
   }
   if (where.json_on_stdout || !options.output.empty()) {
-    write_text(dump_json(o.result, options.compact ? -1 : 2) + "\n", sink.get());
+    try {
+      write_text(dump_json(o.result, options.compact ? -1 : 2) + "\n", sink.get());
+    } catch (const std::bad_alloc&) {
+      std::fprintf(stderr, "%s: %s\n", name.c_str(), kMemoryLost);
+      std::fputs(kMemoryLostLine, sink.get());  // compact, as every such line
+      sink.close();
+      return kExitIncomplete;
+    }
   }
   sink.close();
   return o.picture_exit != kExitOk ? o.picture_exit : o.exit_code;
@@ -386,35 +399,44 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
           auto l = std::make_unique<Line>();
           l->number = next;
           l->text = "\x01";  // marks an overlong line
+          const bool hold = !held.empty();
+          if (hold) held.emplace_back();  // its room, before the line is taken
           rest = {};
-          if (held.empty()) return l.release();
-          held.push_back(std::move(l));
+          if (!hold) return l.release();
+          held.back() = std::move(l);
           continue;
         }
       }
       const std::size_t nl = rest.find('\n');
       auto l = std::make_unique<Line>();
       l->text = std::string(rest.substr(0, nl));
+      if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
+      const bool pass_on = held.empty() && !is_blank(l->text);
+      if (!pass_on) held.emplace_back();  // every allocation before the line is taken
       l->number = next++;
       rest.remove_prefix(nl + 1);
-      if (!l->text.empty() && l->text.back() == '\r') l->text.pop_back();
-      if (held.empty() && !is_blank(l->text)) return l.release();
-      held.push_back(std::move(l));  // passed on at the next line with text
+      if (pass_on) return l.release();
+      held.back() = std::move(l);  // passed on at the next line with text
     }
   };
   const auto solve = [&](Line* l) {
     restore_memory_reserve();  // after a line that ran out of memory freed it
-    const std::string where = name + ": line " + std::to_string(l->number) + ": ";
-    if (l->text == "\x01") {
-      l->outcome.exit_code = kExitBadInput;
-      l->outcome.messages.push_back(where + "line longer than 1 MiB");
-      l->outcome.result = {{"status", "invalid"}, {"error", where + "line longer than 1 MiB"}};
-    } else if (is_blank(l->text)) {
-      l->outcome.exit_code = kExitBadInput;
-      l->outcome.messages.push_back(where + "empty line, expected a scene object");
-      l->outcome.result = {{"status", "invalid"}, {"error", where + "empty line"}};
-    } else {
-      l->outcome = solve_text(l->text, inner, where);
+    try {
+      const std::string where = name + ": line " + std::to_string(l->number) + ": ";
+      if (l->text == "\x01") {
+        l->outcome.exit_code = kExitBadInput;
+        l->outcome.messages.push_back(where + "line longer than 1 MiB");
+        l->outcome.result = {{"status", "invalid"}, {"error", where + "line longer than 1 MiB"}};
+      } else if (is_blank(l->text)) {
+        l->outcome.exit_code = kExitBadInput;
+        l->outcome.messages.push_back(where + "empty line, expected a scene object");
+        l->outcome.result = {{"status", "invalid"}, {"error", where + "empty line"}};
+      } else {
+        l->outcome = solve_text(l->text, inner, where);
+      }
+    } catch (const std::bad_alloc&) {
+      l->outcome.memory_lost = true;  // the line keeps its place (ordered_pipeline.hpp)
+      l->outcome.exit_code = kExitIncomplete;
     }
     return l;
   };
@@ -434,6 +456,11 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
       std::fputs(kMemoryLostLine, out);
       std::fprintf(stderr, "%s: line %zu: %s\n", name.c_str(), owned->number, kMemoryLost);
       line_exit = worst(line_exit, kExitIncomplete);
+      // Not destroyed here, where memory has just run out (a JSON value's destructor allocates):
+      // kept, up to 64 of them. write() runs on one thread at a time.
+      static json graveyard[64];
+      static std::size_t buried = 0;
+      if (buried < std::size(graveyard)) graveyard[buried++] = std::move(owned->outcome.result);
     }
     if (std::ferror(out) != 0) write_failed = true;
     exit_code = worst(exit_code, line_exit);
