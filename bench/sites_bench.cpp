@@ -6,7 +6,9 @@
 //   and, for N 8, the box evaluations of enumerating every assignment of three measurements to
 //   three beacons with the three-beacon engine, on the same sites;
 //   N 8 of which 4 on a line (prisms along a road), M 5, q 0, and M 6 of which 1 spurious, q 1;
-//   N 10 of which 4 + 4 on two parallel lines (both sides of a road), the same M and q.
+//   N 10 of which 4 + 4 on two parallel lines (both sides of a road), the same M and q;
+//   N 9 of which 4 + 4 on two lines that cross at a beacon both hold (roads crossing at a prism),
+//   the same M and q.
 //
 //   build/bench/bench_sites [--sites N] [--seed S] [--only 8|20|3|line]
 #include <algorithm>
@@ -49,14 +51,17 @@ bool covers(const LocateResult& r, const SimulatedSite& sim) {
 }
 
 // line: the first `line` beacons on one line (SiteOptions::line_beacons), 0 for none; second: the
-// next `second` on a line beside it (SiteOptions::second_line_beacons).
+// next `second` on a line beside it (SiteOptions::second_line_beacons), or across it through one
+// of its beacons when `crossing` (SiteOptions::crossing_lines).
 std::vector<SimulatedSite> sites(int n_beacons, int measured, int spurious, int count,
-                                 std::uint64_t seed, int line = 0, int second = 0) {
+                                 std::uint64_t seed, int line = 0, int second = 0,
+                                 bool crossing = false) {
   std::mt19937_64 rng(seed);
   SiteOptions o;
   o.beacons = n_beacons;
   o.line_beacons = line;
   o.second_line_beacons = second;
+  o.crossing_lines = crossing;
   o.measured = measured;
   o.spurious = spurious;
   o.outliers = spurious;
@@ -191,6 +196,10 @@ int main(int argc, char** argv) {
     print("N 10 (4 + 4 on two lines), M 5, q 0", run(sites(10, 5, 0, count, seed + 5, 4, 4), lo));
     print("N 10 (4 + 4 on two lines), M 6 (1 spurious), q 1",
           run(sites(10, 5, 1, count, seed + 6, 4, 4), lo));
+    print("N 9 (4 + 4 on crossing lines), M 5, q 0",
+          run(sites(9, 5, 0, count, seed + 7, 4, 4, true), lo));
+    print("N 9 (4 + 4 on crossing lines), M 6 (1 spurious), q 1",
+          run(sites(9, 5, 1, count, seed + 8, 4, 4, true), lo));
   }
   if (only.empty() || only == "3") {
     // The same three-beacon sites through locate() and through the many-beacon path, which

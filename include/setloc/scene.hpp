@@ -96,10 +96,31 @@ class BeaconLines {
   // L >= 3 beacons on a line more than it holds, q + L + 1 (docs/locate.md, "Beacons on a line").
   int measurements_needed(int q) const { return longest() >= 3 ? q + longest() + 1 : q + 3; }
 
+  // How the table's lines lie, which decides the many-beacon engine's bases (many_beacons.hpp).
+  // The line of beacons i and j is they and every beacon the table calls collinear with both.
+  enum class Layout {
+    // The beacons joined by collinear triples (transitively) fall in groups whose every triple is
+    // collinear: no beacon on two lines (none, one line, or lines side by side).
+    kApart,
+    // Not apart, but the three lines of the pairs of every collinear triple are one line, every
+    // triple of which is collinear: two lines share at most one beacon (roads crossing at a prism).
+    kCrossing,
+    // Neither: beacons near collinear that the tolerance joins inconsistently.
+    kTangled,
+  };
+  Layout layout() const { return layout_; }
+  // The lines of three or more beacons, each its beacons in increasing order, the lines in the
+  // order of their first two; empty when the layout is kTangled.
+  const std::vector<std::vector<int>>& lines() const { return lines_; }
+
  private:
+  void find_layout();
+
   std::size_t n_;
   std::vector<char> collinear_;  // [i][j][k]
   std::vector<int> longest_line_;
+  Layout layout_ = Layout::kApart;
+  std::vector<std::vector<int>> lines_;
 };
 
 // The beacons k[0], k[1], k[2] of the scene.

@@ -104,6 +104,10 @@ struct SiteOptions {
   // parallel to the first, 6-15 m beside it, at a height drawn as the first line's (both sides
   // of a road).
   int second_line_beacons = 0;
+  // With a second line: it crosses the first at one of the first line's beacons, which both lines
+  // hold (second_line_beacons counts it), level with it and at 40-140 degrees (roads crossing at
+  // a prism), instead of running beside it.
+  bool crossing_lines = false;
 };
 
 struct SimulatedSite {

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <new>
 #include <optional>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +29,7 @@ namespace {
 
 std::vector<std::array<int, 3>> greedy_base_triples(int m, int q);
 std::vector<std::array<int, 3>> connected_triples(int p, int q);
+std::vector<std::array<int, 3>> closing_triples(int p, int q);
 
 // Every triple i < j < k of the first p measurements, in lexicographic order.
 std::vector<std::array<int, 3>> all_triples(int p) {
@@ -44,7 +46,6 @@ using Clock = std::chrono::steady_clock;
 struct StopData {
   const Scene* scene = nullptr;
   const BeaconLines* lines = nullptr;  // of the scene's beacons: collinear triples are no base
-  bool lines_apart = false;            // no beacon on two lines (lines_apart())
   int stop = 0;
   int m = 0;  // measurements
   int n = 0;  // beacons
@@ -68,7 +69,6 @@ StopData stop_data(const Scene& scene, const BeaconLines& lines, int stop,
   const Stop& st = scene.stops[stop];
   d.m = static_cast<int>(st.measurements.size());
   d.n = static_cast<int>(scene.beacons.size());
-  d.lines_apart = lines_apart(lines, d.n);
   const AngleBounds bounds = angle_bounds(scene);
   for (const Direction& dir : st.measurements) {
     d.directions.push_back(direction_box(dir, scene.angles, bounds));
@@ -347,7 +347,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                       PavingMethod method, Budget* budget, LocateStats* stats) {
   StopParts out;
   // Beacons on one line are no base: no frame, and poses seen from them alone are not isolated.
-  const auto triples = base_triples(d.m, scene.outliers, d.lines->longest(), d.lines_apart);
+  const auto triples = base_triples(d.m, scene.outliers, d.lines->longest(), d.lines->layout());
   std::vector<std::vector<int>> extensions;
   std::size_t stored = 0;  // boxes kept, once per matching
   PairTable pairs(d, d.m);
@@ -660,44 +660,27 @@ Candidate make_candidate(const Scene& scene, const StopData& d, const std::vecto
 
 }  // namespace
 
-bool lines_apart(const BeaconLines& lines, int n) {
-  // Beacons joined by a collinear triple, transitively; then each group's every triple collinear.
-  std::vector<int> root(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) root[i] = i;
-  const auto find = [&](int i) {
-    while (root[i] != i) i = root[i] = root[root[i]];
-    return i;
-  };
-  const auto join = [&](int a, int b) {
-    a = find(a), b = find(b);
-    if (a != b) root[std::max(a, b)] = std::min(a, b);
-  };
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      for (int k = j + 1; k < n; ++k)
-        if (lines.collinear(i, j, k)) join(i, j), join(i, k);
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      for (int k = j + 1; k < n; ++k)
-        if (find(i) == find(j) && find(j) == find(k) && !lines.collinear(i, j, k)) return false;
-  return true;
-}
-
-std::vector<std::array<int, 3>> base_triples(int m, int q, int line, bool lines_apart) {
+std::vector<std::array<int, 3>> base_triples(int m, int q, int line, BeaconLines::Layout layout) {
+  using Layout = BeaconLines::Layout;
   const int first = std::min(m, q + line + 1);
-  const bool connected = line >= 3 && lines_apart && first == q + line + 1;
-  if (line >= 3 && !connected) return all_triples(first);
+  // 0: the cover of every M - q measurements; 1: lines apart; 2: lines crossing.
+  int family = 0;
+  if (line >= 3) {
+    if (first < q + line + 1 || layout == Layout::kTangled) return all_triples(first);
+    family = layout == Layout::kApart ? 1 : 2;
+  }
   // Computed once per family and process: the greedy covers below take up to a few hundred ms
   // for 16 measurements.
   static std::mutex mutex;
   static std::map<std::array<int, 3>, std::vector<std::array<int, 3>>> cache;
-  const std::array<int, 3> key = {connected ? 1 : 0, connected ? first : m, q};
+  const std::array<int, 3> key = {family, family > 0 ? first : m, q};
   {
     const std::lock_guard<std::mutex> lock(mutex);
     if (const auto it = cache.find(key); it != cache.end()) return it->second;
   }
-  std::vector<std::array<int, 3>> out =
-      connected ? connected_triples(first, q) : greedy_base_triples(m, q);
+  std::vector<std::array<int, 3>> out = family == 1   ? connected_triples(first, q)
+                                        : family == 2 ? closing_triples(first, q)
+                                                      : greedy_base_triples(m, q);
   const std::lock_guard<std::mutex> lock(mutex);
   cache.emplace(key, out);
   return out;
@@ -767,6 +750,102 @@ std::vector<std::array<int, 3>> connected_triples(int p, int q) {
   if (left > 0) return all;
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// Whether the triples of `family` (masks) within the set `s` close to all of s: sets that share two
+// measurements merge, starting from the triples. `sets` is scratch.
+bool closes(const std::vector<unsigned>& family, unsigned s, std::vector<unsigned>* sets) {
+  sets->clear();
+  for (const unsigned t : family)
+    if ((t & ~s) == 0) sets->push_back(t);
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t a = 0; a < sets->size(); ++a) {
+      for (std::size_t b = a + 1; b < sets->size();) {
+        if (__builtin_popcount((*sets)[a] & (*sets)[b]) < 2) {
+          ++b;
+          continue;
+        }
+        (*sets)[a] |= (*sets)[b];
+        (*sets)[b] = sets->back();
+        sets->pop_back();
+        merged = true;
+      }
+      if ((*sets)[a] == s) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::array<int, 3>> closing_triples(int p, int q) {
+  const std::vector<std::array<int, 3>> all = all_triples(p);
+  if (p > 16 || p - q < 4) return all;
+  const auto mask = [](const std::array<int, 3>& t) {
+    return (1u << t[0]) | (1u << t[1]) | (1u << t[2]);
+  };
+  // The sets S: the first p measurements but q.
+  std::vector<unsigned> sets_s;
+  for (unsigned m = 0; m < (1u << p); ++m)
+    if (__builtin_popcount(m) == q) sets_s.push_back(~m & ((1u << p) - 1u));
+  std::vector<unsigned> scratch;
+  // A family closes every S when it closes each; the S that last failed is tried first.
+  const auto closes_every_s = [&](const std::vector<unsigned>& family) {
+    for (std::size_t k = 0; k < sets_s.size(); ++k) {
+      if (closes(family, sets_s[k], &scratch)) continue;
+      std::rotate(sets_s.begin(), sets_s.begin() + static_cast<std::ptrdiff_t>(k),
+                  sets_s.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+      return false;
+    }
+    return true;
+  };
+  // Without a search: q + 1 pivot pairs that no q measurements all meet (disjoint pairs when
+  // they fit, else every pair of the first q + 2) and each pivot pair with every other
+  // measurement. An S keeps some pivot pair (a, b), and its triples (a, b, k) close to S.
+  std::vector<std::array<int, 2>> pivots;
+  if (2 * (q + 1) <= p) {
+    for (int t = 0; t <= q; ++t) pivots.push_back({2 * t, 2 * t + 1});
+  } else {
+    for (int a = 0; a < q + 2; ++a)
+      for (int b = a + 1; b < q + 2; ++b) pivots.push_back({a, b});
+  }
+  std::vector<std::array<int, 3>> best;
+  for (const auto& [a, b] : pivots)
+    for (int k = 0; k < p; ++k)
+      if (k != a && k != b) {
+        std::array<int, 3> t = {a, b, k};
+        std::sort(t.begin(), t.end());
+        best.push_back(t);
+      }
+  std::sort(best.begin(), best.end());
+  best.erase(std::unique(best.begin(), best.end()), best.end());
+  // Smaller: from every triple, drop each in a seeded order while the rest still close every S,
+  // over a few orders within a budget of checks that keeps this to milliseconds (the same
+  // family in every process: the order is the seed's).
+  const std::size_t per_order = all.size() * sets_s.size();
+  constexpr std::size_t kBudget = 200000;
+  std::mt19937_64 rng(0x5e710c);
+  for (std::size_t spent = 0, order = 0; order < 12 && spent + per_order <= kBudget;
+       ++order, spent += per_order) {
+    std::vector<unsigned> family;
+    for (const auto& t : all) family.push_back(mask(t));
+    for (std::size_t i = family.size(); i > 1; --i) std::swap(family[i - 1], family[rng() % i]);
+    for (std::size_t i = family.size(); i-- > 0;) {
+      const unsigned t = family[i];
+      family.erase(family.begin() + static_cast<std::ptrdiff_t>(i));
+      if (!closes_every_s(family))
+        family.insert(family.begin() + static_cast<std::ptrdiff_t>(i), t);
+    }
+    if (family.size() >= best.size()) continue;
+    best.clear();
+    for (const unsigned t : family) {
+      std::array<int, 3> tr{};
+      for (int k = 0, n = 0; k < p; ++k)
+        if ((t >> k) & 1u) tr[n++] = k;
+      best.push_back(tr);
+    }
+    std::sort(best.begin(), best.end());
+  }
+  return best;
 }
 
 std::vector<std::array<int, 3>> greedy_base_triples(int m, int q) {

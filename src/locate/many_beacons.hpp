@@ -24,20 +24,20 @@ namespace setloc::locate_detail {
 // base must be a triple of matched measurements whose beacons are not all on a line: then triples
 // of the first P = q + line + 1 measurements (M >= P, as validate() requires). A set missing at
 // most q of those keeps a set S of line + 1 of them, matched to distinct beacons, more than any
-// line holds.
-// - In general (`lines_apart` false): every triple of the P; three of S are not collinear.
-// - When no beacon lies on two lines (`lines_apart`, see lines_apart()): fewer, a greedy family
-//   whose triples within each set S of P - q of the P join all of S (connected through shared
-//   measurements). Were every such triple of beacons the table calls collinear, each would lie in
-//   one group of lines_apart() and two sharing a measurement in the group of its beacon, so all
-//   of S would lie in one group, whose every triple the table calls collinear: line + 1 beacons,
-//   more than BeaconLines::longest() allows.
-std::vector<std::array<int, 3>> base_triples(int m, int q, int line = 2, bool lines_apart = false);
-
-// Whether the lines of the site share no beacon: the beacons joined by the table's collinear
-// triples (transitively) fall in groups whose every triple the table calls collinear (n: the
-// number of beacons). One line, or parallel lines, for example.
-bool lines_apart(const BeaconLines& lines, int n);
+// line holds. By the table's layout (BeaconLines::Layout):
+// - kTangled: every triple of the P; three of S are not collinear.
+// - kApart: fewer, a greedy family whose triples within each set S of P - q of the P join all of
+//   S (connected through shared measurements). Were every such triple of beacons the table calls
+//   collinear, each would lie in one group of the layout and two sharing a measurement in the
+//   group of its beacon, so all of S would lie in one group, whose every triple the table calls
+//   collinear: line + 1 beacons, more than BeaconLines::longest() allows.
+// - kCrossing: a family whose triples within each S close to all of S when sets that share two
+//   measurements merge (starting from the triples). Were every such triple of beacons the table
+//   calls collinear, each merged set would lie on one line of the table: a triple or set that
+//   shares two measurements with it has two beacons on that line, and in this layout the only
+//   line through two beacons is theirs. S would then lie on one line: line + 1 beacons again.
+std::vector<std::array<int, 3>> base_triples(
+    int m, int q, int line = 2, BeaconLines::Layout layout = BeaconLines::Layout::kTangled);
 
 // The scene of one base: beacons k[0], k[1], k[2] and, at stop `stop` only, measurements
 // t[0], t[1], t[2] (as measurements 0, 1, 2), every error and convention of `scene`.

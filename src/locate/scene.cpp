@@ -84,6 +84,63 @@ BeaconLines::BeaconLines(const std::vector<Eigen::Vector3d>& beacons) : n_(beaco
       }
     }
   }
+  find_layout();
+}
+
+void BeaconLines::find_layout() {
+  const int n = static_cast<int>(n_);
+  // Apart: beacons joined by a collinear triple, transitively; then each group's every triple
+  // collinear.
+  std::vector<int> root(n_);
+  for (int i = 0; i < n; ++i) root[i] = i;
+  const auto find = [&](int i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  const auto join = [&](int a, int b) {
+    a = find(a), b = find(b);
+    if (a != b) root[std::max(a, b)] = std::min(a, b);
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k)
+        if (collinear(i, j, k)) join(i, j), join(i, k);
+  bool apart = true;
+  for (int i = 0; i < n && apart; ++i)
+    for (int j = i + 1; j < n && apart; ++j)
+      for (int k = j + 1; k < n && apart; ++k)
+        apart = !(find(i) == find(j) && find(j) == find(k) && !collinear(i, j, k));
+  layout_ = apart ? Layout::kApart : Layout::kCrossing;
+  // Crossing: for every collinear triple i, j, k, the lines of (i, j), (i, k) and (j, k) are one:
+  // every other beacon is collinear with all three pairs or with none. Every triple of that line
+  // is then collinear too: for x, y on it besides i and j, (i, j, x) collinear makes the line of
+  // (i, x) that of (i, j), which holds y; so (i, x, y) is collinear, the line of (x, y) is that
+  // of (i, x), and it holds every other member.
+  for (int i = 0; i < n && !apart; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k) {
+        if (!collinear(i, j, k)) continue;
+        for (int x = 0; x < n; ++x) {
+          if (x == i || x == j || x == k) continue;
+          const bool ij = collinear(i, j, x);
+          if (collinear(i, k, x) != ij || collinear(j, k, x) != ij) {
+            layout_ = Layout::kTangled;
+            return;
+          }
+        }
+      }
+  // Each line once, from its first two beacons (apart, a group is the line of any two of it).
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      std::vector<int> line = {i, j};
+      bool first_two = true;
+      for (int x = 0; x < n && first_two; ++x) {
+        if (x == i || x == j || !collinear(i, j, x)) continue;
+        first_two = x > j;
+        line.push_back(x);
+      }
+      if (first_two && line.size() >= 3) lines_.push_back(std::move(line));
+    }
 }
 
 Direction measured_direction(const Reading& reading, const AngleConventions& conventions) {

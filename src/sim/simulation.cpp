@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "setloc/error.hpp"
 #include "setloc/locate/pose.hpp"
@@ -238,7 +239,20 @@ SimulatedSite simulate_site(const SiteOptions& o, std::mt19937_64* rng) {
         s.beacons.push_back(b);
         b += (8.0 + 12.0 * u(*rng)) * along;
       }
-      if (o.second_line_beacons >= 3) {
+      if (o.second_line_beacons >= 3 && o.crossing_lines) {
+        const int first = static_cast<int>(s.beacons.size());
+        const Eigen::Vector3d cross = s.beacons[(*rng)() % first];
+        const double turn = heading + std::numbers::pi * (40.0 + 100.0 * u(*rng)) / 180.0;
+        const Eigen::Vector3d across(std::cos(turn), std::sin(turn), 0.0);
+        // Offsets along the second line, the crossing at the `at`-th of them.
+        const int at = static_cast<int>((*rng)() % o.second_line_beacons);
+        std::vector<double> offset = {0.0};
+        for (int k = 1; k < o.second_line_beacons; ++k)
+          offset.push_back(offset.back() + 8.0 + 12.0 * u(*rng));
+        for (int k = 0; k < o.second_line_beacons && static_cast<int>(s.beacons.size()) < o.beacons;
+             ++k)
+          if (k != at) s.beacons.push_back(cross + (offset[k] - offset[at]) * across);
+      } else if (o.second_line_beacons >= 3) {
         const Eigen::Vector3d beside(-along.y(), along.x(), 0.0);
         Eigen::Vector3d c = start + (6.0 + 9.0 * u(*rng)) * beside + 10.0 * u(*rng) * along;
         c.z() = o.beacon_max_height * u(*rng);

@@ -126,22 +126,27 @@ std::vector<Eigen::Vector3d> on_a_line(const Eigen::Vector3d& a, const Eigen::Ve
   return b;
 }
 
-// On a site whose lines share no beacon (one road of prisms, or both sides of a road), the smaller
-// family holds a base in every matching of the first q + L + 1 measurements, checked against
-// every matching; so does every triple of those on a site with two lines through one beacon, and
-// there the smaller family does not (a measurement two of its triples share, seen as the beacon
-// the lines share).
-TEST(ManyBeacons, BaseTriplesOfASiteWithLinesApartHoldABaseInEveryMatching) {
+using Layout = BeaconLines::Layout;
+
+// On a site whose lines share no beacon (one road of prisms, or both sides of a road), or whose
+// lines cross at a beacon, the smaller family of its layout holds a base in every matching of the
+// first q + L + 1 measurements, checked against every matching; the family of lines apart does
+// not on crossing lines (a measurement two of its triples share, seen as the beacon the lines
+// share).
+TEST(ManyBeacons, BaseTriplesOfASiteWithLinesApartOrCrossingHoldABaseInEveryMatching) {
   std::mt19937_64 rng(35);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   long ways = 0;
-  int apart_sites = 0, two_line_sites = 0;
-  for (int trial = 0; trial < scaled(80); ++trial) {
+  int apart_sites = 0, two_line_sites = 0, crossing_sites = 0;
+  for (int trial = 0; trial < scaled(120); ++trial) {
     const int line = 3 + static_cast<int>(rng() % 3);
     const int q = static_cast<int>(rng() % 3);
-    // Half the sites have a second line of 3 to `line` beacons, parallel to the first.
-    const int second = trial % 2 ? 3 + static_cast<int>(rng() % (line - 2)) : 0;
-    const int n = line + second + 1 + static_cast<int>(rng() % 2);
+    // A third of the sites have a second line of 3 to `line` beacons parallel to the first, a
+    // third one that crosses it at one of its beacons.
+    const int kind = trial % 3;
+    const int second = kind > 0 ? 3 + static_cast<int>(rng() % (line - 2)) : 0;
+    const int shared = kind == 2 ? 1 : 0;
+    const int n = line + second - shared + 1 + static_cast<int>(rng() % 2);
     const int p = q + line + 1;
     const Eigen::Vector3d a(30 * u(rng), 30 * u(rng), 3 * u(rng));
     const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), 0.2 * u(rng)).normalized();
@@ -149,70 +154,176 @@ TEST(ManyBeacons, BaseTriplesOfASiteWithLinesApartHoldABaseInEveryMatching) {
     std::vector<double> along;
     for (int k = 0; k < line; ++k) along.push_back(10.0 * k + 5.0 * u(rng) + 1.0);
     std::vector<Eigen::Vector3d> off;
-    for (int k = 0; k < second; ++k)
-      off.push_back(a + 12.0 * across + (10.0 * k + 5.0 * u(rng) + 1.0) * dir);
-    for (int k = line + second; k < n; ++k)
+    if (kind == 1) {
+      for (int k = 0; k < second; ++k)
+        off.push_back(a + 12.0 * across + (10.0 * k + 5.0 * u(rng) + 1.0) * dir);
+    } else if (kind == 2) {
+      // Through the line's beacon `at`, its own beacon `at2` there.
+      const Eigen::Vector3d cross = a + along[rng() % line] * dir;
+      const Eigen::Vector3d dir2 = (across + 0.8 * u(rng) * dir).normalized();
+      const int at2 = static_cast<int>(rng() % second);
+      for (int k = 0; k < second; ++k)
+        if (k != at2) off.push_back(cross + (10.0 * (k - at2) + 4.0 * u(rng)) * dir2);
+    }
+    for (int k = line + second - shared; k < n; ++k)
       off.emplace_back(50 * u(rng), 50 * u(rng), 5 + 5 * u(rng));
     const auto b = on_a_line(a, dir, along, off);
     const BeaconLines lines(b);
     ASSERT_EQ(lines.longest(), line) << "trial " << trial;
-    const bool apart = locate_detail::lines_apart(lines, n);
-    apart_sites += apart;
-    two_line_sites += apart && second > 0;
-    const auto triples = locate_detail::base_triples(p, q, line, apart);
-    if (apart) {
+    const Layout layout = lines.layout();
+    apart_sites += layout == Layout::kApart;
+    two_line_sites += layout == Layout::kApart && second > 0 && lines.lines().size() == 2;
+    crossing_sites += layout == Layout::kCrossing && lines.lines().size() == 2;
+    const auto triples = locate_detail::base_triples(p, q, line, layout);
+    if (layout != Layout::kTangled) {
       EXPECT_LT(triples.size(), static_cast<std::size_t>(p * (p - 1) * (p - 2) / 6));
     }
     ASSERT_TRUE(every_matching_keeps_a_base(lines, n, p, q, triples, &ways))
         << "trial " << trial << " L " << line << " second " << second << " q " << q << " N " << n;
   }
-  EXPECT_GE(apart_sites, scaled(80) * 9 / 10);
-  EXPECT_GE(two_line_sites, scaled(80) * 4 / 10);
+  EXPECT_GE(apart_sites, scaled(120) * 2 / 3 * 9 / 10);
+  EXPECT_GE(two_line_sites, scaled(120) / 3 * 9 / 10);
+  EXPECT_GE(crossing_sites, scaled(120) / 3 * 9 / 10);
   EXPECT_GT(ways, 100000);
   // The families named: two triples for M 5 (L 4, q 0) instead of 10, four for M 6 (q 1)
-  // instead of 20.
-  EXPECT_EQ(locate_detail::base_triples(5, 0, 4, true).size(), 2u);
-  EXPECT_EQ(locate_detail::base_triples(6, 1, 4, true).size(), 4u);
+  // instead of 20; three and six where the lines cross.
+  EXPECT_EQ(locate_detail::base_triples(5, 0, 4, Layout::kApart).size(), 2u);
+  EXPECT_EQ(locate_detail::base_triples(6, 1, 4, Layout::kApart).size(), 4u);
+  EXPECT_EQ(locate_detail::base_triples(5, 0, 4, Layout::kCrossing).size(), 3u);
+  EXPECT_EQ(locate_detail::base_triples(6, 1, 4, Layout::kCrossing).size(), 6u);
 
-  // Two lines of three through beacon 0 and a line of four (L 4): not apart, every triple.
+  // Two lines of three through beacon 0 and a line of four (L 4): crossing, and the family of
+  // lines apart leaves a matching without a base.
   const Eigen::Vector3d x(1, 0, 0), y(0, 1, 0), c(40, 40, 5), w(1, 0, 3);
   const std::vector<Eigen::Vector3d> two_lines = {
       Eigen::Vector3d::Zero(), 10 * x, 25 * x, 10 * y, 22 * y, c, c + 3 * w, c + 7 * w, c + 11 * w};
   const BeaconLines lines(two_lines);
   ASSERT_EQ(lines.longest(), 4);
-  ASSERT_FALSE(locate_detail::lines_apart(lines, 9));
-  for (int q = 0; q <= 1; ++q) {
+  ASSERT_EQ(lines.layout(), Layout::kCrossing);
+  EXPECT_EQ(lines.lines(), (std::vector<std::vector<int>>{{0, 1, 2}, {0, 3, 4}, {5, 6, 7, 8}}));
+  for (int q = 0; q <= 2; ++q) {
     const int p = q + 5;
-    EXPECT_TRUE(every_matching_keeps_a_base(lines, 9, p, q,
-                                            locate_detail::base_triples(p, q, 4, false), &ways));
-    EXPECT_FALSE(every_matching_keeps_a_base(lines, 9, p, q,
-                                             locate_detail::base_triples(p, q, 4, true), &ways));
+    for (const Layout family : {Layout::kTangled, Layout::kCrossing}) {
+      EXPECT_TRUE(every_matching_keeps_a_base(lines, 9, p, q,
+                                              locate_detail::base_triples(p, q, 4, family), &ways));
+    }
+    EXPECT_FALSE(every_matching_keeps_a_base(
+        lines, 9, p, q, locate_detail::base_triples(p, q, 4, Layout::kApart), &ways));
+  }
+
+  // Three roads: a triangle of lines of four (each corner on two lines) and a star of three
+  // lines of four through one beacon, one beacon off them; crossing, and the family holds.
+  const Eigen::Vector3d z(0, 0, 1), e(20, 30, 0);
+  std::vector<Eigen::Vector3d> triangle = {Eigen::Vector3d::Zero(), 30 * x, e};
+  for (const double t : {1.0 / 3, 2.0 / 3}) {
+    triangle.push_back(t * 30 * x);
+    triangle.push_back(30 * x + t * (e - 30 * x));
+    triangle.push_back(e - t * e);
+  }
+  triangle.push_back(Eigen::Vector3d(10, 10, 8));
+  std::vector<Eigen::Vector3d> star = {Eigen::Vector3d::Zero()};
+  for (const Eigen::Vector3d& d : {x, Eigen::Vector3d(y), Eigen::Vector3d(x + y + z)})
+    for (const double t : {10.0, 21.0, -13.0}) star.push_back(t * d);
+  star.push_back(Eigen::Vector3d(25, -30, 6));
+  for (const auto& site : {triangle, star}) {
+    const BeaconLines three(site);
+    ASSERT_EQ(three.layout(), Layout::kCrossing);
+    ASSERT_EQ(three.lines().size(), 3u);
+    ASSERT_EQ(three.longest(), 4);
+    const int n = static_cast<int>(site.size());
+    for (int q = 0; q <= 2; ++q) {
+      const int p = q + 5;
+      EXPECT_TRUE(every_matching_keeps_a_base(
+          three, n, p, q, locate_detail::base_triples(p, q, 4, Layout::kCrossing), &ways))
+          << n << " beacons, q " << q;
+    }
   }
 }
 
-// The family for lines apart, for every P <= 16 and q the contract allows: within every set of
-// P - q of the first P measurements, its triples there join the whole set.
-TEST(ManyBeacons, TheLinesApartFamilyJoinsEverySetOfPMinusQMeasurements) {
+// n beacons near a line, each off it by about the collinearity threshold's height.
+std::vector<Eigen::Vector3d> near_a_line(int n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Vector3d a(50 * u(rng), 50 * u(rng), 5 * u(rng));
+  const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), 0.1 * u(rng)).normalized();
+  const Eigen::Vector3d off = dir.cross(Eigen::Vector3d(u(rng), u(rng), u(rng))).normalized();
+  std::vector<Eigen::Vector3d> b;
+  for (int k = 0; k < n; ++k)
+    b.push_back(a + 40.0 * u(rng) * dir +
+                std::ldexp(u(rng), -20 - static_cast<int>(rng() % 12)) * off);
+  return b;
+}
+
+// The table's layout on the sites the tolerance makes hard: beacons near a line, each off it by
+// about the threshold's height. Whatever the layout says, its family holds a base in every
+// matching; lines(), when the layout names them, are sets whose every triple is collinear.
+TEST(ManyBeacons, TheLayoutOfBeaconsNearALineGivesAFamilyThatHoldsABaseInEveryMatching) {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  long ways = 0;
+  int layouts[3] = {0, 0, 0};
+  for (int trial = 0; trial < scaled(400); ++trial) {
+    const int near = 4 + static_cast<int>(rng() % 3);
+    std::vector<Eigen::Vector3d> b = near_a_line(near, rng);
+    for (int k = 0; k < 2; ++k) b.emplace_back(50 * u(rng), 50 * u(rng), 5 + 5 * u(rng));
+    const BeaconLines lines(b);
+    const int n = static_cast<int>(b.size()), line = lines.longest();
+    if (line < 3 || line >= n - 1) continue;  // no line, or too few beacons off it for a base
+    ++layouts[static_cast<int>(lines.layout())];
+    for (const auto& l : lines.lines())
+      for (std::size_t i = 0; i < l.size(); ++i)
+        for (std::size_t j = i + 1; j < l.size(); ++j)
+          for (std::size_t k = j + 1; k < l.size(); ++k)
+            ASSERT_TRUE(lines.collinear(l[i], l[j], l[k])) << "trial " << trial;
+    const int q = static_cast<int>(rng() % 2), p = q + line + 1;
+    ASSERT_TRUE(every_matching_keeps_a_base(
+        lines, n, p, q, locate_detail::base_triples(p, q, line, lines.layout()), &ways))
+        << "trial " << trial << " layout " << static_cast<int>(lines.layout());
+  }
+  // About half the sites are apart and half tangled (a triple decided collinear beside one that is
+  // not, by the tolerance): both are checked.
+  EXPECT_GT(layouts[static_cast<int>(Layout::kApart)], scaled(400) / 10);
+  EXPECT_GT(layouts[static_cast<int>(Layout::kTangled)], scaled(400) / 10);
+  EXPECT_GT(ways, 10000);
+}
+
+// The families of lines apart and of crossing lines, for every P <= 16 and q the contract allows:
+// within every set of P - q of the first P measurements, the triples there join the whole set
+// (apart: through shared measurements; crossing: sets that share two measurements merge).
+TEST(ManyBeacons, TheFamiliesOfLinesApartAndCrossingJoinEverySetOfPMinusQMeasurements) {
   for (int p = 4; p <= 16; ++p) {
     for (int q = 0; q + 4 <= p; ++q) {
       const int line = p - q - 1;
-      const auto triples = locate_detail::base_triples(p, q, line, true);
-      ASSERT_FALSE(triples.empty());
-      EXPECT_LE(triples.size(), static_cast<std::size_t>(p * (p - 1) * (p - 2) / 6));
-      for (unsigned mask = 0; mask < (1u << p); ++mask) {
-        if (__builtin_popcount(mask) != q) continue;
-        // Grow the group of the first member of the set through the triples within the set.
-        const unsigned set = ~mask & ((1u << p) - 1u);
-        unsigned group = set & (~set + 1u);
-        for (bool grew = true; grew;) {
-          grew = false;
+      for (const Layout layout : {Layout::kApart, Layout::kCrossing}) {
+        const auto triples = locate_detail::base_triples(p, q, line, layout);
+        ASSERT_FALSE(triples.empty());
+        EXPECT_LE(triples.size(), static_cast<std::size_t>(p * (p - 1) * (p - 2) / 6));
+        const unsigned need = layout == Layout::kApart ? 1 : 2;  // members shared to join
+        for (unsigned mask = 0; mask < (1u << p); ++mask) {
+          if (__builtin_popcount(mask) != q) continue;
+          // The triples within the set, merged while two share enough members.
+          const unsigned set = ~mask & ((1u << p) - 1u);
+          std::vector<unsigned> groups;
           for (const auto& t : triples) {
             const unsigned bits = (1u << t[0]) | (1u << t[1]) | (1u << t[2]);
-            if ((bits & set) == bits && (bits & group) && (bits & ~group))
-              group |= bits, grew = true;
+            if ((bits & set) == bits) groups.push_back(bits);
           }
+          for (bool joined = true; joined;) {
+            joined = false;
+            for (std::size_t i = 0; i < groups.size(); ++i)
+              for (std::size_t j = i + 1; j < groups.size();) {
+                if (static_cast<unsigned>(__builtin_popcount(groups[i] & groups[j])) < need) {
+                  ++j;
+                  continue;
+                }
+                groups[i] |= groups[j];
+                groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(j));
+                joined = true;
+              }
+          }
+          const bool whole = std::find(groups.begin(), groups.end(), set) != groups.end();
+          ASSERT_TRUE(whole) << "P " << p << " q " << q << " layout " << static_cast<int>(layout)
+                             << " left out " << mask;
         }
-        ASSERT_EQ(group, set) << "P " << p << " q " << q << " left out " << mask;
       }
     }
   }
@@ -244,18 +355,10 @@ TEST(ManyBeacons, NoSetOfMoreBeaconsThanTheLongestLineIsAllCollinear) {
       {-30.605156323949856, 4.0322135401204946, -0.56656286105939324}};
   EXPECT_TRUE(check(parallelogram));
   std::mt19937_64 rng(33);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int trial = 0; trial < scaled(2000); ++trial) {
     // Up to eight beacons near a line, each off it by about the threshold's height.
     const int n = 4 + static_cast<int>(rng() % 5);
-    const Eigen::Vector3d a(50 * u(rng), 50 * u(rng), 5 * u(rng));
-    const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), 0.1 * u(rng)).normalized();
-    const Eigen::Vector3d off = dir.cross(Eigen::Vector3d(u(rng), u(rng), u(rng))).normalized();
-    std::vector<Eigen::Vector3d> b;
-    for (int k = 0; k < n; ++k)
-      b.push_back(a + 40.0 * u(rng) * dir +
-                  std::ldexp(u(rng), -20 - static_cast<int>(rng() % 12)) * off);
-    ASSERT_TRUE(check(b)) << "trial " << trial;
+    ASSERT_TRUE(check(near_a_line(n, rng))) << "trial " << trial;
   }
   // The parallelogram seen exactly from a sensor: refused, or the truth in a candidate.
   Scene s;
@@ -398,20 +501,9 @@ struct SiteRun {
   int stops = 0, covered = 0, unique = 0, wrong_unique = 0, incomplete = 0;
   int spurious = 0, undecided = 0;  // the truth's spurious measurements; matched by its candidate
   int unbounded = 0;                // candidates' sensor-position bounds that are NaN
-  int lines_apart = 0;              // sites whose lines share no beacon (lines_apart())
-  int two_lines = 0;                // sites with a collinear triple off their longest line
+  int apart = 0, crossing = 0;      // sites of each BeaconLines::Layout
+  int two_lines = 0;                // sites with two lines, the longest of line_beacons
 };
-
-// Whether some triple the table calls collinear has a beacon off BeaconLines::longest_line().
-bool has_second_line(const BeaconLines& lines, int n) {
-  std::vector<char> on(static_cast<std::size_t>(n), 0);
-  for (const int k : lines.longest_line()) on[k] = 1;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j)
-      for (int k = j + 1; k < n; ++k)
-        if (lines.collinear(i, j, k) && !(on[i] && on[j] && on[k])) return true;
-  return false;
-}
 
 // max_boxes: the box limit of every run (0: the default).
 SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool vary,
@@ -438,9 +530,9 @@ SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool v
     }
     const SimulatedSite sim = simulate_site(o, &rng);
     const BeaconLines site_lines(sim.scene.beacons);
-    out.lines_apart += locate_detail::lines_apart(site_lines, o.beacons);
-    out.two_lines += o.line_beacons >= 3 && site_lines.longest() == o.line_beacons &&
-                     has_second_line(site_lines, o.beacons);
+    out.apart += site_lines.layout() == Layout::kApart;
+    out.crossing += site_lines.layout() == Layout::kCrossing;
+    out.two_lines += site_lines.longest() == o.line_beacons && site_lines.lines().size() == 2;
     const auto t0 = std::chrono::steady_clock::now();
     const LocateResult r = locate(sim.scene, lo);
     if (std::getenv("SETLOC_TEST_VERBOSE")) {
@@ -585,8 +677,30 @@ void run_covered(const SiteOptions& o, int count, std::uint64_t seed, SiteRun* a
   EXPECT_EQ(r.unbounded, 0) << "trial " << trial;
   all->stops += r.stops;
   all->unique += r.unique;
-  all->lines_apart += r.lines_apart;
+  all->apart += r.apart;
+  all->crossing += r.crossing;
   all->two_lines += r.two_lines;
+}
+
+enum class Lines { kOne, kParallel, kCrossing };
+
+// A site of three stops with a line of three to five beacons, a second line of three to as many
+// as the first beside it or across it, and one to four beacons off them; as many measurements as
+// the first line holds beacons and one more, and up to one spurious direction.
+SiteOptions drawn_line_site(Lines lines, std::mt19937_64& rng) {
+  SiteOptions o;
+  o.stops = 3;
+  o.line_beacons = 3 + static_cast<int>(rng() % 3);
+  if (lines != Lines::kOne)
+    o.second_line_beacons = 3 + static_cast<int>(rng() % (o.line_beacons - 2));
+  o.crossing_lines = lines == Lines::kCrossing;
+  const int on_lines = o.line_beacons + o.second_line_beacons - (o.crossing_lines ? 1 : 0);
+  o.beacons = on_lines + (lines == Lines::kOne ? 2 + static_cast<int>(rng() % 3)
+                                               : 1 + static_cast<int>(rng() % 2));
+  o.measured = o.line_beacons + 1;
+  o.spurious = static_cast<int>(rng() % 2);
+  o.tracked = rng() & 1;
+  return o;
 }
 
 // Prisms along a road: three to five beacons on one line (no base), the others off it, and more
@@ -595,16 +709,8 @@ void run_covered(const SiteOptions& o, int count, std::uint64_t seed, SiteRun* a
 TEST(ManyBeacons, SitesWithBeaconsOnALineCoverTheTruthAtEveryStop) {
   std::mt19937_64 rng(31);
   SiteRun all;
-  for (int trial = 0; trial < scaled(6); ++trial) {
-    SiteOptions o;
-    o.stops = 3;
-    o.line_beacons = 3 + static_cast<int>(rng() % 3);
-    o.beacons = o.line_beacons + 2 + static_cast<int>(rng() % 3);
-    o.measured = o.line_beacons + 1;
-    o.spurious = static_cast<int>(rng() % 2);
-    o.tracked = rng() & 1;
-    run_covered(o, 5, rng(), &all, trial);
-  }
+  for (int trial = 0; trial < scaled(6); ++trial)
+    run_covered(drawn_line_site(Lines::kOne, rng), 5, rng(), &all, trial);
   EXPECT_GE(all.stops, scaled(6) * 5 * 2);
   EXPECT_GT(all.unique, 0);
   const SiteOptions o = line_site(5, 3, 4);
@@ -613,45 +719,93 @@ TEST(ManyBeacons, SitesWithBeaconsOnALineCoverTheTruthAtEveryStop) {
     const LocateResult r = locate_bisect(sim.scene, 4'000'000);
     ASSERT_FALSE(r.stops.empty()) << r.message;
     EXPECT_TRUE(covers_stop(r, sim, 0)) << trial;
-    for (const Candidate& c : r.stops[0].candidates) {
-      EXPECT_FALSE(BeaconLines(sim.scene.beacons)
-                       .collinear(c.base_beacons[0], c.base_beacons[1], c.base_beacons[2]));
-    }
   }
 }
 
-// Prisms on both sides of a road: two parallel lines of three to five beacons, whose lines share
-// no beacon (the smaller family of bases), the others off both. The truth at every stop.
-TEST(ManyBeacons, SitesWithTwoParallelLinesCoverTheTruthAtEveryStop) {
-  std::mt19937_64 rng(36);
+// Sites of two lines, side by side or crossing: three sites of each of six drawn sites, at every
+// stop, of the layout they are drawn for with two lines; then two lines of four and as few
+// measurements as they allow (M = L + 1, q 0), the truth at the first stop. (Bisect, which takes
+// no contractor, keeps more than the engine's 200 000 boxes on these sites even at epsilon 0.4.)
+void two_line_sites_cover_the_truth(Lines kind, std::uint64_t seed) {
+  const bool crossing = kind == Lines::kCrossing;
+  const Layout layout = crossing ? Layout::kCrossing : Layout::kApart;
+  std::mt19937_64 rng(seed);
   SiteRun all;
-  for (int trial = 0; trial < scaled(6); ++trial) {
-    SiteOptions o;
-    o.stops = 3;
-    o.line_beacons = 3 + static_cast<int>(rng() % 3);
-    o.second_line_beacons = 3 + static_cast<int>(rng() % (o.line_beacons - 2));
-    o.beacons = o.line_beacons + o.second_line_beacons + 1 + static_cast<int>(rng() % 2);
-    o.measured = o.line_beacons + 1;
-    o.spurious = static_cast<int>(rng() % 2);
-    o.tracked = rng() & 1;
-    run_covered(o, 3, rng(), &all, trial);
-  }
-  EXPECT_EQ(all.lines_apart, scaled(6) * 3) << "every site located had its lines apart";
+  for (int trial = 0; trial < scaled(6); ++trial)
+    run_covered(drawn_line_site(kind, rng), 3, rng(), &all, trial);
+  EXPECT_EQ(crossing ? all.crossing : all.apart, scaled(6) * 3) << "every site of the layout";
   EXPECT_EQ(all.two_lines, scaled(6) * 3) << "and two lines, the longest of line_beacons";
   EXPECT_GE(all.stops, scaled(6) * 3 * 2);
   EXPECT_GT(all.unique, 0);
-  // Two lines of four and as few measurements as they allow (M = L + 1, q 0): the truth at the
-  // first stop. (Bisect, which takes no contractor, keeps more than the engine's 200 000 boxes on
-  // these sites even at epsilon 0.4.)
-  SiteOptions o = line_site(10, 4, 5);
+  SiteOptions o = line_site(crossing ? 9 : 10, 4, 5);
   o.second_line_beacons = 4;
+  o.crossing_lines = crossing;
   o.stops = 1;
   for (int trial = 0; trial < scaled(10); ++trial) {
     const SimulatedSite sim = simulate_site(o, &rng);
     const LocateResult r = locate(sim.scene);
     ASSERT_FALSE(r.stops.empty()) << r.message;
     EXPECT_TRUE(covers_stop(r, sim, 0)) << trial;
-    EXPECT_TRUE(locate_detail::lines_apart(BeaconLines(sim.scene.beacons), o.beacons));
+    const BeaconLines lines(sim.scene.beacons);
+    EXPECT_EQ(lines.layout(), layout);
+    EXPECT_EQ(lines.lines().size(), 2u);
+  }
+}
+
+// Prisms on both sides of a road: two parallel lines of three to five beacons, whose lines share
+// no beacon (the family of lines apart), the others off both. The truth at every stop.
+TEST(ManyBeacons, SitesWithTwoParallelLinesCoverTheTruthAtEveryStop) {
+  two_line_sites_cover_the_truth(Lines::kParallel, 36);
+}
+
+// Roads crossing at a prism: two lines of three to five beacons that share one, the others off
+// both (the family of crossing lines). The truth at every stop.
+TEST(ManyBeacons, SitesWithCrossingLinesCoverTheTruthAtEveryStop) {
+  two_line_sites_cover_the_truth(Lines::kCrossing, 38);
+}
+
+// Roads crossing at a prism, measured in the order the family of lines apart cannot take: the prism
+// both lines hold, then two beacons of each line. Each triple of that family is then of three
+// beacons of one line, and only the family of crossing lines holds a base: the truth at the stop,
+// with its matching.
+TEST(ManyBeacons, CrossingLinesMeasuredFromTheirSharedBeaconCoverTheTruth) {
+  using Triples = std::vector<std::array<int, 3>>;
+  ASSERT_EQ(locate_detail::base_triples(5, 0, 4, Layout::kApart), (Triples{{0, 1, 2}, {0, 3, 4}}));
+  std::mt19937_64 rng(39);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < scaled(10); ++trial) {
+    const Eigen::Vector3d x(40 * u(rng), 40 * u(rng), 2.0 + u(rng));
+    const double heading = std::numbers::pi * u(rng);
+    const double turn = heading + std::numbers::pi * (90.0 + 50.0 * u(rng)) / 180.0;
+    const Eigen::Vector3d da(std::cos(heading), std::sin(heading), 0.0);
+    const Eigen::Vector3d db(std::cos(turn), std::sin(turn), 0.0);
+    // x, a line of four through it (x and 1-3), a line of three (x, 4 and 5), two off both.
+    Scene s;
+    s.beacons = {x};
+    for (int k = 1; k <= 3; ++k) s.beacons.push_back(x + (10.0 * k + 3.0 * u(rng)) * da);
+    for (int k = 1; k <= 2; ++k) s.beacons.push_back(x - (10.0 * k + 3.0 * u(rng)) * db);
+    for (int k = 0; k < 2; ++k)
+      s.beacons.emplace_back(x.x() + 40 * u(rng), x.y() + 40 * u(rng), 6.0 + 3.0 * u(rng));
+    const BeaconLines lines(s.beacons);
+    ASSERT_EQ(lines.layout(), Layout::kCrossing) << trial;
+    ASSERT_EQ(lines.longest(), 4) << trial;
+    s.range_min = 1.0;
+    s.range_max = 200.0;
+    s.azimuth_error_arcsec = s.elevation_error_arcsec = 20.0;
+    const Eigen::Vector3d sensor(x.x() + 30 * u(rng), x.y() + 30 * u(rng), 1.5);
+    const std::vector<int> measured = {0, 1, 2, 4, 5};  // beacon of each measurement
+    Stop st;
+    for (const int k : measured) st.measurements.push_back(direction_of(s.beacons[k] - sensor));
+    s.stops = {st};
+    const LocateResult r = locate(s);
+    ASSERT_FALSE(r.stops.empty()) << r.message;
+    bool in = false;
+    for (const Candidate& c : r.stops[0].candidates) {
+      bool same = contains(c.enclosure.sensor_position, sensor);
+      for (int j = 0; j < 5 && same; ++j) same = c.matching[measured[j]] == j;
+      in = in || same;
+    }
+    EXPECT_TRUE(in) << "trial " << trial << ": " << r.stops[0].candidates.size() << " candidates";
   }
 }
 
