@@ -86,10 +86,15 @@ void warm_heap() {
 // batch on two threads lost 19 of its 20 lines at 40 MB that way
 // (HostileResources.ABatchOnTwoThreadsUnderAMemoryLimitLosesNoLine). One arena for every 512 MiB
 // of the limit, at least one; without a limit nothing changes. (A data limit, ulimit -d, does not
-// count the reservation, which is not writable: the batch ran at 20 MB of it before.) Before any
+// count the reservation, which is not writable: the batch ran at 20 MB of it before.) A count the
+// user set (MALLOC_ARENA_MAX, or glibc.malloc.arena_max in GLIBC_TUNABLES) stands. Before any
 // thread starts.
 void arenas_within_a_limit() {
 #if defined(__linux__) && defined(__GLIBC__)
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  if (std::getenv("MALLOC_ARENA_MAX") != nullptr ||
+      (tunables != nullptr && std::strstr(tunables, "glibc.malloc.arena_max") != nullptr))
+    return;
   rlimit limit{};
   if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return;
   const rlim_t arenas = limit.rlim_cur / (rlim_t{512} << 20);
