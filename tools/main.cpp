@@ -87,14 +87,28 @@ void warm_heap() {
 // (HostileResources.ABatchOnTwoThreadsUnderAMemoryLimitLosesNoLine). One arena for every 512 MiB
 // of the limit, at least one; without a limit nothing changes. (A data limit, ulimit -d, does not
 // count the reservation, which is not writable: the batch ran at 20 MB of it before.) A count the
-// user set (MALLOC_ARENA_MAX, or glibc.malloc.arena_max in GLIBC_TUNABLES) stands. Before any
-// thread starts.
+// user set (MALLOC_ARENA_MAX, or glibc.malloc.arena_max in GLIBC_TUNABLES) stands when glibc takes
+// it, a whole number above 0. Before any thread starts.
+bool positive_count(const char* text) {
+  if (text == nullptr || !(*text >= '1' && *text <= '9')) return false;
+  while (*text >= '0' && *text <= '9') ++text;
+  return *text == '\0' || *text == ':';  // the end of a variable, or of one tunable
+}
+
+bool user_sets_arenas() {
+  if (positive_count(std::getenv("MALLOC_ARENA_MAX"))) return true;
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  constexpr const char* kName = "glibc.malloc.arena_max=";
+  for (const char* at = tunables; at != nullptr && (at = std::strstr(at, kName)) != nullptr;
+       at += std::strlen(kName)) {
+    if ((at == tunables || at[-1] == ':') && positive_count(at + std::strlen(kName))) return true;
+  }
+  return false;
+}
+
 void arenas_within_a_limit() {
 #if defined(__linux__) && defined(__GLIBC__)
-  const char* tunables = std::getenv("GLIBC_TUNABLES");
-  if (std::getenv("MALLOC_ARENA_MAX") != nullptr ||
-      (tunables != nullptr && std::strstr(tunables, "glibc.malloc.arena_max") != nullptr))
-    return;
+  if (user_sets_arenas()) return;
   rlimit limit{};
   if (::getrlimit(RLIMIT_AS, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return;
   const rlim_t arenas = limit.rlim_cur / (rlim_t{512} << 20);

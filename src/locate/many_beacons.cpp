@@ -753,14 +753,18 @@ std::vector<std::array<int, 3>> connected_triples(int p, int q) {
 }
 
 // Whether the triples of `family` (masks) within the set `s` close to all of s: sets that share two
-// measurements merge, starting from the triples. `sets` is scratch.
-bool closes(const std::vector<unsigned>& family, unsigned s, std::vector<unsigned>* sets) {
+// measurements merge, starting from the triples. `sets` is scratch; *work counts the triples
+// scanned and the sets compared.
+bool closes(const std::vector<unsigned>& family, unsigned s, std::vector<unsigned>* sets,
+            std::size_t* work) {
   sets->clear();
   for (const unsigned t : family)
     if ((t & ~s) == 0) sets->push_back(t);
+  *work += family.size();
   for (bool merged = true; merged;) {
     merged = false;
     for (std::size_t a = 0; a < sets->size(); ++a) {
+      *work += sets->size() - a;
       for (std::size_t b = a + 1; b < sets->size();) {
         if (__builtin_popcount((*sets)[a] & (*sets)[b]) < 2) {
           ++b;
@@ -778,8 +782,10 @@ bool closes(const std::vector<unsigned>& family, unsigned s, std::vector<unsigne
 }
 
 std::vector<std::array<int, 3>> closing_triples(int p, int q) {
+  // validate() keeps p <= 16 (masks of p bits), and the callers' p - q = L + 1 >= 4 (every triple
+  // then closes every S); beyond, every triple.
+  if (p > 16 || p - q < 4) return all_triples(p);
   const std::vector<std::array<int, 3>> all = all_triples(p);
-  if (p > 16 || p - q < 4) return all;
   const auto mask = [](const std::array<int, 3>& t) {
     return (1u << t[0]) | (1u << t[1]) | (1u << t[2]);
   };
@@ -788,19 +794,20 @@ std::vector<std::array<int, 3>> closing_triples(int p, int q) {
   for (unsigned m = 0; m < (1u << p); ++m)
     if (__builtin_popcount(m) == q) sets_s.push_back(~m & ((1u << p) - 1u));
   std::vector<unsigned> scratch;
+  std::size_t work = 0;
   // A family closes every S when it closes each; the S that last failed is tried first.
   const auto closes_every_s = [&](const std::vector<unsigned>& family) {
     for (std::size_t k = 0; k < sets_s.size(); ++k) {
-      if (closes(family, sets_s[k], &scratch)) continue;
+      if (closes(family, sets_s[k], &scratch, &work)) continue;
       std::rotate(sets_s.begin(), sets_s.begin() + static_cast<std::ptrdiff_t>(k),
                   sets_s.begin() + static_cast<std::ptrdiff_t>(k) + 1);
       return false;
     }
     return true;
   };
-  // Without a search: q + 1 pivot pairs that no q measurements all meet (disjoint pairs when
-  // they fit, else every pair of the first q + 2) and each pivot pair with every other
-  // measurement. An S keeps some pivot pair (a, b), and its triples (a, b, k) close to S.
+  // Without a search: pivot pairs that no q measurements all meet (q + 1 disjoint pairs when they
+  // fit, else every pair of the first q + 2) and each pivot pair with every other measurement.
+  // An S keeps some pivot pair (a, b), and its triples (a, b, k) close to S.
   std::vector<std::array<int, 2>> pivots;
   if (2 * (q + 1) <= p) {
     for (int t = 0; t <= q; ++t) pivots.push_back({2 * t, 2 * t + 1});
@@ -819,17 +826,16 @@ std::vector<std::array<int, 3>> closing_triples(int p, int q) {
   std::sort(best.begin(), best.end());
   best.erase(std::unique(best.begin(), best.end()), best.end());
   // Smaller: from every triple, drop each in a seeded order while the rest still close every S,
-  // over a few orders within a budget of checks that keeps this to milliseconds (the same
-  // family in every process: the order is the seed's).
-  const std::size_t per_order = all.size() * sets_s.size();
-  constexpr std::size_t kBudget = 200000;
+  // over up to 12 orders. The family closes every S at each step, so the search may stop
+  // anywhere: when its work (closes()'s count) reaches kWork, a few milliseconds. The count, not
+  // the clock, stops it, so every process finds the same family.
+  constexpr std::size_t kWork = 4'000'000;
   std::mt19937_64 rng(0x5e710c);
-  for (std::size_t spent = 0, order = 0; order < 12 && spent + per_order <= kBudget;
-       ++order, spent += per_order) {
+  for (int order = 0; order < 12 && work < kWork; ++order) {
     std::vector<unsigned> family;
     for (const auto& t : all) family.push_back(mask(t));
     for (std::size_t i = family.size(); i > 1; --i) std::swap(family[i - 1], family[rng() % i]);
-    for (std::size_t i = family.size(); i-- > 0;) {
+    for (std::size_t i = family.size(); i-- > 0 && work < kWork;) {
       const unsigned t = family[i];
       family.erase(family.begin() + static_cast<std::ptrdiff_t>(i));
       if (!closes_every_s(family))

@@ -116,19 +116,21 @@ void BeaconLines::find_layout() {
   // is then collinear too: for x, y on it besides i and j, (i, j, x) collinear makes the line of
   // (i, x) that of (i, j), which holds y; so (i, x, y) is collinear, the line of (x, y) is that
   // of (i, x), and it holds every other member.
-  for (int i = 0; i < n && !apart; ++i)
-    for (int j = i + 1; j < n; ++j)
-      for (int k = j + 1; k < n; ++k) {
-        if (!collinear(i, j, k)) continue;
-        for (int x = 0; x < n; ++x) {
-          if (x == i || x == j || x == k) continue;
-          const bool ij = collinear(i, j, x);
-          if (collinear(i, k, x) != ij || collinear(j, k, x) != ij) {
-            layout_ = Layout::kTangled;
-            return;
+  if (!apart) {
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j)
+        for (int k = j + 1; k < n; ++k) {
+          if (!collinear(i, j, k)) continue;
+          for (int x = 0; x < n; ++x) {
+            if (x == i || x == j || x == k) continue;
+            const bool ij = collinear(i, j, x);
+            if (collinear(i, k, x) != ij || collinear(j, k, x) != ij) {
+              layout_ = Layout::kTangled;
+              return;
+            }
           }
         }
-      }
+  }
   // Each line once, from its first two beacons (apart, a group is the line of any two of it).
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {

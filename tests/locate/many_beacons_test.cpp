@@ -158,7 +158,7 @@ TEST(ManyBeacons, BaseTriplesOfASiteWithLinesApartOrCrossingHoldABaseInEveryMatc
       for (int k = 0; k < second; ++k)
         off.push_back(a + 12.0 * across + (10.0 * k + 5.0 * u(rng) + 1.0) * dir);
     } else if (kind == 2) {
-      // Through the line's beacon `at`, its own beacon `at2` there.
+      // Through one of the line's beacons, which is the second line's beacon `at2`.
       const Eigen::Vector3d cross = a + along[rng() % line] * dir;
       const Eigen::Vector3d dir2 = (across + 0.8 * u(rng) * dir).normalized();
       const int at2 = static_cast<int>(rng() % second);
@@ -240,10 +240,13 @@ TEST(ManyBeacons, BaseTriplesOfASiteWithLinesApartOrCrossingHoldABaseInEveryMatc
   }
 }
 
-// n beacons near a line, each off it by about the collinearity threshold's height.
-std::vector<Eigen::Vector3d> near_a_line(int n, std::mt19937_64& rng) {
+// n beacons near a line, each off it by about the collinearity threshold's height; the line through
+// *through when given.
+std::vector<Eigen::Vector3d> near_a_line(int n, std::mt19937_64& rng,
+                                         const Eigen::Vector3d* through = nullptr) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const Eigen::Vector3d a(50 * u(rng), 50 * u(rng), 5 * u(rng));
+  const Eigen::Vector3d a =
+      through ? *through : Eigen::Vector3d(50 * u(rng), 50 * u(rng), 5 * u(rng));
   const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), 0.1 * u(rng)).normalized();
   const Eigen::Vector3d off = dir.cross(Eigen::Vector3d(u(rng), u(rng), u(rng))).normalized();
   std::vector<Eigen::Vector3d> b;
@@ -260,30 +263,49 @@ TEST(ManyBeacons, TheLayoutOfBeaconsNearALineGivesAFamilyThatHoldsABaseInEveryMa
   std::mt19937_64 rng(37);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   long ways = 0;
-  int layouts[3] = {0, 0, 0};
-  for (int trial = 0; trial < scaled(400); ++trial) {
-    const int near = 4 + static_cast<int>(rng() % 3);
-    std::vector<Eigen::Vector3d> b = near_a_line(near, rng);
-    for (int k = 0; k < 2; ++k) b.emplace_back(50 * u(rng), 50 * u(rng), 5 + 5 * u(rng));
+  // The site b plus one to two beacons off the line: its layout counted in counts[], and checked
+  // against every matching unless apart and `sample_apart` false.
+  const auto check = [&](std::vector<Eigen::Vector3d> b, int off, int* counts, bool sample_apart,
+                         int trial) {
+    for (int k = 0; k < off; ++k) b.emplace_back(50 * u(rng), 50 * u(rng), 5 + 5 * u(rng));
     const BeaconLines lines(b);
     const int n = static_cast<int>(b.size()), line = lines.longest();
-    if (line < 3 || line >= n - 1) continue;  // no line, or too few beacons off it for a base
-    ++layouts[static_cast<int>(lines.layout())];
+    if (line < 3 || line >= n - 1) return;  // no line, or too few beacons off it for a base
+    ++counts[static_cast<int>(lines.layout())];
     for (const auto& l : lines.lines())
       for (std::size_t i = 0; i < l.size(); ++i)
         for (std::size_t j = i + 1; j < l.size(); ++j)
           for (std::size_t k = j + 1; k < l.size(); ++k)
             ASSERT_TRUE(lines.collinear(l[i], l[j], l[k])) << "trial " << trial;
+    if (lines.layout() == Layout::kApart && !sample_apart) return;
     const int q = static_cast<int>(rng() % 2), p = q + line + 1;
     ASSERT_TRUE(every_matching_keeps_a_base(
         lines, n, p, q, locate_detail::base_triples(p, q, line, lines.layout()), &ways))
         << "trial " << trial << " layout " << static_cast<int>(lines.layout());
-  }
+  };
+  int layouts[3] = {0, 0, 0};
+  for (int trial = 0; trial < scaled(400); ++trial)
+    check(near_a_line(4 + static_cast<int>(rng() % 3), rng), 2, layouts, true, trial);
   // About half the sites are apart and half tangled (a triple decided collinear beside one that is
   // not, by the tolerance): both are checked.
   EXPECT_GT(layouts[static_cast<int>(Layout::kApart)], scaled(400) / 10);
   EXPECT_GT(layouts[static_cast<int>(Layout::kTangled)], scaled(400) / 10);
   EXPECT_GT(ways, 10000);
+
+  // Two such lines of three or four through one beacon and one beacon off them: the tolerance
+  // makes some tables crossing, others tangled or apart (one in ten of those checked here).
+  int crossing[3] = {0, 0, 0};
+  for (int trial = 0; trial < scaled(4000); ++trial) {
+    std::vector<Eigen::Vector3d> b = near_a_line(3 + static_cast<int>(rng() % 2), rng);
+    const Eigen::Vector3d shared = b[0];
+    std::vector<Eigen::Vector3d> second =
+        near_a_line(3 + static_cast<int>(rng() % 2), rng, &shared);
+    b.insert(b.end(), second.begin() + 1, second.end());
+    check(b, 1, crossing, trial % 10 == 0, trial);
+  }
+  // About half crossing, a quarter tangled, a fifth apart.
+  EXPECT_GT(crossing[static_cast<int>(Layout::kCrossing)], scaled(4000) / 4);
+  EXPECT_GT(crossing[static_cast<int>(Layout::kTangled)], scaled(4000) / 10);
 }
 
 // The families of lines apart and of crossing lines, for every P <= 16 and q the contract allows:
@@ -682,6 +704,15 @@ void run_covered(const SiteOptions& o, int count, std::uint64_t seed, SiteRun* a
   all->two_lines += r.two_lines;
 }
 
+// No candidate of r comes from a base of beacons the table calls collinear (search_stop skips
+// those: they span no frame).
+void expect_no_collinear_base(const LocateResult& r, const Scene& scene) {
+  const BeaconLines lines(scene.beacons);
+  for (const StopResult& stop : r.stops)
+    for (const Candidate& c : stop.candidates)
+      EXPECT_FALSE(lines.collinear(c.base_beacons[0], c.base_beacons[1], c.base_beacons[2]));
+}
+
 enum class Lines { kOne, kParallel, kCrossing };
 
 // A site of three stops with a line of three to five beacons, a second line of three to as many
@@ -719,6 +750,7 @@ TEST(ManyBeacons, SitesWithBeaconsOnALineCoverTheTruthAtEveryStop) {
     const LocateResult r = locate_bisect(sim.scene, 4'000'000);
     ASSERT_FALSE(r.stops.empty()) << r.message;
     EXPECT_TRUE(covers_stop(r, sim, 0)) << trial;
+    expect_no_collinear_base(r, sim.scene);
   }
 }
 
@@ -746,6 +778,7 @@ void two_line_sites_cover_the_truth(Lines kind, std::uint64_t seed) {
     const LocateResult r = locate(sim.scene);
     ASSERT_FALSE(r.stops.empty()) << r.message;
     EXPECT_TRUE(covers_stop(r, sim, 0)) << trial;
+    expect_no_collinear_base(r, sim.scene);
     const BeaconLines lines(sim.scene.beacons);
     EXPECT_EQ(lines.layout(), layout);
     EXPECT_EQ(lines.lines().size(), 2u);
