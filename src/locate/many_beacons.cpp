@@ -31,6 +31,11 @@ std::vector<std::array<int, 3>> greedy_base_triples(int m, int q);
 std::vector<std::array<int, 3>> connected_triples(int p, int q);
 std::vector<std::array<int, 3>> closing_triples(int p, int q);
 
+// The measurements of a triple as a bit mask.
+unsigned triple_mask(const std::array<int, 3>& t) {
+  return (1u << t[0]) | (1u << t[1]) | (1u << t[2]);
+}
+
 // Every triple i < j < k of the first p measurements, in lexicographic order.
 std::vector<std::array<int, 3>> all_triples(int p) {
   std::vector<std::array<int, 3>> all;
@@ -710,7 +715,7 @@ std::vector<std::array<int, 3>> connected_triples(int p, int q) {
   // Groups to join in all: each S starts with p - q of them.
   std::size_t left = qsets.size() * static_cast<std::size_t>(p - q - 1);
   const auto gain = [&](const std::array<int, 3>& tr, bool take) {
-    const unsigned bits = (1u << tr[0]) | (1u << tr[1]) | (1u << tr[2]);
+    const unsigned bits = triple_mask(tr);
     std::size_t g = 0;
     for (std::size_t s = 0; s < qsets.size(); ++s) {
       if (qsets[s] & bits) continue;
@@ -786,9 +791,6 @@ std::vector<std::array<int, 3>> closing_triples(int p, int q) {
   // then closes every S); beyond, every triple.
   if (p > 16 || p - q < 4) return all_triples(p);
   const std::vector<std::array<int, 3>> all = all_triples(p);
-  const auto mask = [](const std::array<int, 3>& t) {
-    return (1u << t[0]) | (1u << t[1]) | (1u << t[2]);
-  };
   // The sets S: the first p measurements but q.
   std::vector<unsigned> sets_s;
   for (unsigned m = 0; m < (1u << p); ++m)
@@ -833,7 +835,7 @@ std::vector<std::array<int, 3>> closing_triples(int p, int q) {
   std::mt19937_64 rng(0x5e710c);
   for (int order = 0; order < 12 && work < kWork; ++order) {
     std::vector<unsigned> family;
-    for (const auto& t : all) family.push_back(mask(t));
+    for (const auto& t : all) family.push_back(triple_mask(t));
     for (std::size_t i = family.size(); i > 1; --i) std::swap(family[i - 1], family[rng() % i]);
     for (std::size_t i = family.size(); i-- > 0 && work < kWork;) {
       const unsigned t = family[i];
@@ -870,13 +872,13 @@ std::vector<std::array<int, 3>> greedy_base_triples(int m, int q) {
   while (left > 0) {
     std::size_t best = 0, best_gain = 0;
     for (std::size_t t = 0; t < all.size(); ++t) {
-      const unsigned bits = (1u << all[t][0]) | (1u << all[t][1]) | (1u << all[t][2]);
+      const unsigned bits = triple_mask(all[t]);
       std::size_t gain = 0;
       for (std::size_t s = 0; s < qsets.size(); ++s)
         if (!covered[s] && (qsets[s] & bits) == 0) ++gain;
       if (gain > best_gain) best = t, best_gain = gain;
     }
-    const unsigned bits = (1u << all[best][0]) | (1u << all[best][1]) | (1u << all[best][2]);
+    const unsigned bits = triple_mask(all[best]);
     for (std::size_t s = 0; s < qsets.size(); ++s) {
       if (!covered[s] && (qsets[s] & bits) == 0) covered[s] = 1, --left;
     }
