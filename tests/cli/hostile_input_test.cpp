@@ -500,13 +500,35 @@ TEST(HostileJson, ANumberBeyondDoubleIsUnusableInputNotACrash) {
   // Found by fuzz_scene: nlohmann-json reports it as out_of_range, not parse_error.
   const auto r = run_setloc("locate -", "{\"beacons\": [[0.22E2222222222222212905]]}");
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("invalid JSON"), std::string::npos) << r.err;
-  // It names its line and column, not a string that holds the same text.
-  const auto placed = run_setloc("locate -", "{\"name\": \"1e400\",\n \"range\": [1, 1e400]}");
+  EXPECT_NE(r.err.find("line 1, column 15: beacons[0][0] is out of range (beyond the largest "
+                       "double): '0.22E2222222222222212905'"),
+            std::string::npos)
+      << r.err;
+  // It names its line, column and JSON path, not a string that holds the same text.
+  const auto placed = run_setloc(
+      "locate -", "{\"name\": \"1e400\", \"note\": \"a 1e400 b\",\n \"range\": [1, 1e400]}");
   EXPECT_EQ(placed.exit_code, 2);
-  EXPECT_NE(placed.err.find("line 2, column 15: invalid JSON: number overflow parsing '1e400'"),
+  EXPECT_NE(placed.err.find(
+                "line 2, column 15: range[1] is out of range (beyond the largest double): '1e400'"),
             std::string::npos)
       << placed.err;
+  // Nested, past a string with a comma and a bracket, and negative.
+  const auto nested = run_setloc(
+      "locate -", "{\"x\": \"[,\", \"beacons\": [[0, 1, 2], [3, 4, 5],\n[6, -2e999, 8]]}");
+  EXPECT_EQ(nested.exit_code, 2);
+  EXPECT_NE(nested.err.find("line 2, column 5: beacons[2][1] is out of range (beyond the largest "
+                            "double): '-2e999'"),
+            std::string::npos)
+      << nested.err;
+  const auto stops = run_setloc(
+      "locate -",
+      "{\"stops\": [{\"measurements\": []}, {\"odometry\": 1, \"measurements\": [{\"azimuth_deg\": "
+      "1E+400}]}]}");
+  EXPECT_EQ(stops.exit_code, 2);
+  EXPECT_NE(stops.err.find("stops[1].measurements[0].azimuth_deg is out of range (beyond the "
+                           "largest double): '1E+400'"),
+            std::string::npos)
+      << stops.err;
 }
 
 TEST(HostileJson, ATopLevelThatIsNotAnObjectIsRejected) {

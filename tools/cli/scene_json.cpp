@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
 #include <string_view>
 #include <unordered_set>
 #include <vector>
@@ -203,6 +204,26 @@ std::string place(std::string_view text, std::size_t at) {
   return "line " + std::to_string(line) + ", column " + std::to_string(column);
 }
 
+// The string that opens at text[open]: where it closes (npos when it does not), and whether a
+// colon follows it (a key, when it stands in an object).
+struct StringAt {
+  std::size_t close = std::string_view::npos;
+  bool key = false;
+};
+
+StringAt read_string(std::string_view text, std::size_t open) {
+  const std::size_t n = text.size();
+  std::size_t i = open + 1;
+  for (; i < n && text[i] != '"'; ++i)
+    if (text[i] == '\\') ++i;
+  if (i >= n) return {};
+  std::size_t after = i + 1;
+  while (after < n &&
+         (text[after] == ' ' || text[after] == '\t' || text[after] == '\n' || text[after] == '\r'))
+    ++after;
+  return {i, after < n && text[after] == ':'};
+}
+
 // In one pass over the text before parsing: the nesting limit, and a key written twice in one
 // object (the parser would keep the last one, silently). nlohmann's parser with a callback (the
 // other way to check the nesting) scans the enclosing array at the end of every object, which
@@ -217,14 +238,10 @@ void check_structure(std::string_view text) {
     const char ch = text[i];
     if (ch == '"') {
       const std::size_t open = i;
-      for (++i; i < n && text[i] != '"'; ++i)
-        if (text[i] == '\\') ++i;
-      if (i >= n) return;  // an unterminated string: the parser says where
-      std::size_t after = i + 1;
-      while (after < n && (text[after] == ' ' || text[after] == '\t' || text[after] == '\n' ||
-                           text[after] == '\r'))
-        ++after;
-      if (after < n && text[after] == ':' && !is_object.empty() && is_object.back()) {
+      const StringAt str = read_string(text, open);
+      if (str.close == std::string_view::npos) return;  // unterminated: the parser says where
+      i = str.close;
+      if (str.key && !is_object.empty() && is_object.back()) {
         const std::string_view key = text.substr(open + 1, i - open - 1);
         if (!keys.back().insert(key).second) {
           throw InvalidInput(place(text, open) + ": the key \"" + std::string(key.substr(0, 64)) +
@@ -243,6 +260,51 @@ void check_structure(std::string_view text) {
       keys.pop_back();
     }
   }
+}
+
+// Where a number spelt `token` first stands outside a string, and its JSON path (as the
+// readers below spell it: key.key[i]); npos when it does not.
+struct NumberAt {
+  std::size_t at = std::string_view::npos;
+  std::string path;
+};
+
+NumberAt find_number(std::string_view text, std::string_view token) {
+  struct Frame {
+    bool object;
+    std::string key;    // objects: the last key read
+    std::size_t index;  // arrays: the element being read
+  };
+  std::vector<Frame> frames;
+  const std::size_t n = text.size();
+  const auto separates = [](char c) {
+    return std::string_view(":[,{}] \t\r\n").find(c) != std::string_view::npos;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const char ch = text[i];
+    if (ch == '"') {
+      const std::size_t open = i;
+      const StringAt str = read_string(text, open);
+      if (str.close == std::string_view::npos) break;
+      i = str.close;
+      if (str.key && !frames.empty() && frames.back().object)
+        frames.back().key = std::string(text.substr(open + 1, i - open - 1));
+    } else if (ch == '[' || ch == '{') {
+      frames.push_back({ch == '{', {}, 0});
+    } else if (ch == ']' || ch == '}') {
+      if (!frames.empty()) frames.pop_back();
+    } else if (ch == ',') {
+      if (!frames.empty() && !frames.back().object) ++frames.back().index;
+    } else if ((i == 0 || separates(text[i - 1])) && text.substr(i, token.size()) == token &&
+               (i + token.size() == n || separates(text[i + token.size()]))) {
+      NumberAt out;
+      out.at = i;
+      for (const Frame& f : frames)
+        out.path = f.object ? child(out.path, f.key) : index(out.path, f.index);
+      return out;
+    }
+  }
+  return {};
 }
 
 }  // namespace
@@ -273,18 +335,14 @@ json parse_json_text(std::string_view text) {
     std::string what = e.what();
     const auto pos = what.find("] ");
     if (pos != std::string::npos) what = what.substr(pos + 2);
-    // "number overflow parsing '1e400'" has no place: the first such number outside a string.
+    // "number overflow parsing '1e400'" has no place: the first number spelt so outside a string
+    // is the one (the parser reads in order), named by its place and its JSON path.
     const auto q1 = what.find('\''), q2 = what.rfind('\'');
-    if (q1 != std::string::npos && q2 > q1 + 1) {
-      const std::string_view token = std::string_view(what).substr(q1 + 1, q2 - q1 - 1);
-      const auto separates = [](char c) {
-        return std::string_view(":[,{}] \t\r\n").find(c) != std::string_view::npos;
-      };
-      for (std::size_t at = text.find(token); at != std::string_view::npos;
-           at = text.find(token, at + 1)) {
-        const std::size_t end = at + token.size();
-        if ((at == 0 || separates(text[at - 1])) && (end == text.size() || separates(text[end])))
-          throw InvalidInput(place(text, at) + ": invalid JSON: " + what);
+    if (what.starts_with("number overflow") && q1 != std::string::npos && q2 > q1 + 1) {
+      const std::string token = what.substr(q1 + 1, q2 - q1 - 1);
+      if (const NumberAt n = find_number(text, token); n.at != std::string_view::npos) {
+        throw InvalidInput(place(text, n.at) + ": " + (n.path.empty() ? "the text" : n.path) +
+                           " is out of range (beyond the largest double): '" + token + "'");
       }
     }
     throw InvalidInput("invalid JSON: " + what);
