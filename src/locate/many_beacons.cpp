@@ -355,6 +355,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
   const auto triples = base_triples(d.m, scene.outliers, d.lines->longest(), d.lines->layout());
   std::vector<std::vector<int>> extensions;
   std::size_t stored = 0;  // boxes kept, once per matching
+  std::size_t kept = 0;    // boxes kept, once each
   PairTable pairs(d, d.m);
   for (int k0 = 0; k0 < d.n && !out.incomplete; ++k0) {
     for (int k1 = k0 + 1; k1 < d.n && !out.incomplete; ++k1) {
@@ -497,12 +498,17 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                   break;
                 }
                 stored += extensions.size();
+                kept += !extensions.empty();
                 if (stored > std::min<std::size_t>(options.max_boxes, kMaxStoredBoxes)) {
+                  // How many matchings a box has says why: many when the measurements fit many
+                  // beacons each (a wide target_error or angle bound, beacons close in direction).
                   out.incomplete = true;
                   out.why =
                       "the limit on boxes kept with their matchings (" +
                       std::to_string(std::min<std::size_t>(options.max_boxes, kMaxStoredBoxes)) +
-                      ") was reached";
+                      ") was reached (" + std::to_string(kept) + " boxes, " +
+                      std::to_string((stored + kept / 2) / std::max<std::size_t>(kept, 1)) +
+                      " matchings each on average)";
                   break;
                 }
                 for (const auto& sigma : extensions) {

@@ -989,10 +989,8 @@ TEST(ManyBeacons, ABoxLimitGivesIncomplete) {
 }
 
 // Beacons three to a ray on eight rays from the sensor, standing still: each direction may be
-// any of its ray's three beacons, 3^8 = 6 561 candidates a stop. A result that would hold more
-// than the limit is incomplete, with the stops before it (30 such stops took 3.5 GB and 32 s,
-// and a memory limit in the middle of building the result aborted the process).
-TEST(ManyBeacons, TooManyCandidatesForAResultCutTheRunShort) {
+// any of its ray's three beacons, 3^8 = 6 561 candidates a stop.
+Scene rays_scene() {
   Scene scene;
   const Eigen::Vector3d sensor(100.0, 100.0, 2.0);
   Stop stop;
@@ -1014,15 +1012,53 @@ TEST(ManyBeacons, TooManyCandidatesForAResultCutTheRunShort) {
   scene.tracked = false;
   scene.stops = {stop, stop};
   scene.stops[1].odometry = 0.0;
+  return scene;
+}
+
+// A result that would hold more than the candidate limit is incomplete, with the stops before it
+// (30 such stops took 3.5 GB and 32 s, and a memory limit in the middle of building the result
+// aborted the process).
+TEST(ManyBeacons, TooManyCandidatesForAResultCutTheRunShort) {
   LocateOptions o;
   o.threads = 1;
   o.all_stops = true;
-  const LocateResult r = locate(scene, o);
+  const LocateResult r = locate(rays_scene(), o);
   ASSERT_EQ(r.stops.size(), 1u) << r.message;
   EXPECT_EQ(r.stops[0].candidates.size(), 6561u);
   EXPECT_EQ(r.status, LocateStatus::kIncomplete);
   EXPECT_NE(r.message.find("the limit of 10000 candidates in the result was reached during stop 1 "
                            "(not reported)"),
+            std::string::npos)
+      << r.message;
+}
+
+// The boxes a stop keeps, once per matching, are bounded as well (by max_boxes when it is below
+// the fixed limit): past it the stop is incomplete and not listed, and the message says how many
+// matchings a box had, which is why (here 3^5 = 243 for the five measurements beyond a base).
+TEST(ManyBeacons, TooManyBoxesKeptWithTheirMatchingsCutTheStopShort) {
+  LocateOptions o;
+  o.threads = 1;
+  o.all_stops = true;
+  o.max_boxes = 3000;
+  const LocateResult r = locate(rays_scene(), o);
+  EXPECT_EQ(r.status, LocateStatus::kIncomplete);
+  EXPECT_TRUE(r.stops.empty());
+  EXPECT_LT(r.stats.boxes_evaluated, 3000u);  // the evaluations did not stop it
+  EXPECT_NE(r.message.find("the limit on boxes kept with their matchings (3000) was reached ("),
+            std::string::npos)
+      << r.message;
+  // At most 3^5 matchings a box; the boxes kept times their mean passes the limit.
+  std::size_t boxes = 0, mean = 0;
+  const std::size_t at = r.message.find("was reached (");
+  ASSERT_NE(at, std::string::npos) << r.message;
+  ASSERT_EQ(std::sscanf(r.message.c_str() + at, "was reached (%zu boxes, %zu matchings each",
+                        &boxes, &mean),
+            2)
+      << r.message;
+  EXPECT_LE(mean, 243u);
+  EXPECT_GE(mean, 81u);
+  EXPECT_GT((boxes + 1) * mean, 3000u) << r.message;
+  EXPECT_NE(r.message.find("matchings each on average) during stop 0 (not reported)"),
             std::string::npos)
       << r.message;
 }
