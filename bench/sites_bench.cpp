@@ -52,10 +52,11 @@ bool covers(const LocateResult& r, const SimulatedSite& sim) {
 
 // line: the first `line` beacons on one line (SiteOptions::line_beacons), 0 for none; second: the
 // next `second` on a line beside it (SiteOptions::second_line_beacons), or across it through one
-// of its beacons when `crossing` (SiteOptions::crossing_lines).
+// of its beacons when `crossing` (SiteOptions::crossing_lines); target_error: the scene's (each
+// direction of a point that far from its beacon, SiteOptions::target_error).
 std::vector<SimulatedSite> sites(int n_beacons, int measured, int spurious, int count,
                                  std::uint64_t seed, int line = 0, int second = 0,
-                                 bool crossing = false) {
+                                 bool crossing = false, double target_error = 0.0) {
   std::mt19937_64 rng(seed);
   SiteOptions o;
   o.beacons = n_beacons;
@@ -68,6 +69,7 @@ std::vector<SimulatedSite> sites(int n_beacons, int measured, int spurious, int 
   o.bound_arcsec = 20.0;
   o.visibility = 120.0;
   o.stops = 1;
+  o.target_error = target_error;
   std::vector<SimulatedSite> out;
   for (int i = 0; i < count; ++i) out.push_back(simulate_site(o, &rng));
   return out;
@@ -200,6 +202,9 @@ int main(int argc, char** argv) {
           run(sites(9, 5, 0, count, seed + 7, 4, 4, true), lo));
     print("N 9 (4 + 4 on crossing lines), M 6 (1 spurious), q 1",
           run(sites(9, 5, 1, count, seed + 8, 4, 4, true), lo));
+    // Prisms sighted off their centres: every pair of the witness test widened by target angles.
+    print("N 10 (4 + 4 on two lines), M 6 (1 spurious), q 1, target_error 5 mm",
+          run(sites(10, 5, 1, count, seed + 9, 4, 4, false, 0.005), lo));
   }
   if (only.empty() || only == "3") {
     // The same three-beacon sites through locate() and through the many-beacon path, which

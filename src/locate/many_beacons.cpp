@@ -1,10 +1,12 @@
 #include "many_beacons.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <new>
 #include <optional>
@@ -154,34 +156,102 @@ Interval widened_for_targets(const StopData& d, const Interval& a, int k, int l)
   return intersect(widen_two_cos(in, t), Interval(-2.0, 2.0));
 }
 
-// Whether measurement j may be of beacon k, for the base's distances in [r], without the pose:
-// for each base beacon K_i, seen as measurement t_i, the distance r_k must satisfy
-// d(K_i, k)^2 = r_i^2 + r_k^2 - a(j, t_i) r_i r_k (eq. 4 for the pair) for some r_i in [r_i],
-// within the range; the three projections of [range] must meet (false: proven not). With
-// target_error, a(j, t_i) is widened by both directions' target angles, as in the pair table.
-bool pairwise_possible(const StopData& d, const Base& b, const DistanceBox& r, int j, int k) {
-  Interval rk = d.reach[k];
+// The projections of eq. 4 that pairwise_possible() takes for one base: for each of its other
+// measurements j, base beacon K_i (seen as measurement t_i) and other beacon k, the constraint
+// a(j, t_i), d(K_i, k)^2 (with target_error, a widened by both directions' target angles, as in
+// the pair table). Each is built when first needed and kept for the base's later boxes; a paving
+// on several threads may ask for one another thread is building, and then builds its own copy
+// (the same value: a projection is a function of its constraint).
+class PairProjections {
+ public:
+  PairProjections(const StopData& d, const Base& b)
+      : d_(&d),
+        b_(&b),
+        beacons_(b.other_beacons.size()),
+        size_(b.other_measurements.size() * 3 * beacons_),
+        projections_(new DistanceProjection[size_]),
+        state_(new std::atomic<std::uint8_t>[size_]()) {}
+
+  // Of the base's o-th other measurement, base beacon i and kb-th other beacon; *scratch holds
+  // it when another thread is building the kept one.
+  const DistanceProjection& at(std::size_t o, int i, std::size_t kb,
+                               DistanceProjection* scratch) const {
+    const std::size_t n = (o * 3 + static_cast<std::size_t>(i)) * beacons_ + kb;
+    std::atomic<std::uint8_t>& state = state_[n];
+    if (state.load(std::memory_order_acquire) == kBuilt) return projections_[n];
+    std::uint8_t expected = kEmpty;
+    if (state.compare_exchange_strong(expected, kBuilding, std::memory_order_acq_rel)) {
+      projections_[n] = build(o, i, kb);
+      state.store(kBuilt, std::memory_order_release);
+      return projections_[n];
+    }
+    if (expected == kBuilt) return projections_[n];
+    *scratch = build(o, i, kb);
+    return *scratch;
+  }
+
+ private:
+  static constexpr std::uint8_t kEmpty = 0, kBuilding = 1, kBuilt = 2;
+
+  DistanceProjection build(std::size_t o, int i, std::size_t kb) const {
+    const int j = b_->other_measurements[o];
+    const int t = b_->t[b_->assoc[i]];
+    const int k = b_->other_beacons[kb];
+    return DistanceProjection({widened_for_targets(*d_, d_->a[j * d_->m + t], b_->k[i], k),
+                               d_->d2[b_->k[i] * d_->n + k]});
+  }
+
+  const StopData* d_;
+  const Base* b_;
+  std::size_t beacons_, size_;
+  std::unique_ptr<DistanceProjection[]> projections_;
+  std::unique_ptr<std::atomic<std::uint8_t>[]> state_;
+};
+
+// Whether the base's o-th other measurement j may be of its kb-th other beacon k, for the base's
+// distances in [r], without the pose: for each base beacon K_i, seen as measurement t_i, the
+// distance r_k must satisfy d(K_i, k)^2 = r_i^2 + r_k^2 - a(j, t_i) r_i r_k (eq. 4 for the pair)
+// for some r_i in [r_i], within the range; the three projections of [range] must meet (false:
+// proven not).
+bool pairwise_possible(const StopData& d, const Base& b, const PairProjections& p,
+                       const DistanceBox& r, std::size_t o, std::size_t kb) {
+  Interval rk = d.reach[b.other_beacons[kb]];
+  DistanceProjection scratch;
   for (int i = 0; i < 3 && !rk.is_empty(); ++i) {
     // The projection needs r > 0 on both sides: near a beacon it decides nothing.
     if (!(rk.lo() > 0.0) || !(r[i].lo() > 0.0)) continue;
-    const int t = b.t[b.assoc[i]];
-    const DistanceConstraint c{widened_for_targets(d, d.a[j * d.m + t], b.k[i], k),
-                               d.d2[b.k[i] * d.n + k]};
-    rk = project_distance_fast(rk, r[i], c);
+    rk = p.at(o, i, kb, &scratch)(rk, r[i]);
   }
   return !rk.is_empty();
 }
 
-Compatibility compatibility(const StopData& d, const Base& b, const DistanceBox& r,
-                            const PoseEnclosure& e) {
+// Whether the base's o-th other measurement may be of its kb-th other beacon, over the box and
+// its pose enclosure.
+bool may_be(const StopData& d, const Base& b, const PairProjections& p, const DistanceBox& r,
+            const PoseEnclosure& e, std::size_t o, std::size_t kb) {
+  return pairwise_possible(d, b, p, r, o, kb) &&
+         may_see(d, e, b.other_measurements[o], b.other_beacons[kb]);
+}
+
+// Rows already scanned up to their first compatible beacon (WitnessTest): kNotScanned, kNone, or
+// the index of that beacon among the base's other beacons.
+constexpr int kNotScanned = -2, kNone = -1;
+
+Compatibility compatibility(const StopData& d, const Base& b, const PairProjections& p,
+                            const DistanceBox& r, const PoseEnclosure& e,
+                            const std::vector<int>* scanned = nullptr) {
   Compatibility c;
   c.measurements = b.other_measurements;
   c.beacons.resize(c.measurements.size());
-  for (std::size_t i = 0; i < c.measurements.size(); ++i) {
-    const int j = c.measurements[i];
-    for (const int k : b.other_beacons) {
-      if (pairwise_possible(d, b, r, j, k) && may_see(d, e, j, k)) c.beacons[i].push_back(k);
+  for (std::size_t o = 0; o < c.measurements.size(); ++o) {
+    std::size_t kb = 0;
+    if (scanned && (*scanned)[o] != kNotScanned) {
+      if ((*scanned)[o] == kNone) continue;
+      kb = static_cast<std::size_t>((*scanned)[o]);
+      c.beacons[o].push_back(b.other_beacons[kb++]);
     }
+    for (; kb < b.other_beacons.size(); ++kb)
+      if (may_be(d, b, p, r, e, o, kb)) c.beacons[o].push_back(b.other_beacons[kb]);
   }
   return c;
 }
@@ -213,9 +283,9 @@ int max_matching(const Compatibility& c, int n) {
 // distinct other beacons (a maximum matching over what the enclosure allows).
 class WitnessTest {
  public:
-  WitnessTest(const StopData& d, const Base& b, const EnclosureFrames& f,
+  WitnessTest(const StopData& d, const Base& b, const PairProjections& p, const EnclosureFrames& f,
               const std::array<DirectionBox, 3>& dirs)
-      : d_(&d), b_(&b), f_(&f), dirs_(&dirs) {}
+      : d_(&d), b_(&b), p_(&p), f_(&f), dirs_(&dirs) {}
   sivia::Verdict test(const DistanceBox& r) const {
     // A wide box's enclosure allows nearly every direction: the test pays on narrower boxes.
     constexpr double kWide = 25.0;  // metres
@@ -223,21 +293,25 @@ class WitnessTest {
       return sivia::Verdict::kUnknown;
     const PoseEnclosure e = enclose_pose(*f_, *dirs_, b_->assoc, r);
     if (e.sensor_position[0].is_empty()) return sivia::Verdict::kOutside;  // proven: no pose
-    // Cheap first: enough measurements with some beacon at all, each stopping at its first.
+    // Cheap first: enough measurements with some beacon at all, each stopping at its first
+    // (where the full table below takes up each row again).
     int some = 0;
     const std::size_t others = b_->other_measurements.size();
+    std::vector<int> scanned(others, kNotScanned);
     for (std::size_t i = 0; i < others && some < d_->need; ++i) {
       if (static_cast<int>(others - i) + some < d_->need) break;
-      const int j = b_->other_measurements[i];
-      for (const int k : b_->other_beacons) {
-        if (pairwise_possible(*d_, *b_, r, j, k) && may_see(*d_, e, j, k)) {
+      scanned[i] = kNone;
+      for (std::size_t kb = 0; kb < b_->other_beacons.size(); ++kb) {
+        if (may_be(*d_, *b_, *p_, r, e, i, kb)) {
+          scanned[i] = static_cast<int>(kb);
           ++some;
           break;
         }
       }
     }
     if (some < d_->need) return sivia::Verdict::kOutside;
-    if (d_->need > 1 && max_matching(compatibility(*d_, *b_, r, e), d_->n) < d_->need)
+    if (d_->need > 1 &&
+        max_matching(compatibility(*d_, *b_, *p_, r, e, &scanned), d_->n) < d_->need)
       return sivia::Verdict::kOutside;
     return sivia::Verdict::kUnknown;
   }
@@ -245,6 +319,7 @@ class WitnessTest {
  private:
   const StopData* d_;
   const Base* b_;
+  const PairProjections* p_;
   const EnclosureFrames* f_;
   const std::array<DirectionBox, 3>* dirs_;
 };
@@ -455,7 +530,8 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                                           scene.beacon_error_at(k2)},
                                          scene.target_error});
             }
-            const WitnessTest witness(d, base, *frames, directions);
+            const PairProjections projections(d, base);
+            const WitnessTest witness(d, base, projections, *frames, directions);
             const sivia::PaverOptions po = budget->paver_options(options, method);
             const sivia::Paving<3> paving = counted_paving(
                 [&]() -> sivia::Paving<3> {
@@ -490,7 +566,7 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
                 const PoseEnclosure e = enclose_pose(*frames, directions, assoc, box);
                 // Empty only when proven (enclosure.hpp): the box holds no pose of the base.
                 if (e.sensor_position[0].is_empty()) continue;
-                if (!maximal_extensions(compatibility(d, base, box, e), scene.outliers,
+                if (!maximal_extensions(compatibility(d, base, projections, box, e), scene.outliers,
                                         kMaxExtensions, &extensions)) {
                   out.incomplete = true;
                   out.why = "a box has more than " + std::to_string(kMaxExtensions) +
