@@ -1,12 +1,10 @@
 #include "many_beacons.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <map>
-#include <memory>
 #include <mutex>
 #include <new>
 #include <optional>
@@ -16,6 +14,7 @@
 #include <vector>
 
 #include "budget.hpp"
+#include "lazy_table.hpp"
 #include "prediction.hpp"
 #include "setloc/locate/certificate.hpp"
 #include "setloc/locate/distance_set.hpp"
@@ -159,53 +158,36 @@ Interval widened_for_targets(const StopData& d, const Interval& a, int k, int l)
 // The projections of eq. 4 that pairwise_possible() takes for one base: for each of its other
 // measurements j, base beacon K_i (seen as measurement t_i) and other beacon k, the constraint
 // a(j, t_i), d(K_i, k)^2 (with target_error, a widened by both directions' target angles, as in
-// the pair table). Each is built when first needed and kept for the base's later boxes; a paving
-// on several threads may ask for one another thread is building, and then builds its own copy
-// (the same value: a projection is a function of its constraint).
+// the pair table). Each is built when first needed and kept for the base's later boxes, from
+// whichever thread of the paving needs it (lazy_table.hpp; a projection is a function of its
+// constraint).
 class PairProjections {
  public:
   PairProjections(const StopData& d, const Base& b)
       : d_(&d),
         b_(&b),
         beacons_(b.other_beacons.size()),
-        size_(b.other_measurements.size() * 3 * beacons_),
-        projections_(new DistanceProjection[size_]),
-        state_(new std::atomic<std::uint8_t>[size_]()) {}
+        table_(b.other_measurements.size() * 3 * beacons_) {}
 
   // Of the base's o-th other measurement, base beacon i and kb-th other beacon; *scratch holds
   // it when another thread is building the kept one.
   const DistanceProjection& at(std::size_t o, int i, std::size_t kb,
                                DistanceProjection* scratch) const {
-    const std::size_t n = (o * 3 + static_cast<std::size_t>(i)) * beacons_ + kb;
-    std::atomic<std::uint8_t>& state = state_[n];
-    if (state.load(std::memory_order_acquire) == kBuilt) return projections_[n];
-    std::uint8_t expected = kEmpty;
-    if (state.compare_exchange_strong(expected, kBuilding, std::memory_order_acq_rel)) {
-      projections_[n] = build(o, i, kb);
-      state.store(kBuilt, std::memory_order_release);
-      return projections_[n];
-    }
-    if (expected == kBuilt) return projections_[n];
-    *scratch = build(o, i, kb);
-    return *scratch;
+    const auto build = [&] {
+      const int j = b_->other_measurements[o];
+      const int t = b_->t[b_->assoc[i]];
+      const int k = b_->other_beacons[kb];
+      return DistanceProjection({widened_for_targets(*d_, d_->a[j * d_->m + t], b_->k[i], k),
+                                 d_->d2[b_->k[i] * d_->n + k]});
+    };
+    return table_.get((o * 3 + static_cast<std::size_t>(i)) * beacons_ + kb, build, scratch);
   }
 
  private:
-  static constexpr std::uint8_t kEmpty = 0, kBuilding = 1, kBuilt = 2;
-
-  DistanceProjection build(std::size_t o, int i, std::size_t kb) const {
-    const int j = b_->other_measurements[o];
-    const int t = b_->t[b_->assoc[i]];
-    const int k = b_->other_beacons[kb];
-    return DistanceProjection({widened_for_targets(*d_, d_->a[j * d_->m + t], b_->k[i], k),
-                               d_->d2[b_->k[i] * d_->n + k]});
-  }
-
   const StopData* d_;
   const Base* b_;
-  std::size_t beacons_, size_;
-  std::unique_ptr<DistanceProjection[]> projections_;
-  std::unique_ptr<std::atomic<std::uint8_t>[]> state_;
+  std::size_t beacons_;
+  LazyTable<DistanceProjection> table_;
 };
 
 // Whether the base's o-th other measurement j may be of its kb-th other beacon k, for the base's

@@ -679,6 +679,54 @@ TEST(ManyBeacons, SitesSightedOffTheirBeaconsCoverTheTruthAtEveryStop) {
   }
 }
 
+// The pavings of a base run on several threads when asked to, and the witness test's projections
+// are then built by whichever thread needs one first (a thread that finds one being built builds
+// its own copy): the result is the one-thread result, candidate for candidate, on line sites
+// with target_error (the widest projections) and a spurious direction.
+TEST(ManyBeacons, SeveralThreadsGiveTheOneThreadResult) {
+  std::mt19937_64 rng(31);
+  SiteOptions o;
+  o.beacons = 10;
+  o.line_beacons = o.second_line_beacons = 4;
+  o.measured = 5;
+  o.spurious = 1;
+  o.stops = 2;
+  o.target_error = 0.005;
+  int candidates = 0;
+  for (int trial = 0; trial < scaled(8); ++trial) {
+    const SimulatedSite sim = simulate_site(o, &rng);
+    LocateOptions one;
+    one.threads = 1;
+    one.all_stops = true;
+    const LocateResult a = locate(sim.scene, one);
+    for (const int threads : {2, 4}) {
+      LocateOptions many = one;
+      many.threads = threads;
+      const LocateResult b = locate(sim.scene, many);
+      EXPECT_EQ(a.status, b.status) << trial;
+      EXPECT_EQ(a.stats.boxes_evaluated, b.stats.boxes_evaluated) << trial;
+      ASSERT_EQ(a.stops.size(), b.stops.size()) << trial;
+      for (std::size_t s = 0; s < a.stops.size(); ++s) {
+        ASSERT_EQ(a.stops[s].candidates.size(), b.stops[s].candidates.size()) << trial;
+        for (std::size_t c = 0; c < a.stops[s].candidates.size(); ++c) {
+          const Candidate& x = a.stops[s].candidates[c];
+          const Candidate& y = b.stops[s].candidates[c];
+          EXPECT_EQ(x.matching, y.matching) << trial;
+          EXPECT_EQ(x.boxes, y.boxes) << trial;
+          for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(x.r_hull[k].lo(), y.r_hull[k].lo()) << trial;
+            EXPECT_EQ(x.r_hull[k].hi(), y.r_hull[k].hi()) << trial;
+            EXPECT_EQ(x.enclosure.sensor_position[k].lo(), y.enclosure.sensor_position[k].lo());
+            EXPECT_EQ(x.enclosure.sensor_position[k].hi(), y.enclosure.sensor_position[k].hi());
+          }
+        }
+      }
+    }
+    candidates += a.stops.empty() ? 0 : static_cast<int>(a.stops[0].candidates.size());
+  }
+  EXPECT_GT(candidates, scaled(8));  // some first stops hold more than one candidate
+}
+
 // A site of `beacons`, the first `line` of them on one line, `measured` of them measured at each
 // stop and no spurious direction.
 SiteOptions line_site(int beacons, int line, int measured) {
