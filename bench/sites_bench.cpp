@@ -204,7 +204,8 @@ int main(int argc, char** argv) {
           run(sites(9, 5, 1, count, seed + 8, 4, 4, true), lo));
     // Prisms sighted off their centres: every pair of the witness test widened by target angles.
     print("N 10 (4 + 4 on two lines), M 6 (1 spurious), q 1, target_error 5 mm",
-          run(sites(10, 5, 1, count, seed + 9, 4, 4, false, 0.005), lo));
+          run(sites(10, 5, 1, count, seed + 9, 4, 4, /*crossing=*/false, /*target_error=*/0.005),
+              lo));
   }
   if (only.empty() || only == "3") {
     // The same three-beacon sites through locate() and through the many-beacon path, which

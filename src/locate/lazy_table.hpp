@@ -18,7 +18,7 @@ class LazyTable {
       : values_(new T[size]), state_(new std::atomic<std::uint8_t>[size]()) {}
 
   // Entry n, built by build() if no thread has kept it yet; *scratch holds it when another
-  // thread is building the kept one.
+  // thread is building the kept one. Const: the entries are a cache of build()'s values.
   template <class Build>
   const T& get(std::size_t n, const Build& build, T* scratch) const {
     std::atomic<std::uint8_t>& state = state_[n];

@@ -520,6 +520,20 @@ TEST(HostileJson, ANumberBeyondDoubleIsUnusableInputNotACrash) {
                             "double): '-2e999'"),
             std::string::npos)
       << nested.err;
+  // Keys decoded as the parser reads them, an empty one shown as "", and a number that the next
+  // character ends without a separator.
+  for (const auto& [text, path] : std::vector<std::pair<std::string, std::string>>{
+           {"{\"be\\u0061cons\": [[1e400]]}", "beacons[0][0]"},
+           {"{\"a\": {\"\": 1e400}}", "a.\"\""},
+           {"{\"a\": [1e400true]}", "a[0]"},
+           {"{\"a\\\"b\": 1e400}", "a\"b"}}) {
+    const auto r2 = run_setloc("locate -", text);
+    EXPECT_EQ(r2.exit_code, 2) << text;
+    EXPECT_NE(r2.err.find(": " + path + " is out of range (beyond the largest double): '1e400'"),
+              std::string::npos)
+        << text << "\n"
+        << r2.err;
+  }
   const auto stops = run_setloc(
       "locate -",
       "{\"stops\": [{\"measurements\": []}, {\"odometry\": 1, \"measurements\": [{\"azimuth_deg\": "

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <thread>
 #include <vector>
 
@@ -33,12 +34,14 @@ TEST(LazyTable, AThreadThatFindsAnEntryBeingBuiltBuildsItsOwnCopy) {
   std::atomic<bool> building{false}, other_done{false};
   int first_scratch = -1;
   const int* first = nullptr;
+  // Bounded: a get() that waited for the builder fails here instead of hanging.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   std::thread builder([&] {
     first = &table.get(
         0,
         [&] {
           building = true;
-          while (!other_done) std::this_thread::yield();
+          while (!other_done && std::chrono::steady_clock::now() < until) std::this_thread::yield();
           return 7;
         },
         &first_scratch);
@@ -50,6 +53,7 @@ TEST(LazyTable, AThreadThatFindsAnEntryBeingBuiltBuildsItsOwnCopy) {
   EXPECT_EQ(&v, &scratch);
   EXPECT_EQ(v, 7);
   EXPECT_FALSE(table.kept(0));
+  EXPECT_LT(std::chrono::steady_clock::now(), until);  // it did not wait for the builder
   other_done = true;
   builder.join();
   EXPECT_NE(first, &first_scratch);

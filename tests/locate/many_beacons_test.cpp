@@ -692,8 +692,8 @@ TEST(ManyBeacons, SeveralThreadsGiveTheOneThreadResult) {
   o.spurious = 1;
   o.stops = 2;
   o.target_error = 0.005;
-  int candidates = 0;
-  for (int trial = 0; trial < scaled(8); ++trial) {
+  int ambiguous = 0;  // first stops of more than one candidate
+  for (int trial = 0; trial < std::max(3, scaled(8)); ++trial) {
     const SimulatedSite sim = simulate_site(o, &rng);
     LocateOptions one;
     one.threads = 1;
@@ -722,9 +722,9 @@ TEST(ManyBeacons, SeveralThreadsGiveTheOneThreadResult) {
         }
       }
     }
-    candidates += a.stops.empty() ? 0 : static_cast<int>(a.stops[0].candidates.size());
+    ambiguous += !a.stops.empty() && a.stops[0].candidates.size() > 1;
   }
-  EXPECT_GT(candidates, scaled(8));  // some first stops hold more than one candidate
+  EXPECT_GT(ambiguous, 0);
 }
 
 // A site of `beacons`, the first `line` of them on one line, `measured` of them measured at each
@@ -1064,8 +1064,8 @@ Scene rays_scene() {
 }
 
 // A result that would hold more than the candidate limit is incomplete, with the stops before it
-// (30 such stops took 3.5 GB and 32 s, and a memory limit in the middle of building the result
-// aborted the process).
+// (30 such stops took 3.5 GB, and a memory limit in the middle of building the result aborted
+// the process).
 TEST(ManyBeacons, TooManyCandidatesForAResultCutTheRunShort) {
   LocateOptions o;
   o.threads = 1;
@@ -1104,7 +1104,7 @@ TEST(ManyBeacons, TooManyBoxesKeptWithTheirMatchingsCutTheStopShort) {
             2)
       << r.message;
   EXPECT_LE(mean, 243u);
-  EXPECT_GE(mean, 81u);
+  EXPECT_GE(mean, 200u);
   EXPECT_GT((boxes + 1) * mean, 3000u) << r.message;
   EXPECT_NE(r.message.find("matchings each on average) during stop 0 (not reported)"),
             std::string::npos)

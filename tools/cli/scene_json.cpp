@@ -263,11 +263,24 @@ void check_structure(std::string_view text) {
 }
 
 // Where a number spelt `token` first stands outside a string, and its JSON path (as the
-// readers below spell it: key.key[i]); npos when it does not.
+// readers below spell it: key.key[i], each key decoded and cut to 64 characters, "" for an
+// empty one); npos when it does not.
 struct NumberAt {
   std::size_t at = std::string_view::npos;
   std::string path;
 };
+
+// A key as the parser reads it (escapes decoded), from its quoted spelling; cut to 64 characters.
+std::string decoded_key(std::string_view quoted) {
+  std::string key;
+  try {
+    key = json::parse(quoted).get<std::string>();
+  } catch (const json::exception&) {
+    key = std::string(quoted.substr(1, quoted.size() - 2));
+  }
+  if (key.empty()) return "\"\"";
+  return key.substr(0, 64);
+}
 
 NumberAt find_number(std::string_view text, std::string_view token) {
   struct Frame {
@@ -277,8 +290,10 @@ NumberAt find_number(std::string_view text, std::string_view token) {
   };
   std::vector<Frame> frames;
   const std::size_t n = text.size();
-  const auto separates = [](char c) {
-    return std::string_view(":[,{}] \t\r\n").find(c) != std::string_view::npos;
+  // The lexer ends a number at the first character that cannot continue it, and one starts only
+  // where no number goes on (after a bracket, a comma, a colon, blanks or a byte order mark).
+  const auto in_number = [](char c) {
+    return (c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-';
   };
   for (std::size_t i = 0; i < n; ++i) {
     const char ch = text[i];
@@ -288,15 +303,15 @@ NumberAt find_number(std::string_view text, std::string_view token) {
       if (str.close == std::string_view::npos) break;
       i = str.close;
       if (str.key && !frames.empty() && frames.back().object)
-        frames.back().key = std::string(text.substr(open + 1, i - open - 1));
+        frames.back().key = decoded_key(text.substr(open, i - open + 1));
     } else if (ch == '[' || ch == '{') {
       frames.push_back({ch == '{', {}, 0});
     } else if (ch == ']' || ch == '}') {
       if (!frames.empty()) frames.pop_back();
     } else if (ch == ',') {
       if (!frames.empty() && !frames.back().object) ++frames.back().index;
-    } else if ((i == 0 || separates(text[i - 1])) && text.substr(i, token.size()) == token &&
-               (i + token.size() == n || separates(text[i + token.size()]))) {
+    } else if ((i == 0 || !in_number(text[i - 1])) && text.substr(i, token.size()) == token &&
+               (i + token.size() == n || !in_number(text[i + token.size()]))) {
       NumberAt out;
       out.at = i;
       for (const Frame& f : frames)
