@@ -1,7 +1,8 @@
 // A table whose entries are built when first asked for, from any thread. The thread that finds
 // an entry empty builds and keeps it; one that finds it being built builds its own copy into
 // the caller's scratch instead of waiting, so a build function must give the same value on
-// every call (a pure function of the index).
+// every call (a pure function of the index). A build() that throws leaves its entry to be built
+// again by each later call, into the scratch: slower, never wrong.
 #pragma once
 
 #include <atomic>

@@ -275,8 +275,8 @@ class WitnessTest {
       return sivia::Verdict::kUnknown;
     const PoseEnclosure e = enclose_pose(*f_, *dirs_, b_->assoc, r);
     if (e.sensor_position[0].is_empty()) return sivia::Verdict::kOutside;  // proven: no pose
-    // Cheap first: enough measurements with some beacon at all, each stopping at its first
-    // (where the full table below takes up each row again).
+    // Cheap first: enough measurements with some beacon at all, each stopping at its first (the
+    // full table below resumes each row after the beacon found, and skips a row found empty).
     int some = 0;
     const std::size_t others = b_->other_measurements.size();
     std::vector<int> scanned(others, kNotScanned);
