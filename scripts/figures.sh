@@ -24,11 +24,11 @@ run simulate2d --out "$out/simulate2d" --step 0.5
 gdop_region=(--region 0,0,100,100 --size 480,480)
 run gdop --beacons 35,50,65,50 --model range "${gdop_region[@]}" --out "$out/gdop-range.png"
 run gdop --beacons 35,50,65,50 --model bearing "${gdop_region[@]}" --out "$out/gdop-bearing.png"
-run gdop --beacons 20,20,80,30,50,80 --model triangulation "${gdop_region[@]}" --sigma-deg 0.288675 \
+run gdop --beacons 20,20,80,30,50,80 --model triangulation --quantity position "${gdop_region[@]}" --sigma-deg 0.288675 \
     --out "$out/gdop-triangulation-position.png"
 run gdop --beacons 20,20,80,30,50,80 --model triangulation --quantity gdop "${gdop_region[@]}" \
     --out "$out/gdop-triangulation-det.png"
-run gdop --beacons 10,20,50,50,90,80 --model triangulation "${gdop_region[@]}" --sigma-deg 0.288675 \
+run gdop --beacons 10,20,50,50,90,80 --model triangulation --quantity position "${gdop_region[@]}" --sigma-deg 0.288675 \
     --out "$out/gdop-triangulation-collinear.png"
 
 # The per-scene CSV stays out of the repository: the plots and the summary are kept.

@@ -65,13 +65,15 @@ TEST(GdopCli, TheDefaultRegionIsTheBeaconBoxEnlargedByHalf) {
   EXPECT_DOUBLE_EQ(number(row, "y1"), 10.0);
   EXPECT_EQ(row.at("width"), "800");
   EXPECT_EQ(row.at("height"), "640");
-  EXPECT_EQ(row.at("quantity"), "position") << "the default for triangulation";
+  EXPECT_EQ(row.at("quantity"), "gdop") << "the map is the GDOP for every model by default";
 }
 
 TEST(GdopCli, SizeIsTheSampleGridAndTheImageDrawsEachSampleAsASquareOfPixels) {
   const std::string png = scratch_path("map.png");
-  const auto row =
-      gdop_summary("--beacons 0,0,30,0,15,20 --model triangulation --size 200,150", png);
+  const auto row = gdop_summary(
+      "--beacons 0,0,30,0,15,20 --model triangulation --quantity position "
+      "--size 200,150",
+      png);
   ASSERT_FALSE(row.empty());
   EXPECT_EQ(row.at("width"), "200");
   EXPECT_EQ(row.at("height"), "150");
@@ -147,6 +149,41 @@ TEST(GdopCli, SizeResolutionQuantityAndSigmaAreHonoured) {
   EXPECT_EQ(row.at("quantity"), "gdop");
 }
 
+// The contract's map is the geometric dilution of precision: without --quantity every model maps
+// |det H^-1|, and a deviation the map does not use is said on standard error.
+TEST(GdopCli, TheMapIsTheGdopForEveryModelUnlessAQuantityIsGiven) {
+  const std::string png = scratch_path("default.png");
+  for (const std::string model : {"range", "bearing", "triangulation"}) {
+    const std::string args = "--beacons 0,0,30,0,15,20 --model " + model + " --size 40,30";
+    const auto plain = gdop_summary(args, png);
+    ASSERT_FALSE(plain.empty()) << model;
+    EXPECT_EQ(plain.at("quantity"), "gdop") << model;
+    EXPECT_EQ(plain, gdop_summary(args + " --quantity gdop", png)) << model;
+  }
+  const std::string tri = "gdop --beacons 0,0,30,0,15,20 --size 20,20 --out " + png;
+  struct Case {
+    std::string args, warning;  // warning: "" when none is due
+  };
+  const std::vector<Case> cases = {
+      {" --model triangulation --sigma-deg 0.5", "--sigma-deg is not used by the GDOP map"},
+      {" --model triangulation --quantity position --sigma-deg 0.5", ""},
+      {" --model triangulation --quantity heading --sigma-deg 0.5", ""},
+      {" --model range --quantity position --sigma-deg 0.5", "--sigma-deg is not used by --model"},
+      {" --model range --quantity position --sigma-range 2", ""},
+      {" --model range --sigma-range 2", "--sigma-range is not used by the GDOP map"},
+      {" --model bearing --quantity position --sigma-range 2", "--sigma-range is not used by bear"},
+  };
+  for (const Case& c : cases) {
+    const auto r = run_setloc(tri + c.args);
+    EXPECT_EQ(r.exit_code, 0) << c.args << ": " << r.err;
+    if (c.warning.empty())
+      EXPECT_EQ(r.err, "") << c.args;
+    else
+      EXPECT_EQ(r.err.rfind("setloc gdop: warning: " + c.warning, 0), 0u)
+          << c.args << ": " << r.err;
+  }
+}
+
 // One end of the scale given alone is kept, the other a decade away when the map's percentile is
 // not beyond it: --scale-max 0.01 alone, below the map's P1 (0.313), was replaced by
 // [P1, 10 P1] = [0.313, 3.13] while the note said the scale was set by --scale-max.
@@ -167,7 +204,8 @@ TEST(GdopCli, OneEndOfTheScaleAloneIsKept) {
   o.scale_max = 2.0;
   EXPECT_EQ(colour_scale_ends(o, min, p1, p99), std::make_pair(1.0, 2.0));
   const auto r = run_setloc(
-      "gdop --beacons 0,0,30,0,15,20 --model triangulation --size 20,20 --scale-max 0.01 --out " +
+      "gdop --beacons 0,0,30,0,15,20 --model triangulation --quantity position --size 20,20 "
+      "--scale-max 0.01 --out " +
       scratch_path("scale.png"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
@@ -183,7 +221,7 @@ TEST(GdopCli, SigmaDegBeyondHalfATurnIsRefused) {
     EXPECT_EQ(r.err.rfind("--sigma-deg: must be a number of degrees from 1e-100 to 180", 0), 0u)
         << bad << ": " << r.err;
   }
-  const auto row = gdop_summary(args.substr(5) + "--sigma-deg 180", png);
+  const auto row = gdop_summary(args.substr(5) + "--quantity position --sigma-deg 180", png);
   ASSERT_FALSE(row.empty());
   EXPECT_EQ(row.at("singular_pixels"), "0");
   // The smallest deviation still maps: no pixel underflows to 0 (4.9e-324 gave a map of zeros).

@@ -50,12 +50,6 @@ Colour colour_scale(double t) {
   return Colour::rgb8(mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b));
 }
 
-GdopQuantity resolved_quantity(const GdopOptions& o) {
-  if (o.quantity != GdopQuantity::kDefault) return o.quantity;
-  return o.model == gdop::Model::kTriangulation ? GdopQuantity::kPosition
-                                                : GdopQuantity::kDeterminant;
-}
-
 const char* quantity_name(GdopQuantity q) {
   switch (q) {
     case GdopQuantity::kDeterminant:
@@ -64,10 +58,8 @@ const char* quantity_name(GdopQuantity q) {
       return "position";
     case GdopQuantity::kHeading:
       return "heading";
-    case GdopQuantity::kDefault:
-      break;
   }
-  return "default";
+  return "gdop";
 }
 
 std::string format_number(double v) {
@@ -158,7 +150,7 @@ void check_options(const GdopOptions& o) {
   if (!(o.resolution >= 0.0) || !std::isfinite(o.resolution)) {
     throw InvalidInput("--resolution: must be a positive number (world units per pixel)");
   }
-  const GdopQuantity q = resolved_quantity(o);
+  const GdopQuantity q = o.quantity;
   if (q == GdopQuantity::kHeading && o.model != gdop::Model::kTriangulation) {
     throw InvalidInput("--quantity heading: only --model triangulation estimates the heading");
   }
@@ -263,8 +255,8 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
       "bearing (two bearings, known heading, beacons 1-2): GDOP = r1 r2/|sin theta|;\n"
       "triangulation (three bearings, unknown heading, beacons 1-3): GDOP = |det H^-1|\n"
       "= r1 r2 r3/|r3 sin t12 + r1 sin t23 + r2 sin t31|. theta: angle between the lines of\n"
-      "sight; further beacons are only drawn. --quantity position plots\n"
-      "sqrt(C_xx + C_yy) of C_x = sigma^2 H^-1 H^-T (the default for triangulation), heading\n"
+      "sight; further beacons are only drawn. The map is the GDOP unless\n"
+      "--quantity position: sqrt(C_xx + C_yy) of C_x = sigma^2 H^-1 H^-T, or heading:\n"
       "sqrt(C_thth) in degrees (triangulation). Standard output: a one-row CSV summary\n"
       "(model,quantity,width,height,x0,y0,x1,y1,min,p1,median,p99,max,singular_pixels).");
   auto beacons_text = std::make_shared<std::string>();
@@ -302,17 +294,19 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
              {{"gdop", GdopQuantity::kDeterminant},
               {"position", GdopQuantity::kPosition},
               {"heading", GdopQuantity::kHeading}},
-             "gdop: |det H^-1|; position, heading: standard deviations (default: gdop for range "
-             "and bearing, position for triangulation)");
-  cmd->add_option("--sigma-deg", options->sigma_deg,
-                  "Bearing standard deviation in degrees, for position and heading: from "
-                  "1e-100 to 180")
-      ->transform(
-          decimal("must be a number of degrees from 1e-100 to 180", kMinSigma, kMaxSigmaDeg));
-  cmd->add_option("--sigma-range", options->sigma_range,
-                  "Range standard deviation in metres, for --model range --quantity position: "
-                  "from 1e-100 to 1e9")
-      ->transform(decimal());
+             "gdop: |det H^-1|, the default for every model; position, heading: standard "
+             "deviations (sigma^2 H^-1 H^-T)");
+  auto* sigma_deg =
+      cmd->add_option("--sigma-deg", options->sigma_deg,
+                      "Bearing standard deviation in degrees, for position and heading: from "
+                      "1e-100 to 180")
+          ->transform(
+              decimal("must be a number of degrees from 1e-100 to 180", kMinSigma, kMaxSigmaDeg));
+  auto* sigma_range =
+      cmd->add_option("--sigma-range", options->sigma_range,
+                      "Range standard deviation in metres, for --model range --quantity position: "
+                      "from 1e-100 to 1e9")
+          ->transform(decimal());
   auto* smin = cmd->add_option(
       "--scale-min", *scale_min,
       "Value at the pale end of the scale (default: 1st percentile; alone: the dark "
@@ -356,6 +350,18 @@ CLI::App* add_gdop_command(CLI::App& app, GdopOptions* options) {
     }
     if (smin->count() > 0) options->scale_min = *scale_min;
     if (smax->count() > 0) options->scale_max = *scale_max;
+    // A deviation the map does not use is said, not dropped in silence (the map is the GDOP
+    // unless --quantity says otherwise).
+    const bool range = options->model == gdop::Model::kRange;
+    const bool spread = options->quantity != GdopQuantity::kDeterminant;
+    if (sigma_deg->count() > 0 && !(spread && !range))
+      std::fprintf(stderr, "setloc gdop: warning: --sigma-deg is not used by %s\n",
+                   spread ? "--model range (its deviation is --sigma-range)"
+                          : "the GDOP map (--quantity gdop, the default)");
+    if (sigma_range->count() > 0 && !(spread && range))
+      std::fprintf(stderr, "setloc gdop: warning: --sigma-range is not used by %s\n",
+                   range ? "the GDOP map (--quantity gdop, the default)"
+                         : "bearing models (their deviation is --sigma-deg)");
   });
   return cmd;
 }
@@ -381,7 +387,7 @@ int run_gdop(const GdopOptions& o) {
   check_options(o);
   const Grid r = grid_of(o);
   const ThreadLimit limit(o.threads);
-  const GdopQuantity q = resolved_quantity(o);
+  const GdopQuantity q = o.quantity;
   planar::Beacons b{};
   for (int i = 0; i < gdop::beacons_used(o.model); ++i) b[i] = o.beacons[i];
 

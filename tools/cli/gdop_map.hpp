@@ -18,7 +18,6 @@ class App;
 namespace setloc::cli {
 
 enum class GdopQuantity {
-  kDefault,      // kDeterminant for range and bearing, kPosition for triangulation
   kDeterminant,  // |det H^-1| (Kelly's GDOP)
   kPosition,     // sqrt(C_xx + C_yy), length units
   kHeading,      // sqrt(C_thth) in degrees (triangulation only)
@@ -31,10 +30,10 @@ struct GdopOptions {
   std::optional<std::array<double, 4>> region;  // x0, y0, x1, y1
   int width = 0, height = 0;  // pixels; 0: 800 on the long side (or from resolution)
   double resolution = 0.0;    // world units per pixel; 0: from the size
-  GdopQuantity quantity = GdopQuantity::kDefault;
-  double sigma_deg = 1.0;                      // bearing standard deviation
-  double sigma_range = 1.0;                    // range standard deviation (kRange)
-  std::optional<double> scale_min, scale_max;  // default: 1st and 99th percentiles
+  GdopQuantity quantity = GdopQuantity::kDeterminant;  // the contract's map: GDOP, every model
+  double sigma_deg = 1.0;                              // bearing standard deviation
+  double sigma_range = 1.0;                            // range standard deviation (kRange)
+  std::optional<double> scale_min, scale_max;          // default: 1st and 99th percentiles
   int compression = 2;
   int threads = 0;
 };
