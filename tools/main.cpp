@@ -157,15 +157,17 @@ int report(const std::exception_ptr& e) {
     // A resource limit: an address-space limit (ulimit -v) the work did not fit in.
     std::fprintf(stderr,
                  "setloc: out of memory: the run needed more memory than the process may use "
-                 "(lower --max-boxes, --size or the input's size, or raise the limit)\n");
+                 "(lower --max-boxes, --size or the input's size, or raise the limit); the "
+                 "output is incomplete: it ends where the run stopped\n");
     return kExitIncomplete;
   } catch (const std::exception& x) {
     const auto* sys = dynamic_cast<const std::system_error*>(&x);
     if ((sys != nullptr && sys->code() == std::errc::resource_unavailable_try_again) ||
         setloc::sivia::thread_start_failed(x)) {
       std::fprintf(stderr,
-                   "setloc: out of memory: cannot start a thread (%s); what was written before may "
-                   "be cut short (raise the process's memory limit)\n",
+                   "setloc: out of memory: cannot start a thread (%s); the output is incomplete: "
+                   "what was written before may be cut short (raise the process's memory "
+                   "limit)\n",
                    x.what());
       return kExitIncomplete;
     }

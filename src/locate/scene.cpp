@@ -247,11 +247,12 @@ void validate(const Scene& scene) {
   if (!(scene.range_min < scene.range_max)) {
     throw InvalidInput("range", "must be [min, max] with min < max");
   }
+  // Checked also where angle_error_arcsec gives the bounds: a bad value is refused wherever it is.
+  require_finite(scene.bound_sigmas, "bound_sigmas");
+  if (!(scene.bound_sigmas > 0.0)) throw InvalidInput("bound_sigmas", "must be > 0");
   if (scene.angle_sigma) {
     require_non_negative(scene.angle_sigma->hz, "angle_sigma.hz", "a standard deviation");
     require_non_negative(scene.angle_sigma->v, "angle_sigma.v", "a standard deviation");
-    require_finite(scene.bound_sigmas, "bound_sigmas");
-    if (!(scene.bound_sigmas > 0.0)) throw InvalidInput("bound_sigmas", "must be > 0");
     const Interval k = Interval(scene.bound_sigmas) * sigma_unit_to_rad(scene.angle_sigma->unit);
     if ((Interval(scene.angle_sigma->hz) * k).hi() >= pi().lo()) {
       throw InvalidInput("angle_sigma.hz",
@@ -378,8 +379,17 @@ void validate(const Scene& scene) {
       }
       require_angle_reading(stop.measurements[m].azimuth_deg, mw + ".azimuth_deg");
       require_finite(stop.measurements[m].elevation_deg, mw + ".elevation_deg");
-      if (std::fabs(stop.measurements[m].elevation_deg) > 90.0) {
-        throw InvalidInput(mw + ".elevation_deg", "must be within [-90, 90]");
+      // A measured elevation may pass +-90 by up to its bound (a beacon near the zenith); the
+      // direction box clips it to [-90, 90], where every true elevation lies. Beyond the bound no
+      // elevation is within it of the measurement: refused, as the box would be empty.
+      const double e = stop.measurements[m].elevation_deg;
+      if (std::fabs(e) > 90.0 && !stop.measurements[m].reading) {
+        const Interval widened = deg_to_rad(decimal(e)) + angle_bounds(scene).elevation;
+        if (!widened.intersects(Interval(-half_pi().hi(), half_pi().hi()))) {
+          throw InvalidInput(mw + ".elevation_deg",
+                             "must be within [-90, 90], or beyond it by at most the elevation "
+                             "bound (the measurement of a beacon near the zenith or nadir)");
+        }
       }
     }
   }

@@ -494,6 +494,8 @@ TEST(HostileResources, RunningOutOfMemoryIsAnIncompleteResult) {
                     scratch_path("big.png")),
             3);
   EXPECT_NE(read_file(err).find("setloc: out of memory: "), std::string::npos) << read_file(err);
+  // A map or CSV cut short carries no mark of its own: the message says the output is incomplete.
+  EXPECT_NE(read_file(err).find("the output is incomplete"), std::string::npos) << read_file(err);
 }
 
 TEST(HostileJson, ANumberBeyondDoubleIsUnusableInputNotACrash) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 #include <string>
 #include <vector>
@@ -531,6 +532,28 @@ TEST(Import, EmptyRecordingsAreNamedByFileLineAndColumn) {
       {"410001+00000001\n", "1:1", "no measurements: no block with Hz and V (words 21, 22)"},
   };
   expect_refused(scratch_path("rec.gsi"), bad_case_site(), cases, {"import"});
+}
+
+// A recording that cannot be read is said as such before its name is asked for a format: a
+// directory was "cannot tell the format from the name".
+TEST(Import, ARecordingThatCannotBeReadIsSaidBeforeItsFormat) {
+  const std::string site = bad_case_site();
+  const std::string dir = scratch_path("recordings");
+  std::filesystem::create_directories(dir);
+  for (const std::string command : {"import --site ", "locate --site "}) {
+    auto r = run_setloc(command + site + " " + dir);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find(dir + ": is a directory, not a file"), std::string::npos) << r.err;
+    r = run_setloc(command + site + " " + scratch_path("no_such_recording"));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("no_such_recording: cannot open: "), std::string::npos) << r.err;
+    // A file that can be read and has no format in its name still asks for --format.
+    const std::string plain = scratch_path("recording");
+    write_file(plain, "stop,hz,v\n0,1,2\n");
+    r = run_setloc(command + site + " " + plain);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("cannot tell the format from the name"), std::string::npos) << r.err;
+  }
 }
 
 TEST(Import, ValuesTheSceneRefusesAreNamedInTheRecording) {

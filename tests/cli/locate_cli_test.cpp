@@ -176,6 +176,15 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
          j["angle_sigma"] = {{"hz", -1.0}, {"v", 1.0}, {"unit", "arcsec"}};
        },
        "angle_sigma.hz: must be >= 0 (a standard deviation)"},
+      // Refused also where angle_error_arcsec gives the bounds and it is not used.
+      {"bound_sigmas zero", [](json& j) { j["bound_sigmas"] = 0; }, "bound_sigmas: must be > 0"},
+      {"a reading key beside a direction",
+       [](json& j) {
+         j["stops"][0]["measurements"][1]["hz"] = 10.0;
+         j["stops"][0]["measurements"][1].erase("azimuth_deg");
+       },
+       "stops[0].measurements[1]: a reading (hz and v) or a direction (azimuth_deg and "
+       "elevation_deg), not keys of both"},
       {"epsilon zero", [](json& j) { j["epsilon"] = 0; }, "epsilon: must be > 0"},
       {"two measurements", [](json& j) { j["stops"][1]["measurements"].erase(0); },
        "stops[1].measurements: expected at least 3 measurements, got 2"},
@@ -219,7 +228,8 @@ TEST(LocateCli, MalformedScenesExitTwoNamingTheJsonPath) {
       {"duplicate beacons", [](json& j) { j["beacons"][2] = j["beacons"][0]; },
        "beacons[2]: beacons 0 and 2 coincide"},
       {"elevation", [](json& j) { j["stops"][0]["measurements"][0]["elevation_deg"] = 95; },
-       "stops[0].measurements[0].elevation_deg: must be within [-90, 90]"},
+       "stops[0].measurements[0].elevation_deg: must be within [-90, 90], or beyond it by at most "
+       "the elevation bound"},
       {"tracked type", [](json& j) { j["tracked"] = "yes"; }, "tracked: expected true or false"},
       {"an azimuth too large to mean an angle",
        [](json& j) { j["stops"][0]["measurements"][2]["azimuth_deg"] = 1e20; },
@@ -262,6 +272,27 @@ TEST(LocateCli, UnknownKeysAreWarnedAboutButDoNotFail) {
   EXPECT_NE(r.err.find("trackd: unknown key, ignored"), std::string::npos) << r.err;
 }
 
+// Keys the bounds do not take are said: angle_sigma and bound_sigmas beside angle_error_arcsec.
+TEST(LocateCli, SigmaKeysBesideExplicitBoundsAreWarnedAboutAndTheBoundsKept) {
+  json j = example();
+  const auto plain = locate_json(j);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  j["bound_sigmas"] = 2;
+  auto r = locate_json(j);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("bound_sigmas: not used, angle_error_arcsec gives the bounds"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(json::parse(r.out)["angle_bounds"], json::parse(plain.out)["angle_bounds"]);
+  j["angle_sigma"] = {{"hz", 1.0}, {"v", 1.0}, {"unit", "arcsec"}};
+  r = locate_json(j);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("angle_sigma: ignored, angle_error_arcsec gives the bounds"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(json::parse(r.out)["angle_bounds"], json::parse(plain.out)["angle_bounds"]);
+}
+
 TEST(LocateCli, JsonLinesGiveOneResultPerLineInOrderAndFlagBadLines) {
   json a = example(), b = example();
   b["stops"] = json::array({b["stops"][0]});
@@ -297,6 +328,19 @@ TEST(LocateCli, BlankLinesAtTheEndOfJsonLinesAreNoScenes) {
   const auto r = run_setloc("locate --threads 1 --jsonl -", a + "\n\n\n");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(lines_of(r.out).size(), 1u);
+  EXPECT_EQ(r.err, "");
+}
+
+// A batch of no scene writes nothing and exits 0, as an empty list, but is not silent: an empty
+// pipe or a wrong file is the usual cause.
+TEST(LocateCli, AJsonLinesInputOfNoSceneIsSaid) {
+  for (const std::string input : {"", "\n", " \n\t\n", "\r\n"}) {
+    const auto r = run_setloc("locate --threads 1 --jsonl -", input);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(r.err,
+              "setloc: <stdin>: warning: no scene in the input (empty or blank lines only)\n");
+  }
 }
 
 TEST(LocateCli, ABoxLimitExitsThreeWithThePartialResult) {

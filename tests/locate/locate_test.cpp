@@ -385,5 +385,48 @@ TEST(LocatePlanar, RaisedSensorIsNotPlanar) {
   }
 }
 
+// A beacon almost overhead, measured past the zenith by less than the elevation bound: the true
+// elevation (below 90) is within the bound of the measurement, so the scene is taken (it was
+// refused as beyond [-90, 90]) and the truth is in a candidate; past it by more than the bound, no
+// elevation is within the bound, and the scene is refused.
+TEST(Locate, AnElevationPastTheZenithByLessThanItsBoundIsTakenAndHoldsTheTruth) {
+  Scene s;
+  s.beacons = {Eigen::Vector3d(0.002, 0.001, 12.0), Eigen::Vector3d(20.0, 3.0, 1.0),
+               Eigen::Vector3d(4.0, 25.0, 0.5)};
+  s.azimuth_error_arcsec = s.elevation_error_arcsec = 100.0;
+  Stop st;
+  Eigen::Vector3d r;
+  for (int k = 0; k < 3; ++k) {
+    st.measurements.push_back(direction_of(s.beacons[k]));  // the sensor at the origin, level
+    r[k] = s.beacons[k].norm();
+  }
+  const double true_elevation = st.measurements[0].elevation_deg;
+  ASSERT_GT(true_elevation, 89.98);
+  ASSERT_LT(true_elevation, 90.0);
+  for (const double error_arcsec : {-99.99, 50.0, 99.0, 99.99}) {
+    Scene t = s;
+    t.stops = {st};
+    t.stops[0].measurements[0].elevation_deg = true_elevation + error_arcsec / 3600.0;
+    if (error_arcsec > 0.0) {
+      ASSERT_GT(t.stops[0].measurements[0].elevation_deg, 90.0);
+    }
+    const LocateResult res = locate(t);
+    ASSERT_FALSE(res.stops.empty()) << error_arcsec;
+    EXPECT_TRUE(testing::covered(res.stops[0], {0, 1, 2}, r)) << error_arcsec;
+  }
+  Scene t = s;
+  t.stops = {st};
+  t.stops[0].measurements[0].elevation_deg = 90.0 + 101.0 / 3600.0;
+  try {
+    validate(t);
+    FAIL() << "accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("stops[0].measurements[0].elevation_deg: must be within "
+                                         "[-90, 90], or beyond it by at most the elevation bound"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace setloc

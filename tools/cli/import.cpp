@@ -73,6 +73,9 @@ nlohmann::json import_recording(const RecordingOptions& o, const std::string& in
   const std::string name = display_name(input);
   RecordingFormat format = o.format;
   if (format == RecordingFormat::kFromName) {
+    // A recording that cannot be read is said as such first (a directory, a missing file), not
+    // as a name without a format.
+    (void)open_input(input);
     const std::string e = lower_extension(input);
     if (e == "gsi" || e == "gsi8" || e == "gsi16") {
       format = RecordingFormat::kGsi;

@@ -480,6 +480,11 @@ int run_jsonl(const LocateCommandOptions& options, std::FILE* in, const std::str
     std::fprintf(stderr, "setloc: %s: read error after line %zu: %s\n", name.c_str(),
                  reader.lines_read(), std::strerror(reader.read_errno()));
     exit_code = worst(exit_code, kExitBadInput);
+  } else if (done == 0) {
+    // A batch of no scene is a batch (exit 0, as an empty list), but said: it is most often a
+    // wrong file or an empty pipe.
+    std::fprintf(stderr, "setloc: %s: warning: no scene in the input (empty or blank lines only)\n",
+                 name.c_str());
   }
   return exit_code;
 }

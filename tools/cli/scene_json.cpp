@@ -144,7 +144,11 @@ void read_angles(const json& root, Scene* s, std::vector<std::string>* warnings)
     s->elevation_error_arcsec =
         number(member(err, "elevation", "angle_error_arcsec"), "angle_error_arcsec.elevation");
   }
-  if (root.contains("bound_sigmas")) s->bound_sigmas = number(root["bound_sigmas"], "bound_sigmas");
+  if (root.contains("bound_sigmas")) {
+    s->bound_sigmas = number(root["bound_sigmas"], "bound_sigmas");
+    if (has_bound)
+      warnings->push_back("bound_sigmas: not used, angle_error_arcsec gives the bounds");
+  }
   if (root.contains("angle_sigma")) {
     const json& g = object(root["angle_sigma"], "angle_sigma");
     check_keys(g, "angle_sigma", {"hz", "v", "unit"}, warnings);
@@ -170,7 +174,8 @@ Direction measurement_of(const json& mj, const std::string& p, const Scene& s,
              warnings);
   const bool reading = mj.contains("hz") || mj.contains("v");
   if (reading && (mj.contains("azimuth_deg") || mj.contains("elevation_deg")))
-    fail(p, "give either hz and v or azimuth_deg and elevation_deg, not both");
+    fail(p,
+         "a reading (hz and v) or a direction (azimuth_deg and elevation_deg), not keys of both");
   if (!reading) {
     Direction d;
     d.azimuth_deg = number(member(mj, "azimuth_deg", p), child(p, "azimuth_deg"));
