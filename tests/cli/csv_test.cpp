@@ -65,6 +65,19 @@ TEST(CsvRecord, AQuotedFieldSpansLinesOnlyWhenALaterLineClosesItAsAFieldEnds) {
   EXPECT_EQ(csv_record_size("a,b", true, kMax), std::string_view::npos);
 }
 
+// A field in a message: control characters escaped (a carriage return echoed raw moved the
+// cursor back over the message), UTF-8 kept, a long field cut without splitting a character.
+TEST(CsvExcerpt, ControlCharactersAreEscapedAndLongFieldsCut) {
+  EXPECT_EQ(field_excerpt("1\r"), "1\\r");
+  EXPECT_EQ(field_excerpt(std::string("a\tb\nc\x01\x7f", 7)), "a\\tb\\nc\\x01\\x7f");
+  EXPECT_EQ(field_excerpt(std::string("x\0y", 3)), "x\\x00y");
+  EXPECT_EQ(field_excerpt("d\xc3\xa9g"), "d\xc3\xa9g");
+  const std::string wide(47, 'a');
+  EXPECT_EQ(field_excerpt(wide + "\xc3\xa9" + std::string(40, 'b')), wide + "... (89 bytes)");
+  EXPECT_EQ(field_excerpt(std::string(47, 'a') + "\r" + std::string(40, 'b')),
+            wide + "\\r... (88 bytes)");
+}
+
 TEST(CsvNumber, ParsesDecimalsWithBlanksAndRejectsTheRest) {
   EXPECT_EQ(parse_number(" 12.5 ").value(), 12.5);
   EXPECT_EQ(parse_number("+3").value(), 3.0);

@@ -270,6 +270,17 @@ TEST(LocateCli, UnknownKeysAreWarnedAboutButDoNotFail) {
   const auto r = locate_json(j);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.err.find("trackd: unknown key, ignored"), std::string::npos) << r.err;
+  // Shown escaped and cut: a key of control characters or a megabyte long is one short line.
+  j.erase("trackd");
+  j["k\r\x07"
+    "ey"] = 1;
+  j[std::string(1 << 20, 'x')] = 2;
+  const auto odd = locate_json(j);
+  EXPECT_EQ(odd.exit_code, 0) << odd.err;
+  EXPECT_NE(odd.err.find("k\\r\\x07ey: unknown key, ignored"), std::string::npos) << odd.err;
+  EXPECT_NE(odd.err.find(std::string(48, 'x') + "... (1048576 bytes): unknown key, ignored"),
+            std::string::npos);
+  EXPECT_LT(odd.err.size(), 1000u);
 }
 
 // Keys the bounds do not take are said: angle_sigma and bound_sigmas beside angle_error_arcsec.

@@ -149,12 +149,34 @@ std::size_t csv_record_size(std::string_view text, bool text_is_complete, std::s
   }
 }
 
+std::string printable(std::string_view text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7F) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xF];
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::string field_excerpt(std::string_view field) {
   constexpr std::size_t kWhole = 64, kKept = 48;
-  if (field.size() <= kWhole) return std::string(field);
+  if (field.size() <= kWhole) return printable(field);
   std::size_t kept = kKept;
   while (kept > 0 && (static_cast<unsigned char>(field[kept]) & 0xC0) == 0x80) --kept;  // UTF-8
-  return std::string(field.substr(0, kept)) + "... (" + std::to_string(field.size()) + " bytes)";
+  return printable(field.substr(0, kept)) + "... (" + std::to_string(field.size()) + " bytes)";
 }
 
 std::string unquote(std::string_view field) {

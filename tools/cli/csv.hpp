@@ -28,8 +28,13 @@ bool split_csv_line(std::string_view record, std::vector<std::string_view>* fiel
 // or (unless text_is_complete) the lookahead ran out before max_bytes.
 std::size_t csv_record_size(std::string_view text, bool text_is_complete, std::size_t max_bytes);
 
+// Text as a message shows it: control characters as escapes (\r, \n, \t, \xHH; a carriage
+// return echoed raw moved the terminal's cursor back over the message), other bytes as they are.
+std::string printable(std::string_view text);
+
 // A field as a message quotes it: whole up to 64 bytes, else its first 48 and how long it is, so
-// that a megabyte-long field gives a line of message, not a megabyte.
+// that a megabyte-long field gives a line of message, not a megabyte; control characters as
+// escapes (\r, \n, \t, \xHH).
 std::string field_excerpt(std::string_view field);
 
 // The text of a field with surrounding blanks and quotes removed, "" -> ".

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/csv.hpp"
 #include "cli/exit_codes.hpp"
 #include "setloc/error.hpp"
 
@@ -66,7 +67,8 @@ void check_keys(const json& obj, const std::string& path, const std::set<std::st
                 std::vector<std::string>* warnings) {
   for (const auto& [key, value] : obj.items()) {
     if (!known.count(key)) {
-      warnings->push_back(child(path, key) + ": unknown key, ignored");
+      // Shown as a message quotes a field: escaped and cut (a key may be a megabyte long).
+      warnings->push_back(child(path, field_excerpt(key)) + ": unknown key, ignored");
     }
   }
 }
@@ -275,7 +277,8 @@ struct NumberAt {
   std::string path;
 };
 
-// A key as the parser reads it (escapes decoded), from its quoted spelling; cut to 64 characters.
+// A key as the parser reads it (escapes decoded), from its quoted spelling; cut to 64 characters,
+// control characters shown as escapes.
 std::string decoded_key(std::string_view quoted) {
   std::string key;
   try {
@@ -284,7 +287,7 @@ std::string decoded_key(std::string_view quoted) {
     key = std::string(quoted.substr(1, quoted.size() - 2));
   }
   if (key.empty()) return "\"\"";
-  return key.substr(0, 64);
+  return printable(key.substr(0, 64));
 }
 
 NumberAt find_number(std::string_view text, std::string_view token) {
