@@ -19,6 +19,7 @@ add_library(setloc_cli STATIC
   cli/line_reader.cpp
   cli/locate.cpp
   cli/locate_summary.cpp
+  cli/progress_line.cpp
   cli/recording.cpp
   cli/recording_csv.cpp
   cli/scene_json.cpp

@@ -150,6 +150,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
   // candidate predicted through the odometry, updated with the new
   // measurements, until one candidate remains.
   SetObserver observer(scene, options, start);
+  if (options.progress) options.progress({0, static_cast<int>(scene.stops.size()), 0, 0});
   // The observer keeps the boxes it predicts from; the result only when asked.
   const auto report = [&](StopResult s) {
     const auto stop = static_cast<int>(result.stops.size());
@@ -203,6 +204,7 @@ LocateResult locate(const Scene& scene, const LocateOptions& options) {
     const StopResult& prev = result.stops.back();
     if (prev.candidates.empty()) break;
     if (prev.candidates.size() == 1 && !options.all_stops) break;
+    if (options.progress) options.progress({stop, static_cast<int>(scene.stops.size()), 0, 0});
     observer.predict(
         locate_detail::odometry_interval(*scene.stops[stop].odometry, scene.odometry_error),
         decimal_bound(scene.model_noise));

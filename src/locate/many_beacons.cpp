@@ -414,9 +414,13 @@ StopParts search_stop(const Scene& scene, const StopData& d, const LocateOptions
   std::size_t stored = 0;  // boxes kept, once per matching
   std::size_t kept = 0;    // boxes kept, once each
   PairTable pairs(d, d.m);
+  LocateProgress progress{d.stop, static_cast<int>(scene.stops.size()), 0,
+                          static_cast<std::size_t>(d.n) * (d.n - 1) * (d.n - 2) / 6};
   for (int k0 = 0; k0 < d.n && !out.incomplete; ++k0) {
     for (int k1 = k0 + 1; k1 < d.n && !out.incomplete; ++k1) {
       for (int k2 = k1 + 1; k2 < d.n && !out.incomplete; ++k2) {
+        if (options.progress) options.progress(progress);
+        ++progress.done;
         if (d.lines->collinear(k0, k1, k2)) continue;
         const std::array<int, 3> k = {k0, k1, k2};
         std::optional<EnclosureFrames> frames;  // of the beacon triple, built when first needed

@@ -3,7 +3,7 @@ if(TARGET setloc_tool)
     SOURCES csv_test.cpp triangulate_cli_test.cpp locate_cli_test.cpp
             simulate2d_cli_test.cpp gdop_cli_test.cpp hostile_input_test.cpp study3d_cli_test.cpp
             conventions_cli_test.cpp locate_output_test.cpp help_topics_test.cpp figures_test.cpp
-            import_cli_test.cpp ordered_pipeline_test.cpp
+            import_cli_test.cpp ordered_pipeline_test.cpp progress_line_test.cpp
     LIBS setloc_cli setloc_figures_impl)
   target_compile_definitions(test_cli PRIVATE
     SETLOC_BINARY="$<TARGET_FILE:setloc_tool>"

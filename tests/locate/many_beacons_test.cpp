@@ -15,6 +15,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "locate_testing.hpp"
@@ -615,6 +616,61 @@ SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool v
     }
   }
   return out;
+}
+
+// LocateOptions::progress: called on the calling thread as each stop begins and, with many
+// beacons, before each beacon triple of a stop, in order; the run's result is the same with it.
+TEST(ManyBeacons, ProgressIsReportedStopByStopAndTripleByTriple) {
+  std::mt19937_64 rng(31);
+  SiteOptions o;
+  o.stops = 3;
+  const SimulatedSite sim = simulate_site(o, &rng);
+  const int n = static_cast<int>(sim.scene.beacons.size());
+  const std::size_t triples = static_cast<std::size_t>(n) * (n - 1) * (n - 2) / 6;
+  LocateOptions lo;
+  lo.threads = 2;
+  lo.all_stops = true;
+  const LocateResult plain = locate(sim.scene, lo);
+  std::vector<LocateProgress> seen;
+  const auto caller = std::this_thread::get_id();
+  bool other_thread = false;
+  lo.progress = [&](const LocateProgress& p) {
+    other_thread = other_thread || std::this_thread::get_id() != caller;
+    seen.push_back(p);
+  };
+  const LocateResult r = locate(sim.scene, lo);
+  EXPECT_FALSE(other_thread);
+  EXPECT_EQ(r.status, plain.status);
+  EXPECT_EQ(r.stats.boxes_evaluated, plain.stats.boxes_evaluated);
+  ASSERT_EQ(r.stops.size(), plain.stops.size());
+  ASSERT_FALSE(seen.empty());
+  std::set<int> stops;
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    const LocateProgress& p = seen[i];
+    EXPECT_EQ(p.stops, o.stops);
+    EXPECT_EQ(p.total, triples);
+    EXPECT_LT(p.done, p.total);
+    stops.insert(p.stop);
+    if (i == 0) continue;
+    const LocateProgress& q = seen[i - 1];
+    EXPECT_TRUE(p.stop > q.stop || (p.stop == q.stop && p.done == q.done + 1)) << i;
+  }
+  EXPECT_EQ(stops.size(), r.stops.size()) << "every stop searched reports";
+  EXPECT_EQ(seen.size(), triples * r.stops.size()) << "each triple once (no empty stop rechecked)";
+
+  // Three beacons: once per stop, as it begins.
+  SimulationOptions so;
+  so.stops = 3;
+  std::mt19937_64 rng3(32);
+  const SimulatedScene three = simulate_scene(so, &rng3);
+  seen.clear();
+  const LocateResult r3 = locate(three.scene, lo);
+  ASSERT_EQ(seen.size(), r3.stops.size());
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].stop, static_cast<int>(i));
+    EXPECT_EQ(seen[i].stops, 3);
+    EXPECT_EQ(seen[i].total, 0u);
+  }
 }
 
 TEST(ManyBeacons, EightBeaconSitesWithASpuriousDirectionCoverTheTruthAtEveryStop) {

@@ -28,6 +28,7 @@
 #include "cli/memory_reserve.hpp"
 #include "cli/ordered_pipeline.hpp"
 #include "cli/picture.hpp"
+#include "cli/progress_line.hpp"
 #include "cli/scene_json.hpp"
 #include "setloc/error.hpp"
 
@@ -307,7 +308,15 @@ int run_text(const LocateCommandOptions& options, const std::string& text,
              const std::string& name) {
   const LocateOutput where = choose_output(options, isatty(fileno(stdout)) != 0);
   JsonSink sink(options.output);
-  Outcome o = solve_text(text, options, name + ": ");
+  // On a terminal, a run longer than a second says how far it has come.
+  std::optional<ProgressLine> progress;
+  LocateCommandOptions run = options;
+  if (isatty(fileno(stderr)) != 0) {
+    progress.emplace(stderr);
+    run.engine.progress = [&progress](const LocateProgress& p) { progress->update(p); };
+  }
+  Outcome o = solve_text(text, run, name + ": ");
+  if (progress) progress->finish();
   print_messages(o);
   if (o.memory_lost) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), kMemoryLost);

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <stop_token>
 #include <string>
@@ -45,6 +46,14 @@ inline constexpr std::pair<const char*, PavingMethod> kPavingMethodNames[] = {
 inline constexpr std::pair<const char*, Prediction> kPredictionNames[] = {
     {"boxes", Prediction::kBoxes}, {"hull", Prediction::kHull}};
 
+// How far a run has come, for a progress display (LocateOptions::progress).
+struct LocateProgress {
+  int stop = 0;           // the stop being processed, from 0
+  int stops = 0;          // stops in the scene
+  std::size_t done = 0;   // many beacons: beacon triples of this stop searched so far
+  std::size_t total = 0;  // many beacons: beacon triples of this stop (0 with three beacons)
+};
+
 struct LocateOptions {
   PavingMethod method = PavingMethod::kContract;
   Prediction prediction = Prediction::kBoxes;
@@ -59,6 +68,9 @@ struct LocateOptions {
   bool all_stops = false;        // go on after a unique candidate
   bool keep_boxes = false;       // return each candidate's boxes (pictures)
   CovarianceOptions covariance;  // the angle and beacon sigmas of each pose's covariance
+  // Called on the calling thread as each stop begins and, with many beacons, after each beacon
+  // triple a stop searches (often: keep it cheap). Empty: none. What it throws ends the run.
+  std::function<void(const LocateProgress&)> progress;
 
   // Empty when valid; else what is wrong ("epsilon: must be > 0").
   std::string invalid_reason() const;

@@ -1,0 +1,59 @@
+#include "cli/progress_line.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace setloc::cli {
+namespace {
+
+std::string contents(std::FILE* f) {
+  std::fflush(f);
+  std::rewind(f);
+  std::string s;
+  for (int c; (c = std::fgetc(f)) != EOF;) s.push_back(static_cast<char>(c));
+  return s;
+}
+
+TEST(ProgressLine, SaysTheStopAndWithManyBeaconsTheTriplesSearched) {
+  EXPECT_EQ(ProgressLine::text({0, 3, 0, 0}, 2.7), "setloc locate: stop 1 of 3, 2 s");
+  EXPECT_EQ(ProgressLine::text({1, 4, 1234, 37820}, 12.0),
+            "setloc locate: stop 2 of 4, 1234 of 37820 beacon triples (3%), 12 s");
+  EXPECT_EQ(ProgressLine::text({0, 1, 56, 56}, 0.0),
+            "setloc locate: stop 1 of 1, 56 of 56 beacon triples (100%), 0 s");
+  // Counts beyond their totals (a stop searched again, by bisect) are held to them.
+  EXPECT_EQ(ProgressLine::text({0, 0, 70, 56}, 1.0),
+            "setloc locate: stop 1 of 1, 56 of 56 beacon triples (100%), 1 s");
+}
+
+TEST(ProgressLine, WritesNothingBeforeItsDelayAndClearsWhatItWrote) {
+  std::FILE* quiet = std::tmpfile();
+  ASSERT_NE(quiet, nullptr);
+  {
+    ProgressLine line(quiet, std::chrono::hours(1));
+    line.update({0, 2, 0, 0});
+    line.finish();
+  }
+  EXPECT_EQ(contents(quiet), "") << "a run shorter than the delay shows no line";
+  std::fclose(quiet);
+
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  {
+    ProgressLine line(f, std::chrono::seconds(0), std::chrono::seconds(0));
+    line.update({1, 4, 12345, 37820});
+    line.update({2, 4, 0, 0});  // shorter: padded over the longer line
+    line.finish();
+    line.finish();  // once only
+  }
+  const std::string a = "setloc locate: stop 2 of 4, 12345 of 37820 beacon triples (32%), 0 s";
+  const std::string b = "setloc locate: stop 3 of 4, 0 s";
+  EXPECT_EQ(contents(f), "\r" + a + "\r" + b + std::string(a.size() - b.size(), ' ') + "\r" +
+                             std::string(a.size(), ' ') + "\r");
+  std::fclose(f);
+}
+
+}  // namespace
+}  // namespace setloc::cli
