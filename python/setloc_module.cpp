@@ -8,6 +8,7 @@
 #include <exception>
 #include <future>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -15,6 +16,7 @@
 #include <stop_token>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -171,7 +173,8 @@ T named_option(const std::pair<const char*, T> (&names)[N], const py::object& va
 py::object locate(const py::object& scene, const py::object& epsilon_in,
                   const py::object& method_in, const py::object& prediction_in,
                   const py::object& all_stops_in, const py::object& max_boxes_in,
-                  const py::object& deadline_in, const py::object& threads_in) {
+                  const py::object& deadline_in, const py::object& threads_in,
+                  const py::object& progress_in) {
   // The options first, each named by its argument (not "options: ..."), before the scene is read.
   setloc::LocateOptions options;
   const std::optional<double> epsilon =
@@ -186,6 +189,9 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
   options.threads =
       static_cast<int>(whole_option(threads_in, "threads", 0, setloc::sivia::kMaxThreads));
   if (epsilon) options.epsilon = *epsilon;
+  if (!progress_in.is_none() && !PyCallable_Check(progress_in.ptr()))
+    throw py::type_error("progress: expected a callable or None, got " +
+                         std::string(py::str(py::type::of(progress_in).attr("__name__"))));
   // The engine's own checks, whose reasons start with the option's name ("epsilon: must be a
   // finite number > 0"); locate() would raise them as "options: epsilon: ...".
   if (const std::string why = options.invalid_reason(); !why.empty())
@@ -205,9 +211,28 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
   // exception is raised once the run has.
   std::stop_source stop;
   options.stop = stop.get_token();
+  // The engine's progress, kept for the polling loop below, which passes it on with the GIL (the
+  // engine calls it on the run's thread, which does not hold it).
+  std::mutex progress_mutex;
+  std::optional<setloc::LocateProgress> latest;
+  if (!progress_in.is_none()) {
+    options.progress = [&](const setloc::LocateProgress& p) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      latest = p;
+    };
+  }
+  const auto pass_on = [&] {
+    std::optional<setloc::LocateProgress> p;
+    {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      p = std::exchange(latest, std::nullopt);
+    }
+    if (p) progress_in(p->stop, p->stops, p->done, p->total);
+  };
   std::string text;
   std::exception_ptr failed;
   bool interrupted = false;
+  std::optional<py::error_already_set> progress_failed;  // set, and read, with the GIL
   {
     py::gil_scoped_release release;
     std::promise<void> done;
@@ -221,16 +246,25 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
       done.set_value();
     });
     while (finished.wait_for(std::chrono::milliseconds(50)) != std::future_status::ready) {
-      if (interrupted) continue;
+      if (interrupted || progress_failed) continue;
       py::gil_scoped_acquire acquire;
       if (PyErr_CheckSignals() != 0) {
         interrupted = true;  // the exception stays set until the run has stopped
+        stop.request_stop();
+        continue;
+      }
+      try {
+        pass_on();
+      } catch (py::error_already_set& e) {
+        progress_failed = std::move(e);  // raised once the run has stopped
         stop.request_stop();
       }
     }
     run.join();
   }
+  if (progress_failed) throw std::move(*progress_failed);
   if (interrupted) throw py::error_already_set();
+  pass_on();  // the last the run reported, so that even a short run reports once
   if (failed) std::rethrow_exception(failed);
   return py::module_::import("json").attr("loads")(text);
 }
@@ -514,6 +548,7 @@ PYBIND11_MODULE(setloc, m) {
         py::arg("method") = "contract", py::arg("prediction") = "boxes",
         py::arg("all_stops") = false, py::arg("max_boxes") = 1'000'000,
         py::arg("deadline_seconds") = 120.0, py::arg("threads") = 0,
+        py::arg("progress") = py::none(),
         R"(Every pose consistent with a scene (a dict or JSON text, docs/cli.md "Scene").
 
 Returns the same content as `setloc locate`'s JSON, as Python objects: "status",
@@ -526,6 +561,10 @@ deadline_seconds (> 0), threads (0: all cores, at most 1024): as the command's o
 (--epsilon, --method, --prediction, --all-stops, --max-boxes, --deadline, --threads).
 An "incomplete" result (a limit was hit) is returned, not raised. Ctrl-C (SIGINT) stops the
 run within about a second and raises KeyboardInterrupt.
+progress: None or a callable progress(stop, stops, done, total), called on the calling thread
+at most every 50 ms while the run goes on and once at its end, with the latest of: stop (from
+0) of stops begun, and with many beacons done of total beacon triples of that stop searched
+(0, 0 with three beacons). What it raises stops the run and is raised.
 Raises ValueError, its message starting with the JSON path or the argument, for unusable input
 or option values; TypeError for an option of the wrong type or an unknown keyword.)");
   m.def("triangulate", &triangulate, py::arg("beacons"), py::arg("bearings"), py::kw_only(),

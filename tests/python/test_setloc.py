@@ -352,6 +352,44 @@ class LocateOptionsAndInterrupts(unittest.TestCase):
         # The module is usable after it.
         self.assertEqual(setloc.locate(self.SCENE)["status"], "unique")
 
+    def test_progress_is_reported_on_the_calling_thread_and_what_it_raises_stops_the_run(self):
+        import threading
+        seen = []
+        site = json.loads(read_scene("site8_scene.json"))
+        n = len(site["beacons"])
+        plain = setloc.locate(site, all_stops=True)
+
+        def note(stop, stops, done, total):
+            seen.append((threading.get_ident(), stop, stops, done, total))
+
+        r = setloc.locate(site, all_stops=True, progress=note)
+        self.assertEqual(r["status"], plain["status"])
+        self.assertEqual(r["stats"]["boxes_evaluated"], plain["stats"]["boxes_evaluated"])
+        self.assertGreaterEqual(len(seen), 1)  # once at the end at least
+        for ident, stop, stops, done, total in seen:
+            self.assertEqual(ident, threading.get_ident())
+            self.assertEqual(stops, len(site["stops"]))
+            self.assertTrue(0 <= stop < stops)
+            self.assertEqual(total, n * (n - 1) * (n - 2) // 6)
+            self.assertTrue(0 <= done < total)
+        # Three beacons: stops only.
+        seen.clear()
+        setloc.locate(self.SCENE, progress=note)
+        self.assertEqual([s[3:] for s in seen], [(0, 0)])
+
+        class Stop(Exception):
+            pass
+
+        def refuse(*args):
+            raise Stop("enough")
+
+        with self.assertRaises(Stop):
+            setloc.locate(self.long_scene(), epsilon=2e-4, max_boxes=10**9,
+                          deadline_seconds=60, threads=1, progress=refuse)
+        with self.assertRaisesRegex(TypeError, r"^progress: expected a callable or None, got int"):
+            setloc.locate(self.SCENE, progress=3)
+        self.assertEqual(setloc.locate(self.SCENE)["status"], "unique")
+
     def test_options_of_the_wrong_type_or_range_name_themselves(self):
         for kwargs, error, pattern in [
                 ({"max_boxes": -1}, ValueError, r"^max_boxes: must be a whole number from 1 to "),
