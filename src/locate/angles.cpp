@@ -1,5 +1,6 @@
 #include "setloc/angles.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "setloc/error.hpp"
@@ -29,22 +30,41 @@ UnitDomain domain(AngleUnit unit) {
   return {two_pi(), Interval(1.0), 0.0};
 }
 
-// DDD.MMSS: a decimal that is valid (minutes and seconds below 60) cannot lie
-// just below an integer degree or minute, since that would read 99 minutes or
-// seconds; so the parts of the decimal's enclosure there are dropped. Seconds
-// within 1e-6 of 60 are taken as 60 (no instrument resolves a micro-second of arc).
+// DDD.MMSS: only the valid values of the decimal's enclosure are kept (minutes and seconds below
+// 60; the reading written was one of them):
+// - a valid value lies at least 0.404 (of a degree, of a minute) below the next whole one (its
+//   fraction is at most .5959...), so while the enclosure is narrower than that (checked: 0.40),
+//   its part below the whole degree or minute at its top holds no valid value and is dropped;
+// - its part at 60 minutes or more, or 60 seconds or more, holds none either and is dropped;
+// - what is left is refused when every value of it has 60 minutes or more, or seconds within
+//   1e-6 of 60 or more (no instrument resolves a micro-second of arc).
+// A reading so large that the enclosure is wider (from 2^44, about 1.8e13) is refused: its decimal
+// cannot tell the minutes and seconds apart.
 Interval dms_to_deg(double x, const char* what) {
   const double a = std::fabs(x);
   Interval t = decimal(a);
+  constexpr double kSplit = 0.40;
+  const auto too_wide = [&](const Interval& v) {
+    if (!(v.width() < kSplit))
+      throw InvalidInput(what,
+                         "a DDD.MMSS reading this large cannot tell its minutes and seconds "
+                         "apart (its decimal's precision): give it in degrees");
+  };
+  too_wide(t);
   const double degrees = std::floor(t.hi());
   t = intersect(t, Interval(degrees, t.hi()));
   Interval m = (t - Interval(degrees)) * Interval(100.0);
-  const double minutes = std::floor(m.hi());
-  if (minutes >= 60.0) throw InvalidInput(what, "not a DDD.MMSS angle: 60 minutes or more");
-  m = intersect(m, Interval(minutes, m.hi()));
+  too_wide(m);
+  const double m_read = m.mid();  // the minutes as the reading reads, for the message
+  if (m.lo() >= 60.0) throw InvalidInput(what, "not a DDD.MMSS angle: 60 minutes or more");
+  const double minutes = std::min(std::floor(m.hi()), 59.0);
+  m = intersect(m, Interval(minutes, 60.0));
   const Interval s = (m - Interval(minutes)) * Interval(100.0);
-  if (!(s.mid() < 60.0 - 1e-6))
-    throw InvalidInput(what, "not a DDD.MMSS angle: 60 seconds or more");
+  if (s.lo() >= 60.0 - 1e-6) {
+    // Said as the reading reads: 10.60 is 60 minutes, though its enclosure dips below them.
+    throw InvalidInput(what, m_read >= 60.0 - 1e-6 ? "not a DDD.MMSS angle: 60 minutes or more"
+                                                   : "not a DDD.MMSS angle: 60 seconds or more");
+  }
   const Interval deg = Interval(degrees) + Interval(minutes) / Interval(60.0) +
                        intersect(s, Interval(0.0, 60.0)) / Interval(3600.0);
   return x < 0.0 ? -deg : deg;

@@ -6,8 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -19,6 +22,8 @@
 
 namespace setloc {
 namespace {
+
+using testing::scaled;
 
 // Whether [x] holds the real k pi / 2 + m 2 pi for some whole m.
 bool holds_quarter_turns(const Interval& x, int k) {
@@ -130,6 +135,55 @@ TEST(AngleConventions, DmsReadsDegreesMinutesAndSeconds) {
                                          Interval(59.9) / Interval(3600.0))));
   EXPECT_THROW(angle_to_rad(12.60, AngleUnit::kDms), InvalidInput);    // 60 minutes
   EXPECT_THROW(angle_to_rad(12.5960, AngleUnit::kDms), InvalidInput);  // 60 seconds
+}
+
+// DDD.MMSS readings of every size up to the readings' limit: each valid one (minutes and seconds
+// below 60, hundredths of a second) holds its exact angle or, from about 1.8e13 where the decimal
+// cannot tell its minutes and seconds apart, is refused as such; none is refused as 60 minutes or
+// seconds. Before, from about 4e13 a valid part of the enclosure could be dropped (its minute
+// taken as the one above), and near 3.6e13 a valid 59' was refused as 60.
+TEST(AngleConventions, DmsReadingsOfEverySizeHoldTheirAngleOrAreRefusedAsTooLarge) {
+  std::mt19937_64 rng(57);
+  const long double pi_l = 3.141592653589793238462643383279502884L;
+  int accepted = 0, refused = 0;
+  for (int trial = 0; trial < scaled(20000); ++trial) {
+    const double exponent = std::uniform_real_distribution<double>(0.0, 15.0)(rng);
+    const auto degrees = static_cast<long long>(std::pow(10.0, exponent));
+    const int minutes = static_cast<int>(rng() % 60);
+    const int centiseconds = trial % 7 == 0 ? 5999 : static_cast<int>(rng() % 6000);
+    char text[64];
+    std::snprintf(text, sizeof text, "%lld.%02d%04d", degrees, minutes, centiseconds);
+    const double x = std::strtod(text, nullptr);
+    if (std::fabs(x) > kMaxAngleReading) continue;
+    const long double exact_deg =
+        static_cast<long double>(degrees) + minutes / 60.0L + centiseconds / 360000.0L;
+    const long double exact = exact_deg * pi_l / 180.0L;
+    try {
+      const Interval a = angle_to_rad(x, AngleUnit::kDms);
+      const long double tol = std::fabs(exact) * 4.0L * std::numeric_limits<long double>::epsilon();
+      EXPECT_LE(a.lo(), exact + tol) << text;
+      EXPECT_GE(a.hi(), exact - tol) << text;
+      ++accepted;
+    } catch (const InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("cannot tell its minutes and seconds apart"),
+                std::string::npos)
+          << text << ": " << e.what();
+      EXPECT_GT(degrees, 17'000'000'000'000LL) << text << ": " << e.what();
+      ++refused;
+    }
+  }
+  EXPECT_GT(accepted, scaled(20000) * 8 / 10);
+  EXPECT_GT(refused, 0);
+  // A hunt's two: 59.9999" whose enclosure reaches 60" is taken; a 59' at 3.6e13, whose reached
+  // 60' and was refused as 60 minutes, is beyond the split.
+  EXPECT_NO_THROW(angle_to_rad(360000000000.5959999, AngleUnit::kDms));
+  EXPECT_NO_THROW(angle_to_rad(10000000000000.59, AngleUnit::kDms));
+  try {
+    angle_to_rad(36000000000000.59, AngleUnit::kDms);
+    ADD_FAILURE() << "accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot tell its minutes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(AngleSigmas, BoundsAreBoundSigmasTimesTheDatasheetSigmaInEachUnit) {
