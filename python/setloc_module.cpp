@@ -264,8 +264,8 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
   }
   if (progress_failed) throw std::move(*progress_failed);
   if (interrupted) throw py::error_already_set();
-  pass_on();  // the last the run reported, so that even a short run reports once
   if (failed) std::rethrow_exception(failed);
+  pass_on();  // the last the run reported, so that even a short run reports once
   return py::module_::import("json").attr("loads")(text);
 }
 

@@ -68,7 +68,7 @@ struct LocateOptions {
   bool all_stops = false;        // go on after a unique candidate
   bool keep_boxes = false;       // return each candidate's boxes (pictures)
   CovarianceOptions covariance;  // the angle and beacon sigmas of each pose's covariance
-  // Called on the calling thread as each stop begins and, with many beacons, after each beacon
+  // Called on the calling thread as each stop begins and, with many beacons, before each beacon
   // triple a stop searches (often: keep it cheap). Empty: none. What it throws ends the run.
   std::function<void(const LocateProgress&)> progress;
 
