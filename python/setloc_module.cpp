@@ -214,25 +214,32 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
   // The engine's progress, kept for the polling loop below, which passes it on with the GIL (the
   // engine calls it on the run's thread, which does not hold it).
   std::mutex progress_mutex;
-  std::optional<setloc::LocateProgress> latest;
+  std::optional<setloc::LocateProgress> latest;  // not yet passed on
+  std::optional<setloc::LocateProgress> last;    // the last the run reported
   if (!progress_in.is_none()) {
     options.progress = [&](const setloc::LocateProgress& p) {
       const std::lock_guard<std::mutex> lock(progress_mutex);
       latest = p;
+      last = p;
     };
   }
+  const auto call = [&](const setloc::LocateProgress& p) {
+    progress_in(p.stop, p.stops, p.done, p.total);
+  };
   const auto pass_on = [&] {
     std::optional<setloc::LocateProgress> p;
     {
       const std::lock_guard<std::mutex> lock(progress_mutex);
       p = std::exchange(latest, std::nullopt);
     }
-    if (p) progress_in(p->stop, p->stops, p->done, p->total);
+    if (p) call(*p);
   };
   std::string text;
   std::exception_ptr failed;
   bool interrupted = false;
-  std::optional<py::error_already_set> progress_failed;  // set, and read, with the GIL
+  // What the progress callable (or passing it the report) threw: raised once the run has stopped,
+  // not let out of the loop while the run's thread is still joinable.
+  std::exception_ptr progress_failed;
   {
     py::gil_scoped_release release;
     std::promise<void> done;
@@ -255,17 +262,17 @@ py::object locate(const py::object& scene, const py::object& epsilon_in,
       }
       try {
         pass_on();
-      } catch (py::error_already_set& e) {
-        progress_failed = std::move(e);  // raised once the run has stopped
+      } catch (...) {
+        progress_failed = std::current_exception();
         stop.request_stop();
       }
     }
     run.join();
   }
-  if (progress_failed) throw std::move(*progress_failed);
+  if (progress_failed) std::rethrow_exception(progress_failed);
   if (interrupted) throw py::error_already_set();
   if (failed) std::rethrow_exception(failed);
-  pass_on();  // the last the run reported, so that even a short run reports once
+  if (last) call(*last);  // once at the end, with the last the run reported
   return py::module_::import("json").attr("loads")(text);
 }
 

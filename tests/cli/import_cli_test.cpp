@@ -3,6 +3,7 @@
 // within the format's resolution; the pose found from the recording holds the
 // truth; every malformed word or row is named FILE:LINE:COLUMN with exit 2.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <cstdio>
@@ -547,6 +548,22 @@ TEST(Import, ARecordingThatCannotBeReadIsSaidBeforeItsFormat) {
     r = run_setloc(command + site + " " + scratch_path("no_such_recording"));
     EXPECT_EQ(r.exit_code, 2) << r.err;
     EXPECT_NE(r.err.find("no_such_recording: cannot open: "), std::string::npos) << r.err;
+    // A named pipe is read once: opened twice (to check it, then to read it), its writer's data
+    // was lost and the second open waited for a writer that was gone.
+    const std::string fifo = scratch_path("recording_fifo.csv");
+    const std::string rec = scratch_path("fifo_text.csv");
+    write_file(rec, "stop,hz,v\n0,1,2\n");
+    std::remove(fifo.c_str());
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string err = scratch_path("fifo_err");
+    const int status =
+        std::system(("(timeout 20 sh -c 'cat " + rec + " > " + fifo + "' &) ; timeout 20 " +
+                     SETLOC_BINARY + " " + command + site + " " + fifo + " >/dev/null 2>" + err)
+                        .c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2) << "124: it waited on the pipe; " << read_file(err);
+    EXPECT_NE(read_file(err).find("measurements"), std::string::npos) << read_file(err);
+    std::remove(fifo.c_str());
     // A file that can be read and has no format in its name still asks for --format.
     const std::string plain = scratch_path("recording");
     write_file(plain, "stop,hz,v\n0,1,2\n");

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 
 namespace setloc::cli {
 namespace {
@@ -23,7 +24,7 @@ TEST(ProgressLine, SaysTheStopAndWithManyBeaconsTheTriplesSearched) {
             "setloc locate: stop 2 of 4, 1234 of 37820 beacon triples (3%), 12 s");
   EXPECT_EQ(ProgressLine::text({0, 1, 56, 56}, 0.0),
             "setloc locate: stop 1 of 1, 56 of 56 beacon triples (100%), 0 s");
-  // Counts beyond their totals (a stop searched again, by bisect) are held to them.
+  // Counts beyond their totals are held to them.
   EXPECT_EQ(ProgressLine::text({0, 0, 70, 56}, 1.0),
             "setloc locate: stop 1 of 1, 56 of 56 beacon triples (100%), 1 s");
 }
@@ -52,6 +53,34 @@ TEST(ProgressLine, WritesNothingBeforeItsDelayAndClearsWhatItWrote) {
   const std::string b = "setloc locate: stop 3 of 4, 0 s";
   EXPECT_EQ(contents(f), "\r" + a + "\r" + b + std::string(a.size() - b.size(), ' ') + "\r" +
                              std::string(a.size(), ' ') + "\r");
+  std::fclose(f);
+}
+
+// The ticker rewrites the line from a thread of its own, so that it moves while the engine reports
+// nothing (a long stop with three beacons); no report, no line; stop() clears it.
+TEST(ProgressTicker, KeepsTheLineMovingBetweenReportsAndClearsItAtTheEnd) {
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  {
+    ProgressTicker quiet(f, std::chrono::seconds(0), std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+  }
+  EXPECT_EQ(contents(f), "") << "nothing reported, nothing shown";
+  {
+    ProgressTicker ticker(f, std::chrono::seconds(0), std::chrono::milliseconds(5));
+    ticker.report({0, 2, 0, 0});
+    std::this_thread::sleep_for(std::chrono::milliseconds(80));
+    ticker.stop();
+    ticker.stop();  // once only
+  }
+  const std::string out = contents(f);
+  const std::string line = "\rsetloc locate: stop 1 of 2, 0 s";
+  std::size_t writes = 0;
+  for (std::size_t at = out.find(line); at != std::string::npos; at = out.find(line, at + 1))
+    ++writes;
+  EXPECT_GE(writes, 2u) << "rewritten without a new report: " << out;
+  EXPECT_EQ(out.substr(out.size() - line.size() - 1),
+            "\r" + std::string(line.size() - 1, ' ') + "\r");
   std::fclose(f);
 }
 

@@ -372,10 +372,12 @@ class LocateOptionsAndInterrupts(unittest.TestCase):
             self.assertTrue(0 <= stop < stops)
             self.assertEqual(total, n * (n - 1) * (n - 2) // 6)
             self.assertTrue(0 <= done < total)
-        # Three beacons: stops only.
+        # Three beacons: stops only, each report at most once a poll, the last one at the end.
         seen.clear()
         setloc.locate(self.SCENE, progress=note)
-        self.assertEqual([s[3:] for s in seen], [(0, 0)])
+        self.assertGreaterEqual(len(seen), 1)
+        self.assertTrue(all(s[3:] == (0, 0) for s in seen), seen)
+        self.assertTrue(all(0 <= s[1] < s[2] for s in seen), seen)
 
         class Stop(Exception):
             pass
@@ -383,9 +385,12 @@ class LocateOptionsAndInterrupts(unittest.TestCase):
         def refuse(*args):
             raise Stop("enough")
 
+        import time
+        start = time.monotonic()
         with self.assertRaises(Stop):
             setloc.locate(self.long_scene(), epsilon=2e-4, max_boxes=10**9,
                           deadline_seconds=60, threads=1, progress=refuse)
+        self.assertLess(time.monotonic() - start, 30)  # stopped, not run to its 60 s deadline
         with self.assertRaisesRegex(TypeError, r"^progress: expected a callable or None, got int"):
             setloc.locate(self.SCENE, progress=3)
         self.assertEqual(setloc.locate(self.SCENE)["status"], "unique")

@@ -31,6 +31,14 @@ FilePtr open_input(const std::string& name) {
   return file;
 }
 
+void check_input_file(const std::string& name) {
+  if (name.empty() || name == "-") return;
+  struct stat st {};
+  if (::stat(name.c_str(), &st) != 0)
+    throw InvalidInput(name + ": cannot open: " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw InvalidInput(name + ": is a directory, not a file");
+}
+
 std::string display_name(const std::string& name) {
   return name.empty() || name == "-" ? std::string("<stdin>") : name;
 }

@@ -27,6 +27,10 @@ using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 // stdin for "-" or ""; throws InvalidInput naming the file when it cannot be opened.
 FilePtr open_input(const std::string& name);
 
+// The checks of open_input() that need no opening: a missing file or a directory throws
+// InvalidInput naming it, as open_input() would; "-" and "" (stdin) pass.
+void check_input_file(const std::string& name);
+
 // The name used in messages: "<stdin>" for "-".
 std::string display_name(const std::string& name);
 

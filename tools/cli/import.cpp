@@ -74,8 +74,9 @@ nlohmann::json import_recording(const RecordingOptions& o, const std::string& in
   RecordingFormat format = o.format;
   if (format == RecordingFormat::kFromName) {
     // A recording that cannot be read is said as such first (a directory, a missing file), not
-    // as a name without a format.
-    (void)open_input(input);
+    // as a name without a format. Looked at, not opened: a named pipe opened twice loses its
+    // writer's data and then waits for a writer that is gone.
+    check_input_file(input);
     const std::string e = lower_extension(input);
     if (e == "gsi" || e == "gsi8" || e == "gsi16") {
       format = RecordingFormat::kGsi;

@@ -308,15 +308,16 @@ int run_text(const LocateCommandOptions& options, const std::string& text,
              const std::string& name) {
   const LocateOutput where = choose_output(options, isatty(fileno(stdout)) != 0);
   JsonSink sink(options.output);
-  // On a terminal, a run longer than a second says how far it has come.
-  std::optional<ProgressLine> progress;
+  // On a terminal, a run longer than a second says how far it has come (a thread of its own keeps
+  // the line moving; the engine's callback only stores its report, and cannot throw).
+  std::optional<ProgressTicker> progress;
   LocateCommandOptions run = options;
   if (isatty(fileno(stderr)) != 0) {
     progress.emplace(stderr);
-    run.engine.progress = [&progress](const LocateProgress& p) { progress->update(p); };
+    run.engine.progress = [&progress](const LocateProgress& p) { progress->report(p); };
   }
   Outcome o = solve_text(text, run, name + ": ");
-  if (progress) progress->finish();
+  if (progress) progress->stop();
   print_messages(o);
   if (o.memory_lost) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), kMemoryLost);

@@ -1,6 +1,7 @@
 #include "cli/progress_line.hpp"
 
 #include <algorithm>
+#include <exception>
 
 namespace setloc::cli {
 
@@ -35,6 +36,48 @@ void ProgressLine::finish() {
   std::fprintf(out_, "\r%*s\r", static_cast<int>(width_), "");
   std::fflush(out_);
   width_ = 0;
+}
+
+ProgressTicker::ProgressTicker(std::FILE* out, ProgressLine::Clock::duration delay,
+                               ProgressLine::Clock::duration interval)
+    : line_(out, delay, interval), interval_(interval) {
+  try {
+    thread_ = std::thread([this] { run(); });
+  } catch (const std::exception&) {
+    // No thread (a memory limit): no line; the run itself is not affected.
+  }
+}
+
+void ProgressTicker::report(const LocateProgress& p) noexcept {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  latest_ = p;
+}
+
+void ProgressTicker::stop() noexcept {
+  if (!thread_.joinable()) return;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+  line_.finish();
+}
+
+void ProgressTicker::run() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stopping_) {
+    wake_.wait_for(lock, interval_, [this] { return stopping_; });
+    if (stopping_ || !latest_) continue;
+    const LocateProgress p = *latest_;
+    lock.unlock();
+    try {
+      line_.update(p);
+    } catch (...) {
+      // A line that cannot be built (memory) is skipped; the next interval tries again.
+    }
+    lock.lock();
+  }
 }
 
 }  // namespace setloc::cli

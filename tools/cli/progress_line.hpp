@@ -3,9 +3,13 @@
 #pragma once
 
 #include <chrono>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdio>
+#include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 
 #include "setloc/locate/locate.hpp"
 
@@ -36,6 +40,35 @@ class ProgressLine {
   Clock::time_point next_;
   Clock::duration interval_;
   std::size_t width_ = 0;  // of the line written last; 0: none
+};
+
+// A ProgressLine kept moving by a thread of its own: the engine's reports (report(), from the
+// engine's progress callback) only store the latest, and the thread rewrites the line every
+// interval, so that its seconds go on while a stop or a beacon triple takes long. Nothing of it
+// can throw into the engine. When no thread can be started, no line is shown.
+class ProgressTicker {
+ public:
+  explicit ProgressTicker(std::FILE* out,
+                          ProgressLine::Clock::duration delay = std::chrono::seconds(1),
+                          ProgressLine::Clock::duration interval = std::chrono::milliseconds(500));
+  ProgressTicker(const ProgressTicker&) = delete;
+  ProgressTicker& operator=(const ProgressTicker&) = delete;
+  ~ProgressTicker() { stop(); }
+
+  void report(const LocateProgress& p) noexcept;
+  // Ends the thread and clears the line.
+  void stop() noexcept;
+
+ private:
+  void run();
+
+  ProgressLine line_;
+  ProgressLine::Clock::duration interval_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::optional<LocateProgress> latest_;
+  bool stopping_ = false;
+  std::thread thread_;
 };
 
 }  // namespace setloc::cli

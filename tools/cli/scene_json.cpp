@@ -112,19 +112,20 @@ void read_angles(const json& root, Scene* s, std::vector<std::string>* warnings)
     if (a.contains("unit")) {
       const std::string u = string_of(a["unit"], "angles.unit");
       const auto unit = angle_unit_from(u);
-      if (!unit) fail("angles.unit", "expected deg, gon, rad, mil or dms, got \"" + u + "\"");
+      if (!unit)
+        fail("angles.unit", "expected deg, gon, rad, mil or dms, got \"" + field_excerpt(u) + "\"");
       s->angles.unit = *unit;
     }
     if (a.contains("horizontal")) {
       const std::string h = string_of(a["horizontal"], "angles.horizontal");
       if (h != "ccw" && h != "cw")
-        fail("angles.horizontal", "expected ccw or cw, got \"" + h + "\"");
+        fail("angles.horizontal", "expected ccw or cw, got \"" + field_excerpt(h) + "\"");
       s->angles.horizontal = h == "cw" ? HorizontalSense::kCw : HorizontalSense::kCcw;
     }
     if (a.contains("vertical")) {
       const std::string v = string_of(a["vertical"], "angles.vertical");
       if (v != "elevation" && v != "zenith")
-        fail("angles.vertical", "expected elevation or zenith, got \"" + v + "\"");
+        fail("angles.vertical", "expected elevation or zenith, got \"" + field_excerpt(v) + "\"");
       s->angles.vertical = v == "zenith" ? VerticalAngle::kZenith : VerticalAngle::kElevation;
     }
     if (a.contains("hz_zero")) {
@@ -159,7 +160,8 @@ void read_angles(const json& root, Scene* s, std::vector<std::string>* warnings)
     sigma.v = number(member(g, "v", "angle_sigma"), "angle_sigma.v");
     const std::string u = string_of(member(g, "unit", "angle_sigma"), "angle_sigma.unit");
     const auto unit = sigma_unit_from(u);
-    if (!unit) fail("angle_sigma.unit", "expected arcsec, mgon or mrad, got \"" + u + "\"");
+    if (!unit)
+      fail("angle_sigma.unit", "expected arcsec, mgon or mrad, got \"" + field_excerpt(u) + "\"");
     sigma.unit = *unit;
     if (has_bound) {
       warnings->push_back("angle_sigma: ignored, angle_error_arcsec gives the bounds");

@@ -68,8 +68,11 @@ struct LocateOptions {
   bool all_stops = false;        // go on after a unique candidate
   bool keep_boxes = false;       // return each candidate's boxes (pictures)
   CovarianceOptions covariance;  // the angle and beacon sigmas of each pose's covariance
-  // Called on the calling thread as each stop begins and, with many beacons, before each beacon
-  // triple a stop searches (often: keep it cheap). Empty: none. What it throws ends the run.
+  // Called on the calling thread: with three beacons as each stop begins, with many beacons
+  // before each beacon triple a stop searches (often: keep it cheap; an empty stop searched again
+  // with bisect counts its triples again from 0). Empty: none. It runs inside the engine's
+  // floating-point settings (rounding, no flush to zero): it must not change them. What it throws
+  // ends the run (std::bad_alloc as a memory limit where the engine catches it): better not throw.
   std::function<void(const LocateProgress&)> progress;
 
   // Empty when valid; else what is wrong ("epsilon: must be > 0").
