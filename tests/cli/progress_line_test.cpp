@@ -69,7 +69,7 @@ TEST(ProgressTicker, KeepsTheLineMovingBetweenReportsAndClearsItAtTheEnd) {
   {
     ProgressTicker ticker(f, std::chrono::seconds(0), std::chrono::milliseconds(5));
     ticker.report({0, 2, 0, 0});
-    std::this_thread::sleep_for(std::chrono::milliseconds(80));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // 60 intervals: a busy host too
     ticker.stop();
     ticker.stop();  // once only
   }

@@ -140,8 +140,9 @@ TEST(AngleConventions, DmsReadsDegreesMinutesAndSeconds) {
 // DDD.MMSS readings of every size up to the readings' limit: each valid one (minutes and seconds
 // below 60, hundredths of a second) holds its exact angle or, from about 1.8e13 where the decimal
 // cannot tell its minutes and seconds apart, is refused as such; none is refused as 60 minutes or
-// seconds. Before, from about 4e13 a valid part of the enclosure could be dropped (its minute
-// taken as the one above), and near 3.6e13 a valid 59' was refused as 60.
+// seconds. Before, valid readings from about 1e11 were refused as 60 minutes or seconds (a 59' at
+// 3.6e13 among them), and from about 4e13 the split itself dropped valid values of the enclosure
+// (the rounding of the conversion to radians happened to cover them in these trials).
 TEST(AngleConventions, DmsReadingsOfEverySizeHoldTheirAngleOrAreRefusedAsTooLarge) {
   std::mt19937_64 rng(57);
   const long double pi_l = 3.141592653589793238462643383279502884L;

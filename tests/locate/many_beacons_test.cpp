@@ -618,8 +618,9 @@ SiteRun run_sites(const SiteOptions& base, int count, std::uint64_t seed, bool v
   return out;
 }
 
-// LocateOptions::progress: called on the calling thread as each stop begins and, with many
-// beacons, before each beacon triple of a stop, in order; the run's result is the same with it.
+// LocateOptions::progress: called on the calling thread, with many beacons before each beacon
+// triple of a stop, in order, and with three beacons as each stop begins; the run's result is the
+// same with it.
 TEST(ManyBeacons, ProgressIsReportedStopByStopAndTripleByTriple) {
   std::mt19937_64 rng(31);
   SiteOptions o;
